@@ -1,0 +1,175 @@
+//! Builds the OpenFOAM shim (foam-lib/) with `cc`, generates its Rust bindings with
+//! `bindgen` from the shim's C header only, and links the OpenFOAM v1912 libraries.
+//!
+//! Headers come from the Debian source package of the installed OpenFOAM, unpacked by
+//! `scripts/setup.sh` into `$CFDEM_VOF_CACHE` (default `~/.cache/cfdemSolverVOF`).
+//! `FOAM_SRC` may point at an OpenFOAM `src/` tree with lnInclude folders instead.
+
+use std::env;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const FIX: &str = "run ./scripts/setup.sh (it installs the Debian packages and the OpenFOAM headers)";
+
+/// Include folders of interFoam's Make/options, relative to OpenFOAM's src/.
+const INCLUDES: &[&str] = &[
+    "OpenFOAM/lnInclude",
+    "OSspecific/POSIX/lnInclude",
+    "finiteVolume/lnInclude",
+    "meshTools/lnInclude",
+    "sampling/lnInclude",
+    "fvOptions/lnInclude",
+    "transportModels",
+    "transportModels/incompressible/lnInclude",
+    "transportModels/interfaceProperties/lnInclude",
+    "transportModels/twoPhaseMixture/lnInclude",
+    "transportModels/immiscibleIncompressibleTwoPhaseMixture/lnInclude",
+    "TurbulenceModels/turbulenceModels/lnInclude",
+    "TurbulenceModels/incompressible/lnInclude",
+];
+
+/// Libraries of interFoam's Make/options (without the dynamic-mesh ones: the mesh is static).
+const LIBS: &[&str] = &[
+    "OpenFOAM",
+    "finiteVolume",
+    "fvOptions",
+    "meshTools",
+    "sampling",
+    "incompressibleTransportModels",
+    "interfaceProperties",
+    "twoPhaseMixture",
+    "immiscibleIncompressibleTwoPhaseMixture",
+    "turbulenceModels",
+    "incompressibleTurbulenceModels",
+];
+
+const FOAM_LIB_DIR: &str = "/usr/lib";
+
+fn fail(msg: &str) -> ! {
+    eprintln!("\nerror: cannot build cfdemSolverVOF: {msg}\n  fix: {FIX}\n");
+    std::process::exit(1);
+}
+
+fn foam_src() -> PathBuf {
+    if let Ok(src) = env::var("FOAM_SRC") {
+        return PathBuf::from(src);
+    }
+    let cache = env::var("CFDEM_VOF_CACHE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|_| {
+            PathBuf::from(env::var("HOME").unwrap_or_else(|_| "/root".into())).join(".cache/cfdemSolverVOF")
+        });
+    let version = Command::new("dpkg-query")
+        .args(["-W", "-f=${Version}", "openfoam"])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| fail("the Debian package openfoam is not installed"));
+    // The binNMU suffix (+b1) is not part of the source package's version.
+    let version = match version.rfind("+b") {
+        Some(i) => version[..i].to_string(),
+        None => version,
+    };
+    cache.join(format!("openfoam-{version}")).join("src")
+}
+
+fn package_version(pkg: &str) -> String {
+    Command::new("dpkg-query")
+        .args(["-W", "-f=${Version}", pkg])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_else(|| "not installed".into())
+}
+
+fn main() {
+    println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=foam-lib/foam_shim.C");
+    println!("cargo:rerun-if-changed=foam-lib/foam_shim.h");
+    println!("cargo:rerun-if-env-changed=FOAM_SRC");
+    println!("cargo:rerun-if-env-changed=CFDEM_VOF_CACHE");
+    println!("cargo:rerun-if-env-changed=HOME");
+
+    let src = foam_src();
+    let mut missing: Vec<String> = INCLUDES
+        .iter()
+        .map(|i| src.join(i))
+        .filter(|p| !p.is_dir())
+        .map(|p| p.display().to_string())
+        .collect();
+    if !src.join("OpenFOAM/lnInclude/fvCFD.H").exists() && !src.join("finiteVolume/lnInclude/fvCFD.H").exists() {
+        missing.push(format!("{}/finiteVolume/lnInclude/fvCFD.H", src.display()));
+    }
+    let missing_libs: Vec<String> = LIBS
+        .iter()
+        .map(|l| format!("{FOAM_LIB_DIR}/lib{l}.so"))
+        .filter(|p| !Path::new(p).exists())
+        .collect();
+    if !missing.is_empty() || !missing_libs.is_empty() {
+        let mut what = Vec::new();
+        if !missing.is_empty() {
+            what.push(format!("OpenFOAM v1912 headers (lnInclude trees) missing: {}", missing.join(", ")));
+        }
+        if !missing_libs.is_empty() {
+            what.push(format!("OpenFOAM libraries missing: {}", missing_libs.join(", ")));
+        }
+        fail(&what.join("; "));
+    }
+    println!("cargo:rerun-if-changed={}", src.join("OpenFOAM/lnInclude").display());
+
+    let mut build = cc::Build::new();
+    build
+        .cpp(true)
+        .file("foam-lib/foam_shim.C")
+        .include("foam-lib")
+        .flag("-std=c++11")
+        .flag("-m64")
+        .flag("-pthread")
+        .flag("-ftemplate-depth-100")
+        .flag("-Wno-unused-parameter")
+        .flag("-Wno-old-style-cast")
+        .flag("-Wno-deprecated-copy")
+        .flag("-Wno-attributes")
+        .flag("-Wno-unused-variable")
+        .define("OPENFOAM", "1912")
+        .define("WM_DP", None)
+        .define("WM_LABEL_SIZE", "32")
+        .define("linux64", None)
+        .define("NoRepository", None)
+        .opt_level(2)
+        .warnings(false);
+    for inc in INCLUDES {
+        build.include(src.join(inc));
+    }
+    build.compile("foam_shim");
+
+    // OpenFOAM's libraries, linked even though no Rust symbol names them directly
+    // (run-time selection tables register themselves at load time).
+    println!("cargo:rustc-link-search=native={FOAM_LIB_DIR}");
+    println!("cargo:rustc-link-search=native={FOAM_LIB_DIR}/openmpi-system");
+    println!("cargo:rustc-link-arg=-Wl,--no-as-needed");
+    for lib in LIBS {
+        println!("cargo:rustc-link-arg=-l{lib}");
+    }
+    // libm before any dlopen of libliggghts.so.3 (see liggghts-bridge).
+    println!("cargo:rustc-link-arg=-lm");
+    println!("cargo:rustc-link-arg=-Wl,-rpath,{FOAM_LIB_DIR}");
+    println!("cargo:rustc-link-lib=dylib=stdc++");
+
+    let bindings = bindgen::Builder::default()
+        .header("foam-lib/foam_shim.h")
+        .allowlist_function("foam_.*")
+        .allowlist_type("Foam.*")
+        .layout_tests(false)
+        .generate()
+        .unwrap_or_else(|e| fail(&format!("bindgen failed on foam-lib/foam_shim.h ({e}); libclang-dev is needed")));
+    let out = PathBuf::from(env::var("OUT_DIR").expect("OUT_DIR set by cargo"));
+    bindings
+        .write_to_file(out.join("foam_bindings.rs"))
+        .unwrap_or_else(|e| fail(&format!("cannot write bindings: {e}")));
+
+    println!("cargo:rustc-env=CFDEM_OPENFOAM_DEB={}", package_version("openfoam"));
+    println!("cargo:rustc-env=CFDEM_LIGGGHTS_DEB={}", package_version("libliggghts-dev"));
+}

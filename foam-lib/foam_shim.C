@@ -1,0 +1,790 @@
+/*
+ * foam_shim.C -- thin C interface over OpenFOAM v1912 for cfdemSolverVOF.
+ *
+ * Mirrors interFoam (applications/solvers/multiphase/interFoam): createFields, UEqn and
+ * pEqn, with the locally averaged (porosity) terms of the CFD-DEM model. With a uniform
+ * voidfraction of 1 every porosity factor is an exact multiplication by 1.0 and the
+ * discretisation is interFoam's, operation for operation. The alpha (VOF) equation is not
+ * here: Rust computes it on the arrays this shim hands out.
+ */
+
+#include "fvCFD.H"
+#include "immiscibleIncompressibleTwoPhaseMixture.H"
+#include "turbulentTransportModel.H"
+#include "pimpleControl.H"
+#include "fvOptions.H"
+#include "CorrectPhi.H"
+#include "mixedFvPatchFields.H"
+#include "foamVersion.H"
+#include "gravityMeshObject.H"
+
+#include <string>
+#include <cstring>
+#include <iostream>
+
+#include "foam_shim.h"
+
+using namespace Foam;
+
+namespace
+{
+std::string lastError;
+
+void setError(const std::string& msg)
+{
+    lastError = msg;
+}
+
+std::string describe(const Foam::error& e)
+{
+    std::string msg = e.message();
+    // Strip OpenFOAM's decoration (leading/trailing blank lines)
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    while (!msg.empty() && (msg.front() == '\n' || msg.front() == ' ')) msg.erase(0, 1);
+    return msg;
+}
+
+std::string describe(const Foam::IOerror& e)
+{
+    std::string msg = describe(static_cast<const Foam::error&>(e));
+    std::string file = e.ioFileName();
+    if (!file.empty() && file != "unknown")
+    {
+        msg += "\n    file: " + file;
+        if (e.ioStartLineNumber() >= 0)
+        {
+            msg += " at line " + std::to_string(e.ioStartLineNumber());
+        }
+    }
+    return msg;
+}
+
+template<class F>
+int guarded(F&& f)
+{
+    try
+    {
+        f();
+        std::cout.flush();
+        return 0;
+    }
+    catch (const Foam::IOerror& e)
+    {
+        setError(describe(e));
+    }
+    catch (const Foam::error& e)
+    {
+        setError(describe(e));
+    }
+    catch (const std::exception& e)
+    {
+        setError(e.what());
+    }
+    catch (...)
+    {
+        setError("unknown C++ exception in the OpenFOAM shim");
+    }
+    std::cout.flush();
+    return 1;
+}
+
+int copyOut(const std::string& s, char* buf, int len)
+{
+    if (!buf || len <= 0) return -1;
+    std::strncpy(buf, s.c_str(), size_t(len - 1));
+    buf[len - 1] = '\0';
+    return 0;
+}
+
+std::string tokensToString(const ITstream& is)
+{
+    OStringStream os;
+    forAll(is, i)
+    {
+        if (i) os << ' ';
+        os << is[i];
+    }
+    return os.str();
+}
+
+template<class Type>
+void fillPatch(GeometricField<Type, fvPatchField, volMesh>& f, int patchi, FoamFieldPatch* out)
+{
+    fvPatchField<Type>& pf = f.boundaryFieldRef()[patchi];
+    out->type = pf.type().c_str();
+    out->size = pf.size();
+    out->values = pf.size() ? reinterpret_cast<double*>(pf.begin()) : nullptr;
+    out->ref_value = nullptr;
+    out->fixes_value = pf.fixesValue() ? 1 : 0;
+    if (isA<mixedFvPatchField<Type>>(pf))
+    {
+        const mixedFvPatchField<Type>& m = refCast<const mixedFvPatchField<Type>>(pf);
+        out->ref_value = m.refValue().size()
+            ? reinterpret_cast<const double*>(m.refValue().cdata()) : nullptr;
+    }
+}
+
+void fillSurfacePatch(surfaceScalarField& f, int patchi, FoamFieldPatch* out)
+{
+    fvsPatchScalarField& pf = f.boundaryFieldRef()[patchi];
+    out->type = pf.type().c_str();
+    out->size = pf.size();
+    out->values = pf.size() ? pf.begin() : nullptr;
+    out->ref_value = nullptr;
+    out->fixes_value = 0;
+}
+
+} // namespace
+
+
+struct FoamCase
+{
+    argList* args = nullptr;
+    Time* runTime = nullptr;
+    fvMesh* mesh = nullptr;
+    pimpleControl* pimple = nullptr;
+
+    volScalarField* p_rgh = nullptr;
+    volVectorField* U = nullptr;
+    surfaceScalarField* phi = nullptr;
+    immiscibleIncompressibleTwoPhaseMixture* mixture = nullptr;
+    volScalarField* rho = nullptr;
+    surfaceScalarField* rhoPhi = nullptr;
+    autoPtr<incompressible::turbulenceModel> turbulence;
+
+    uniformDimensionedScalarField* hRef = nullptr;
+    volScalarField* gh = nullptr;
+    surfaceScalarField* ghf = nullptr;
+    volScalarField* p = nullptr;
+    label pRefCell = 0;
+    scalar pRefValue = 0;
+
+    // Porosity: eps_f (CFDEM's name), and eps_f*rho for the momentum time derivative.
+    volScalarField* voidfraction = nullptr;
+    bool voidfractionFromFile = false;
+    volScalarField* rhoEps = nullptr;
+
+    fv::options* fvOptions = nullptr;
+    uniformDimensionedScalarField* cumulativeContErrIO = nullptr;
+
+    std::string casePath;
+    std::string alpha1Name;
+    std::string timeName;
+};
+
+
+extern "C" {
+
+const char* foam_last_error(void)
+{
+    return lastError.c_str();
+}
+
+const char* foam_version(void)
+{
+    static std::string v = std::string("OpenFOAM-") + foamVersion::version
+        + " (api " + std::to_string(foamVersion::api) + ")";
+    return v.c_str();
+}
+
+const char* foam_build(void)
+{
+    return foamVersion::build.c_str();
+}
+
+void foam_flush(void)
+{
+    Info.flush();
+    std::cout.flush();
+}
+
+int foam_open(int argc, char** argv, FoamCase** out)
+{
+    FatalError.throwExceptions();
+    FatalIOError.throwExceptions();
+
+    FoamCase* c = new FoamCase();
+    *out = nullptr;
+    int rc = guarded([&]()
+    {
+        argList::noParallel();
+        argList::addNote("cfdemSolverVOF: free-surface CFD-DEM solver (Rust VOF on OpenFOAM)");
+        c->args = new argList(argc, argv);
+        if (!c->args->checkRootCase())
+        {
+            FatalErrorInFunction << "case folder check failed" << exit(FatalError);
+        }
+        Info<< "Create time\n" << endl;
+        c->runTime = new Time(Time::controlDictName, *c->args);
+        Time& runTime = *c->runTime;
+
+        Info<< "Create mesh for time = " << runTime.timeName() << nl << endl;
+        c->mesh = new fvMesh
+        (
+            IOobject(fvMesh::defaultRegion, runTime.timeName(), runTime, IOobject::MUST_READ)
+        );
+        fvMesh& mesh = *c->mesh;
+
+        c->cumulativeContErrIO = new uniformDimensionedScalarField
+        (
+            IOobject
+            (
+                "cumulativeContErr", runTime.timeName(), "uniform", mesh,
+                IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE
+            ),
+            dimensionedScalar(dimless, Zero)
+        );
+
+        c->pimple = new pimpleControl(mesh);
+
+        Info<< "Reading field p_rgh\n" << endl;
+        c->p_rgh = new volScalarField
+        (
+            IOobject("p_rgh", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
+            mesh
+        );
+        Info<< "Reading field U\n" << endl;
+        c->U = new volVectorField
+        (
+            IOobject("U", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
+            mesh
+        );
+        volVectorField& U = *c->U;
+
+        Info<< "Reading/calculating face flux field phi\n" << endl;
+        c->phi = new surfaceScalarField
+        (
+            IOobject("phi", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
+            fvc::flux(U)
+        );
+        surfaceScalarField& phi = *c->phi;
+
+        Info<< "Reading transportProperties\n" << endl;
+        c->mixture = new immiscibleIncompressibleTwoPhaseMixture(U, phi);
+        immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
+        volScalarField& alpha1 = mixture.alpha1();
+        volScalarField& alpha2 = mixture.alpha2();
+        c->alpha1Name = alpha1.name();
+        const dimensionedScalar& rho1 = mixture.rho1();
+        const dimensionedScalar& rho2 = mixture.rho2();
+
+        c->rho = new volScalarField
+        (
+            IOobject("rho", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT),
+            alpha1*rho1 + alpha2*rho2
+        );
+        volScalarField& rho = *c->rho;
+        rho.oldTime();
+
+        c->rhoPhi = new surfaceScalarField
+        (
+            IOobject("rhoPhi", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
+            fvc::interpolate(rho)*phi
+        );
+
+        c->turbulence = incompressible::turbulenceModel::New(U, phi, mixture);
+
+        // Porosity (void fraction) of the fluid, 1 where there is no file.
+        IOobject vfHeader
+        (
+            "voidfraction", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE
+        );
+        c->voidfractionFromFile = vfHeader.typeHeaderOk<volScalarField>(true);
+        if (c->voidfractionFromFile)
+        {
+            Info<< "Reading field voidfraction\n" << endl;
+            c->voidfraction = new volScalarField(vfHeader, mesh);
+        }
+        else
+        {
+            c->voidfraction = new volScalarField
+            (
+                IOobject("voidfraction", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
+                mesh,
+                dimensionedScalar(dimless, 1.0),
+                zeroGradientFvPatchScalarField::typeName
+            );
+        }
+        c->voidfraction->oldTime();
+
+        // eps_f*rho, named "rho" (unregistered) so that the momentum equation's scheme
+        // names are interFoam's: ddt(rho,U), laplacian((rho*nuEff),U), ...
+        c->rhoEps = new volScalarField
+        (
+            IOobject("rho", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE, false),
+            (*c->voidfraction)*rho
+        );
+        c->rhoEps->oldTime();
+
+        Info<< "\nReading g" << endl;
+        const meshObjects::gravity& g = meshObjects::gravity::New(runTime);
+        Info<< "\nReading hRef" << endl;
+        c->hRef = new uniformDimensionedScalarField
+        (
+            IOobject("hRef", runTime.constant(), mesh, IOobject::READ_IF_PRESENT, IOobject::NO_WRITE),
+            dimensionedScalar(dimLength, Zero)
+        );
+        Info<< "Calculating field g.h\n" << endl;
+        dimensionedScalar ghRef
+        (
+            mag(g.value()) > SMALL
+          ? g & (cmptMag(g.value())/mag(g.value()))*(*c->hRef)
+          : dimensionedScalar("ghRef", g.dimensions()*dimLength, 0)
+        );
+        c->gh = new volScalarField("gh", (g & mesh.C()) - ghRef);
+        c->ghf = new surfaceScalarField("ghf", (g & mesh.Cf()) - ghRef);
+
+        c->p = new volScalarField
+        (
+            IOobject("p", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+            (*c->p_rgh) + rho*(*c->gh)
+        );
+        volScalarField& p = *c->p;
+        volScalarField& p_rgh = *c->p_rgh;
+        setRefCell(p, p_rgh, c->pimple->dict(), c->pRefCell, c->pRefValue);
+        if (p_rgh.needReference())
+        {
+            p += dimensionedScalar
+            (
+                "p", p.dimensions(), c->pRefValue - getRefCellValue(p, c->pRefCell)
+            );
+            p_rgh = p - rho*(*c->gh);
+        }
+        mesh.setFluxRequired(p_rgh.name());
+        mesh.setFluxRequired(alpha1.name());
+
+        c->fvOptions = &fv::options::New(mesh);
+
+        // interFoam's initCorrectPhi.H for a static mesh
+        CorrectPhi
+        (
+            U, phi, p_rgh,
+            dimensionedScalar("rAUf", dimTime/rho.dimensions(), 1),
+            geometricZeroField(),
+            *c->pimple
+        );
+        {
+            volScalarField contErr(fvc::div(phi));
+            scalar sumLocalContErr = runTime.deltaTValue()*
+                mag(contErr)().weightedAverage(mesh.V()).value();
+            scalar globalContErr = runTime.deltaTValue()*
+                contErr.weightedAverage(mesh.V()).value();
+            c->cumulativeContErrIO->value() += globalContErr;
+            Info<< "time step continuity errors : sum local = " << sumLocalContErr
+                << ", global = " << globalContErr
+                << ", cumulative = " << c->cumulativeContErrIO->value() << endl;
+        }
+
+        c->turbulence->validate();
+        c->casePath = runTime.path();
+    });
+    if (rc != 0)
+    {
+        // The partly built case is leaked on purpose: argList's destructor ends the process.
+        return rc;
+    }
+    *out = c;
+    return 0;
+}
+
+int foam_mesh(const FoamCase* c, FoamMesh* out)
+{
+    return guarded([&]()
+    {
+        const fvMesh& mesh = *c->mesh;
+        out->n_cells = mesh.nCells();
+        out->n_internal_faces = mesh.nInternalFaces();
+        out->n_faces = mesh.nFaces();
+        out->n_patches = mesh.boundary().size();
+        out->cell_centres = reinterpret_cast<const double*>(mesh.cellCentres().cdata());
+        out->cell_volumes = mesh.cellVolumes().cdata();
+        out->owner = mesh.owner().cdata();
+        out->neighbour = mesh.neighbour().cdata();
+        out->face_areas = reinterpret_cast<const double*>(mesh.faceAreas().cdata());
+        out->face_centres = reinterpret_cast<const double*>(mesh.faceCentres().cdata());
+        out->weights = mesh.weights().primitiveField().cdata();
+    });
+}
+
+int foam_patch(const FoamCase* c, int patchi, FoamPatch* out)
+{
+    return guarded([&]()
+    {
+        const fvMesh& mesh = *c->mesh;
+        if (patchi < 0 || patchi >= mesh.boundary().size())
+        {
+            FatalErrorInFunction << "patch index " << patchi << " out of range" << exit(FatalError);
+        }
+        const fvPatch& fp = mesh.boundary()[patchi];
+        out->name = fp.name().c_str();
+        out->type = fp.type().c_str();
+        out->start = fp.start();
+        out->size = fp.size();
+        out->coupled = fp.coupled() ? 1 : 0;
+        out->face_cells = fp.size() ? fp.faceCells().cdata() : nullptr;
+        out->weights = fp.size() ? mesh.weights().boundaryField()[patchi].cdata() : nullptr;
+    });
+}
+
+const char* foam_case_path(const FoamCase* c)
+{
+    return c->casePath.c_str();
+}
+
+const char* foam_alpha1_name(const FoamCase* c)
+{
+    return c->alpha1Name.c_str();
+}
+
+double* foam_alpha1(FoamCase* c)
+{
+    // primitiveFieldRef() stores the old-time level once per time step, as OpenFOAM expects.
+    return c->mixture->alpha1().primitiveFieldRef().data();
+}
+
+int foam_alpha1_patch(FoamCase* c, int patchi, FoamFieldPatch* out)
+{
+    return guarded([&]() { fillPatch(c->mixture->alpha1(), patchi, out); });
+}
+
+double* foam_voidfraction(FoamCase* c)
+{
+    return c->voidfraction->primitiveFieldRef().data();
+}
+
+int foam_voidfraction_patch(FoamCase* c, int patchi, FoamFieldPatch* out)
+{
+    return guarded([&]() { fillPatch(*c->voidfraction, patchi, out); });
+}
+
+int foam_has_voidfraction_file(const FoamCase* c)
+{
+    return c->voidfractionFromFile ? 1 : 0;
+}
+
+const double* foam_phi(const FoamCase* c)
+{
+    return c->phi->primitiveField().cdata();
+}
+
+int foam_phi_patch(FoamCase* c, int patchi, FoamFieldPatch* out)
+{
+    return guarded([&]() { fillSurfacePatch(*c->phi, patchi, out); });
+}
+
+const double* foam_U(const FoamCase* c)
+{
+    return reinterpret_cast<const double*>(c->U->primitiveField().cdata());
+}
+
+double* foam_rhoPhi(FoamCase* c)
+{
+    return c->rhoPhi->primitiveFieldRef().data();
+}
+
+int foam_rhoPhi_patch(FoamCase* c, int patchi, FoamFieldPatch* out)
+{
+    return guarded([&]() { fillSurfacePatch(*c->rhoPhi, patchi, out); });
+}
+
+int foam_phase_densities(const FoamCase* c, double* rho1, double* rho2)
+{
+    return guarded([&]()
+    {
+        *rho1 = c->mixture->rho1().value();
+        *rho2 = c->mixture->rho2().value();
+    });
+}
+
+int foam_solver_dict_entry(const FoamCase* c, const char* field, const char* key,
+                           char* buf, int buf_len)
+{
+    int found = 1;
+    int rc = guarded([&]()
+    {
+        const dictionary& d = c->mesh->solverDict(word(field));
+        const entry* e = d.findEntry(word(key), keyType::REGEX);
+        if (e)
+        {
+            found = 0;
+            copyOut(tokensToString(e->stream()), buf, buf_len);
+        }
+    });
+    return rc ? -1 : found;
+}
+
+int foam_control_dict_entry(const FoamCase* c, const char* key, char* buf, int buf_len)
+{
+    int found = 1;
+    int rc = guarded([&]()
+    {
+        const entry* e = c->runTime->controlDict().findEntry(word(key), keyType::LITERAL);
+        if (e)
+        {
+            found = 0;
+            copyOut(tokensToString(e->stream()), buf, buf_len);
+        }
+    });
+    return rc ? -1 : found;
+}
+
+int foam_scheme(const FoamCase* c, const char* kind, const char* name, char* buf, int buf_len)
+{
+    return guarded([&]()
+    {
+        const fvMesh& mesh = *c->mesh;
+        const std::string k(kind);
+        const word n(name);
+        std::string s;
+        if (k == "div") s = tokensToString(mesh.divScheme(n));
+        else if (k == "ddt") s = tokensToString(mesh.ddtScheme(n));
+        else if (k == "grad") s = tokensToString(mesh.gradScheme(n));
+        else if (k == "interpolation") s = tokensToString(mesh.interpolationScheme(n));
+        else if (k == "laplacian") s = tokensToString(mesh.laplacianScheme(n));
+        else if (k == "snGrad") s = tokensToString(mesh.snGradScheme(n));
+        else
+        {
+            FatalErrorInFunction << "unknown scheme kind " << k << exit(FatalError);
+        }
+        copyOut(s, buf, buf_len);
+    });
+}
+
+int foam_time(const FoamCase* c, FoamTimeInfo* out)
+{
+    return guarded([&]()
+    {
+        const Time& t = *c->runTime;
+        out->value = t.value();
+        out->delta_t = t.deltaTValue();
+        out->end_time = t.endTime().value();
+        out->time_index = t.timeIndex();
+        out->start_time_index = t.startTimeIndex();
+        out->write_time = t.writeTime() ? 1 : 0;
+        out->elapsed_cpu = t.elapsedCpuTime();
+        out->elapsed_clock = t.elapsedClockTime();
+    });
+}
+
+int foam_run(FoamCase* c, int* running)
+{
+    return guarded([&]() { *running = c->runTime->run() ? 1 : 0; });
+}
+
+int foam_set_delta_t(FoamCase* c, double delta_t)
+{
+    return guarded([&]() { c->runTime->setDeltaT(delta_t); });
+}
+
+int foam_increment_time(FoamCase* c)
+{
+    return guarded([&]()
+    {
+        ++(*c->runTime);
+        c->timeName = c->runTime->timeName();
+    });
+}
+
+const char* foam_time_name(const FoamCase* c)
+{
+    return c->timeName.c_str();
+}
+
+int foam_write(FoamCase* c)
+{
+    return guarded([&]() { c->runTime->write(); });
+}
+
+int foam_print_execution_time(FoamCase* c)
+{
+    return guarded([&]() { c->runTime->printExecutionTime(Info); });
+}
+
+int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
+                      const double* lower, const double* source, FoamSolverPerf* perf)
+{
+    return guarded([&]()
+    {
+        volScalarField& alpha1 = c->mixture->alpha1();
+        const label nCells = c->mesh->nCells();
+        const label nFaces = c->mesh->nInternalFaces();
+        fvScalarMatrix eqn(alpha1, dimVol/dimTime);
+        eqn.diag() = scalarField(UList<scalar>(const_cast<double*>(diag), nCells));
+        eqn.upper() = scalarField(UList<scalar>(const_cast<double*>(upper), nFaces));
+        eqn.lower() = scalarField(UList<scalar>(const_cast<double*>(lower), nFaces));
+        eqn.source() = scalarField(UList<scalar>(const_cast<double*>(source), nCells));
+        solverPerformance sp = eqn.solve();
+        perf->initial_residual = sp.initialResidual();
+        perf->final_residual = sp.finalResidual();
+        perf->n_iterations = sp.nIterations();
+        perf->converged = sp.converged() ? 1 : 0;
+    });
+}
+
+int foam_alpha1_correct_bcs(FoamCase* c)
+{
+    return guarded([&]() { c->mixture->alpha1().correctBoundaryConditions(); });
+}
+
+int foam_pimple_loop(FoamCase* c, int* running)
+{
+    return guarded([&]() { *running = c->pimple->loop() ? 1 : 0; });
+}
+
+int foam_mixture_correct(FoamCase* c)
+{
+    return guarded([&]()
+    {
+        immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
+        volScalarField& alpha1 = mixture.alpha1();
+        volScalarField& alpha2 = mixture.alpha2();
+        alpha2 = 1.0 - alpha1;
+        mixture.correct();
+        *c->rho == alpha1*mixture.rho1() + alpha2*mixture.rho2();
+        *c->rhoEps == (*c->voidfraction)*(*c->rho);
+    });
+}
+
+int foam_momentum_pressure(FoamCase* c)
+{
+    return guarded([&]()
+    {
+        Time& runTime = *c->runTime;
+        fvMesh& mesh = *c->mesh;
+        pimpleControl& pimple = *c->pimple;
+        volVectorField& U = *c->U;
+        volScalarField& p_rgh = *c->p_rgh;
+        volScalarField& p = *c->p;
+        surfaceScalarField& phi = *c->phi;
+        immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
+        const volScalarField& rho = *c->rho;
+        const volScalarField& rhoEps = *c->rhoEps;
+        const volScalarField& eps = *c->voidfraction;
+        const surfaceScalarField& rhoPhi = *c->rhoPhi;
+        const volScalarField& gh = *c->gh;
+        const surfaceScalarField& ghf = *c->ghf;
+        fv::options& fvOptions = *c->fvOptions;
+
+        // --- UEqn.H (porosity: eps_f*rho in the time derivative and in the stress; rhoPhi
+        //     carries eps_f through the superficial flux; eps_f multiplies the forces)
+        fvVectorMatrix UEqn
+        (
+            fvm::ddt(rhoEps, U) + fvm::div(rhoPhi, U)
+          + c->turbulence->divDevRhoReff(rhoEps, U)
+         ==
+            fvOptions(rhoEps, U)
+        );
+        UEqn.relax();
+        fvOptions.constrain(UEqn);
+
+        if (pimple.momentumPredictor())
+        {
+            solve
+            (
+                UEqn
+             ==
+                eps*fvc::reconstruct
+                (
+                    (
+                        mixture.surfaceTensionForce()
+                      - ghf*fvc::snGrad(rho)
+                      - fvc::snGrad(p_rgh)
+                    ) * mesh.magSf()
+                )
+            );
+            fvOptions.correct(U);
+        }
+
+        // --- Pressure corrector loop (pEqn.H)
+        while (pimple.correct())
+        {
+            volScalarField rAU(1.0/UEqn.A());
+            surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
+            volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p_rgh));
+            const surfaceScalarField epsf("voidfractionf", fvc::interpolate(eps));
+            surfaceScalarField phiHbyA
+            (
+                "phiHbyA",
+                epsf*
+                (
+                    fvc::flux(HbyA)
+                  + fvc::interpolate(rho*rAU)*fvc::ddtCorr(U, phi)
+                )
+            );
+
+            if (p_rgh.needReference())
+            {
+                adjustPhi(phiHbyA, U, p_rgh);
+            }
+
+            surfaceScalarField phig
+            (
+                (
+                    mixture.surfaceTensionForce()
+                  - ghf*fvc::snGrad(rho)
+                )*rAUf*mesh.magSf()
+            );
+
+            phiHbyA += epsf*epsf*phig;
+
+            // The pressure Laplacian carries eps_f^2/a_P; boundary fluxes are eps_f*U.
+            const surfaceScalarField rAUfEps("rAUf", epsf*epsf*rAUf);
+            const volVectorField epsU("U", eps*U);
+            constrainPressure(p_rgh, epsU, phiHbyA, rAUfEps);
+
+            while (pimple.correctNonOrthogonal())
+            {
+                fvScalarMatrix p_rghEqn
+                (
+                    fvm::laplacian(rAUfEps, p_rgh) == fvc::div(phiHbyA) + fvc::ddt(eps)
+                );
+
+                p_rghEqn.setReference(c->pRefCell, getRefCellValue(p_rgh, c->pRefCell));
+
+                p_rghEqn.solve(mesh.solver(p_rgh.select(pimple.finalInnerIter())));
+
+                if (pimple.finalNonOrthogonalIter())
+                {
+                    phi = phiHbyA - p_rghEqn.flux();
+
+                    p_rgh.relax();
+
+                    U = HbyA
+                      + rAU*eps*fvc::reconstruct((epsf*epsf*phig - p_rghEqn.flux())/rAUfEps);
+                    U.correctBoundaryConditions();
+                    fvOptions.correct(U);
+                }
+            }
+
+            {
+                volScalarField contErr(fvc::div(phi) + fvc::ddt(eps));
+                scalar sumLocalContErr = runTime.deltaTValue()*
+                    mag(contErr)().weightedAverage(mesh.V()).value();
+                scalar globalContErr = runTime.deltaTValue()*
+                    contErr.weightedAverage(mesh.V()).value();
+                c->cumulativeContErrIO->value() += globalContErr;
+                Info<< "time step continuity errors : sum local = " << sumLocalContErr
+                    << ", global = " << globalContErr
+                    << ", cumulative = " << c->cumulativeContErrIO->value() << endl;
+            }
+
+            p == p_rgh + rho*gh;
+
+            if (p_rgh.needReference())
+            {
+                p += dimensionedScalar
+                (
+                    "p", p.dimensions(), c->pRefValue - getRefCellValue(p, c->pRefCell)
+                );
+                p_rgh = p - rho*gh;
+            }
+        }
+
+        if (pimple.turbCorr())
+        {
+            c->turbulence->correct();
+        }
+    });
+}
+
+} // extern "C"

@@ -1,0 +1,149 @@
+/*
+ * foam_shim.h -- the C interface between cfdemSolverVOF (Rust) and OpenFOAM v1912.
+ *
+ * The shim is deliberately thin: it opens a case the way interFoam does (argList, Time,
+ * fvMesh, fields, mixture, turbulence), hands the mesh and the fields to Rust as borrowed
+ * arrays, solves linear systems with OpenFOAM's own solvers (honouring fvSolution), and
+ * runs interFoam's UEqn/pEqn with the porosity (voidfraction) terms. The VOF equation is
+ * computed in Rust on these arrays.
+ *
+ * Every function that can fail returns 0 on success and non-zero on error; the message of
+ * the last error (an OpenFOAM FatalError/FatalIOError caught as an exception) is returned
+ * by foam_last_error(). Pointers handed out stay valid for the life of the case: OpenFOAM's
+ * argList ends the process in its destructor, so a case is opened once per process and
+ * never closed.
+ */
+#ifndef CFDEM_VOF_FOAM_SHIM_H
+#define CFDEM_VOF_FOAM_SHIM_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct FoamCase FoamCase;
+
+/* Mesh arrays (all borrowed). Cell- and face-indexed, OpenFOAM numbering. */
+typedef struct FoamMesh {
+    int n_cells;
+    int n_internal_faces;
+    int n_faces;
+    int n_patches;
+    const double* cell_centres;  /* 3 * n_cells */
+    const double* cell_volumes;  /* n_cells */
+    const int* owner;            /* n_internal_faces */
+    const int* neighbour;        /* n_internal_faces */
+    const double* face_areas;    /* 3 * n_faces, area vectors (Sf) of all faces */
+    const double* face_centres;  /* 3 * n_faces */
+    const double* weights;       /* n_internal_faces, linear interpolation weights of the owner */
+} FoamMesh;
+
+/* One boundary patch as the finite-volume discretisation sees it (empty patches: size 0). */
+typedef struct FoamPatch {
+    const char* name;
+    const char* type;        /* fvPatch type: wall, patch, empty, symmetryPlane, cyclic, ... */
+    int start;               /* first face in the global face list */
+    int size;                /* number of faces in the fvPatch (0 for empty) */
+    int coupled;             /* 1 for processor/cyclic patches */
+    const int* face_cells;   /* size */
+    const double* weights;   /* size, patch interpolation weights */
+} FoamPatch;
+
+/* One boundary field patch. */
+typedef struct FoamFieldPatch {
+    const char* type;        /* fvPatchField type: zeroGradient, fixedValue, inletOutlet, ... */
+    int size;
+    double* values;          /* size * ncmpt (writable) */
+    const double* ref_value; /* mixed-type patches (inletOutlet): refValue, else NULL */
+    int fixes_value;         /* fvPatchField::fixesValue() */
+} FoamFieldPatch;
+
+typedef struct FoamSolverPerf {
+    double initial_residual;
+    double final_residual;
+    int n_iterations;
+    int converged;
+} FoamSolverPerf;
+
+typedef struct FoamTimeInfo {
+    double value;
+    double delta_t;
+    double end_time;
+    int time_index;
+    int start_time_index;
+    int write_time;           /* the current time is a write time */
+    double elapsed_cpu;
+    double elapsed_clock;
+} FoamTimeInfo;
+
+/* Message of the last error (empty string if none). Never NULL. */
+const char* foam_last_error(void);
+/* OpenFOAM version and build strings, e.g. "v1912" and its build tag. */
+const char* foam_version(void);
+const char* foam_build(void);
+
+/* Open a case as interFoam does: argv as on an OpenFOAM command line (-case DIR ...).
+ * phase1 receives the name of the first phase (e.g. "water") into a buffer of phase1_len. */
+int foam_open(int argc, char** argv, FoamCase** out);
+
+int foam_mesh(const FoamCase* c, FoamMesh* out);
+int foam_patch(const FoamCase* c, int patchi, FoamPatch* out);
+
+/* Case paths and names: the case directory and the phase-1 field name (alpha.<phase>). */
+const char* foam_case_path(const FoamCase* c);
+const char* foam_alpha1_name(const FoamCase* c);
+
+/* Fields. Internal arrays are borrowed (writable where Rust owns the update). */
+double* foam_alpha1(FoamCase* c);                     /* n_cells */
+int foam_alpha1_patch(FoamCase* c, int patchi, FoamFieldPatch* out);
+double* foam_voidfraction(FoamCase* c);               /* n_cells */
+int foam_voidfraction_patch(FoamCase* c, int patchi, FoamFieldPatch* out);
+int foam_has_voidfraction_file(const FoamCase* c);
+const double* foam_phi(const FoamCase* c);            /* n_internal_faces */
+int foam_phi_patch(FoamCase* c, int patchi, FoamFieldPatch* out);
+const double* foam_U(const FoamCase* c);              /* 3 * n_cells */
+double* foam_rhoPhi(FoamCase* c);                     /* n_internal_faces, writable */
+int foam_rhoPhi_patch(FoamCase* c, int patchi, FoamFieldPatch* out);
+/* rho1, rho2 of the two-phase mixture (constant/transportProperties). */
+int foam_phase_densities(const FoamCase* c, double* rho1, double* rho2);
+
+/* Dictionary look-ups, answered by OpenFOAM's own parser. The entry's tokens are written
+ * as text into buf. Return: 0 found, 1 not found, -1 error (see foam_last_error). */
+int foam_solver_dict_entry(const FoamCase* c, const char* field, const char* key,
+                           char* buf, int buf_len);
+int foam_control_dict_entry(const FoamCase* c, const char* key, char* buf, int buf_len);
+/* kind: "div", "ddt", "grad", "interpolation", "laplacian", "snGrad" */
+int foam_scheme(const FoamCase* c, const char* kind, const char* name, char* buf, int buf_len);
+/* The solver dictionary's file, for messages: <case>/system/fvSolution. */
+
+/* Time control. */
+int foam_time(const FoamCase* c, FoamTimeInfo* out);
+int foam_run(FoamCase* c, int* running);
+int foam_set_delta_t(FoamCase* c, double delta_t);
+int foam_increment_time(FoamCase* c);
+const char* foam_time_name(const FoamCase* c);
+int foam_write(FoamCase* c);
+int foam_print_execution_time(FoamCase* c);
+
+/* Solve (diag, upper, lower, source) for alpha1 with the fvSolution solver of alpha1
+ * (boundary contributions already folded into diag and source by the caller). Updates
+ * alpha1 in place, evaluates its boundary conditions, prints OpenFOAM's solver line. */
+int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
+                      const double* lower, const double* source, FoamSolverPerf* perf);
+/* Re-evaluate alpha1's boundary conditions after Rust changed the internal field. */
+int foam_alpha1_correct_bcs(FoamCase* c);
+
+/* PIMPLE outer loop: returns *running = 1 while another outer iteration is due. */
+int foam_pimple_loop(FoamCase* c, int* running);
+/* After the VOF: alpha2 = 1 - alpha1, mixture.correct(), rho = alpha1 rho1 + alpha2 rho2. */
+int foam_mixture_correct(FoamCase* c);
+/* interFoam's UEqn and the pressure corrector loop (pEqn) with porosity, then turbulence. */
+int foam_momentum_pressure(FoamCase* c);
+
+/* Flush OpenFOAM's Info stream (Rust and C++ share stdout). */
+void foam_flush(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
