@@ -41,6 +41,8 @@ const LIBS: &[&str] = &[
     "immiscibleIncompressibleTwoPhaseMixture",
     "turbulenceModels",
     "incompressibleTurbulenceModels",
+    // Serial/MPI communication layer (Debian's alternatives link, as interFoam links it)
+    "Pstream",
 ];
 
 const FOAM_LIB_DIR: &str = "/usr/lib";

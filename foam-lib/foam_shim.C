@@ -17,6 +17,7 @@
 #include "mixedFvPatchFields.H"
 #include "foamVersion.H"
 #include "gravityMeshObject.H"
+#include "alphaContactAngleTwoPhaseFvPatchScalarField.H"
 
 #include <string>
 #include <cstring>
@@ -115,12 +116,16 @@ void fillPatch(GeometricField<Type, fvPatchField, volMesh>& f, int patchi, FoamF
     out->size = pf.size();
     out->values = pf.size() ? reinterpret_cast<double*>(pf.begin()) : nullptr;
     out->ref_value = nullptr;
+    out->value_fraction = nullptr;
     out->fixes_value = pf.fixesValue() ? 1 : 0;
+    out->coupled = pf.coupled() ? 1 : 0;
+    out->contact_angle = isA<alphaContactAngleTwoPhaseFvPatchScalarField>(pf) ? 1 : 0;
     if (isA<mixedFvPatchField<Type>>(pf))
     {
         const mixedFvPatchField<Type>& m = refCast<const mixedFvPatchField<Type>>(pf);
         out->ref_value = m.refValue().size()
             ? reinterpret_cast<const double*>(m.refValue().cdata()) : nullptr;
+        out->value_fraction = m.valueFraction().size() ? m.valueFraction().cdata() : nullptr;
     }
 }
 
@@ -131,7 +136,10 @@ void fillSurfacePatch(surfaceScalarField& f, int patchi, FoamFieldPatch* out)
     out->size = pf.size();
     out->values = pf.size() ? pf.begin() : nullptr;
     out->ref_value = nullptr;
+    out->value_fraction = nullptr;
     out->fixes_value = 0;
+    out->coupled = pf.coupled() ? 1 : 0;
+    out->contact_angle = 0;
 }
 
 } // namespace
@@ -167,8 +175,14 @@ struct FoamCase
     fv::options* fvOptions = nullptr;
     uniformDimensionedScalarField* cumulativeContErrIO = nullptr;
 
+    surfaceScalarField* alphaPhi10 = nullptr;
+    bool alphaRestart = false;
+    volScalarField* alpha1Copy = nullptr;
+    scalarField magSf;
+
     std::string casePath;
     std::string alpha1Name;
+    std::string alpha2Name;
     std::string timeName;
 };
 
@@ -194,7 +208,7 @@ const char* foam_build(void)
 
 void foam_flush(void)
 {
-    Info.flush();
+    Info<< flush;
     std::cout.flush();
 }
 
@@ -265,6 +279,7 @@ int foam_open(int argc, char** argv, FoamCase** out)
         volScalarField& alpha1 = mixture.alpha1();
         volScalarField& alpha2 = mixture.alpha2();
         c->alpha1Name = alpha1.name();
+        c->alpha2Name = alpha2.name();
         const dimensionedScalar& rho1 = mixture.rho1();
         const dimensionedScalar& rho2 = mixture.rho2();
 
@@ -301,7 +316,7 @@ int foam_open(int argc, char** argv, FoamCase** out)
             (
                 IOobject("voidfraction", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
                 mesh,
-                dimensionedScalar(dimless, 1.0),
+                dimensionedScalar("one", dimless, 1.0),
                 zeroGradientFvPatchScalarField::typeName
             );
         }
@@ -350,6 +365,31 @@ int foam_open(int argc, char** argv, FoamCase** out)
             );
             p_rgh = p - rho*(*c->gh);
         }
+        // createAlphaFluxes.H: the MULES flux of the previous step
+        IOobject alphaPhi10Header
+        (
+            IOobject::groupName("alphaPhi0", alpha1.group()), runTime.timeName(), mesh,
+            IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE
+        );
+        c->alphaRestart = alphaPhi10Header.typeHeaderOk<surfaceScalarField>(true);
+        if (c->alphaRestart)
+        {
+            Info<< "Restarting alpha" << endl;
+        }
+        c->alphaPhi10 = new surfaceScalarField(alphaPhi10Header, phi*fvc::interpolate(alpha1));
+
+        // |Sf| of all faces in one array (internal, then the patches in order)
+        c->magSf.setSize(mesh.nFaces(), 0.0);
+        SubList<scalar>(c->magSf, mesh.nInternalFaces()) = mesh.magSf().primitiveField();
+        forAll(mesh.boundary(), patchi)
+        {
+            const fvPatch& fp = mesh.boundary()[patchi];
+            if (fp.size())
+            {
+                SubList<scalar>(c->magSf, fp.size(), fp.start()) = mesh.magSf().boundaryField()[patchi];
+            }
+        }
+
         mesh.setFluxRequired(p_rgh.name());
         mesh.setFluxRequired(alpha1.name());
 
@@ -402,6 +442,7 @@ int foam_mesh(const FoamCase* c, FoamMesh* out)
         out->neighbour = mesh.neighbour().cdata();
         out->face_areas = reinterpret_cast<const double*>(mesh.faceAreas().cdata());
         out->face_centres = reinterpret_cast<const double*>(mesh.faceCentres().cdata());
+        out->mag_face_areas = c->magSf.cdata();
         out->weights = mesh.weights().primitiveField().cdata();
     });
 }
@@ -434,6 +475,11 @@ const char* foam_case_path(const FoamCase* c)
 const char* foam_alpha1_name(const FoamCase* c)
 {
     return c->alpha1Name.c_str();
+}
+
+const char* foam_alpha2_name(const FoamCase* c)
+{
+    return c->alpha2Name.c_str();
 }
 
 double* foam_alpha1(FoamCase* c)
@@ -624,6 +670,66 @@ int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
 int foam_alpha1_correct_bcs(FoamCase* c)
 {
     return guarded([&]() { c->mixture->alpha1().correctBoundaryConditions(); });
+}
+
+int foam_alpha1_value_coeffs(FoamCase* c, int patchi, double* vic, double* vbc)
+{
+    return guarded([&]()
+    {
+        const fvPatchScalarField& psf = c->mixture->alpha1().boundaryField()[patchi];
+        const scalarField w(pos0(c->phi->boundaryField()[patchi]));
+        const scalarField ic(psf.valueInternalCoeffs(w));
+        const scalarField bc(psf.valueBoundaryCoeffs(w));
+        forAll(ic, i)
+        {
+            vic[i] = ic[i];
+            vbc[i] = bc[i];
+        }
+    });
+}
+
+int foam_alpha1_store_copy(FoamCase* c)
+{
+    return guarded([&]()
+    {
+        const volScalarField& alpha1 = c->mixture->alpha1();
+        if (!c->alpha1Copy)
+        {
+            c->alpha1Copy = new volScalarField("alpha10", alpha1);
+        }
+        else
+        {
+            *c->alpha1Copy = alpha1;
+        }
+    });
+}
+
+int foam_alpha1_blend_with_copy(FoamCase* c, double f)
+{
+    return guarded([&]()
+    {
+        if (!c->alpha1Copy)
+        {
+            FatalErrorInFunction << "no stored copy of alpha1" << exit(FatalError);
+        }
+        volScalarField& alpha1 = c->mixture->alpha1();
+        alpha1 = f*alpha1 + (1.0 - f)*(*c->alpha1Copy);
+    });
+}
+
+double* foam_alphaPhi10(FoamCase* c)
+{
+    return c->alphaPhi10->primitiveFieldRef().data();
+}
+
+int foam_alphaPhi10_patch(FoamCase* c, int patchi, FoamFieldPatch* out)
+{
+    return guarded([&]() { fillSurfacePatch(*c->alphaPhi10, patchi, out); });
+}
+
+int foam_alphaPhi10_restarted(const FoamCase* c)
+{
+    return c->alphaRestart ? 1 : 0;
 }
 
 int foam_pimple_loop(FoamCase* c, int* running)

@@ -34,6 +34,7 @@ typedef struct FoamMesh {
     const int* neighbour;        /* n_internal_faces */
     const double* face_areas;    /* 3 * n_faces, area vectors (Sf) of all faces */
     const double* face_centres;  /* 3 * n_faces */
+    const double* mag_face_areas;/* n_faces, |Sf| as the fvMesh computes it (magSf) */
     const double* weights;       /* n_internal_faces, linear interpolation weights of the owner */
 } FoamMesh;
 
@@ -54,7 +55,10 @@ typedef struct FoamFieldPatch {
     int size;
     double* values;          /* size * ncmpt (writable) */
     const double* ref_value; /* mixed-type patches (inletOutlet): refValue, else NULL */
+    const double* value_fraction; /* mixed-type patches: valueFraction, else NULL */
     int fixes_value;         /* fvPatchField::fixesValue() */
+    int coupled;             /* fvPatchField::coupled() */
+    int contact_angle;       /* an alphaContactAngle (wetting) condition */
 } FoamFieldPatch;
 
 typedef struct FoamSolverPerf {
@@ -91,6 +95,7 @@ int foam_patch(const FoamCase* c, int patchi, FoamPatch* out);
 /* Case paths and names: the case directory and the phase-1 field name (alpha.<phase>). */
 const char* foam_case_path(const FoamCase* c);
 const char* foam_alpha1_name(const FoamCase* c);
+const char* foam_alpha2_name(const FoamCase* c);
 
 /* Fields. Internal arrays are borrowed (writable where Rust owns the update). */
 double* foam_alpha1(FoamCase* c);                     /* n_cells */
@@ -131,6 +136,18 @@ int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
                       const double* lower, const double* source, FoamSolverPerf* perf);
 /* Re-evaluate alpha1's boundary conditions after Rust changed the internal field. */
 int foam_alpha1_correct_bcs(FoamCase* c);
+/* Upwind-weighted (pos0(phi)) value coefficients of alpha1's boundary condition on a patch:
+ * face value = vic*cell value + vbc (fvPatchField::valueInternalCoeffs/valueBoundaryCoeffs). */
+int foam_alpha1_value_coeffs(FoamCase* c, int patchi, double* vic, double* vbc);
+/* Keep a copy of alpha1 (internal and boundary values), then later set
+ * alpha1 = f*alpha1 + (1 - f)*copy with OpenFOAM's assignment semantics on the boundaries. */
+int foam_alpha1_store_copy(FoamCase* c);
+int foam_alpha1_blend_with_copy(FoamCase* c, double f);
+/* The MULES alpha flux of the last step (alphaPhi0.<phase>, written at write times and read
+ * back on restart), writable. */
+double* foam_alphaPhi10(FoamCase* c);                 /* n_internal_faces */
+int foam_alphaPhi10_patch(FoamCase* c, int patchi, FoamFieldPatch* out);
+int foam_alphaPhi10_restarted(const FoamCase* c);
 
 /* PIMPLE outer loop: returns *running = 1 while another outer iteration is due. */
 int foam_pimple_loop(FoamCase* c, int* running);

@@ -70,6 +70,41 @@ pub enum Error {
         source: std::io::Error,
     },
 
+    /// A per-atom array that should exist is a null pointer although there
+    /// are local atoms (e.g. `rmass` or `radius` with an atom style that has
+    /// no such property).
+    #[error(
+        "LIGGGHTS returned no per-atom array `{what}` although there are {nlocal} local atoms \
+         (does the atom style have this property?)"
+    )]
+    NullArray {
+        /// The property name as passed to LIGGGHTS (`x`, `rmass`, ...).
+        what: &'static str,
+        /// The number of local atoms at the time.
+        nlocal: usize,
+    },
+
+    /// A per-atom `double **` array whose rows are not one contiguous block
+    /// of 3 values each, so it cannot be viewed as `&[[f64; 3]]`.
+    #[error("the LIGGGHTS per-atom array `{what}` is not a contiguous block of 3-vectors")]
+    NotContiguous {
+        /// The property name as passed to LIGGGHTS.
+        what: &'static str,
+    },
+
+    /// [`crate::Liggghts::extract_global_f64`] or
+    /// [`crate::Liggghts::extract_global_i32`] was asked for a name that is
+    /// not a global of that type in LIGGGHTS 3.8 (or LIGGGHTS returned NULL).
+    #[error("`{name}` is not a LIGGGHTS global of type {ty} (known names: {known})")]
+    UnknownGlobal {
+        /// The requested name.
+        name: String,
+        /// The requested type (`f64` or `i32`).
+        ty: &'static str,
+        /// The names known for that type.
+        known: String,
+    },
+
     /// The per-atom `dragforce` property does not exist.
     #[error(
         "the per-atom property `dragforce` does not exist: add `fix cfd all couple/cfd couple_every 1 mpi` \

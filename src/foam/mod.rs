@@ -1,5 +1,601 @@
-#[allow(non_camel_case_types, non_snake_case, non_upper_case_globals, dead_code)]
+//! Safe access to the OpenFOAM v1912 shim (foam-lib/): one case per process.
+//!
+//! OpenFOAM's `argList` ends the process in its destructor, so a case is opened once and
+//! lives until the process exits. The mesh is static, hence its arrays are handed out with
+//! the `'static` lifetime; field arrays borrow the [`Case`] so they cannot be held across a
+//! call that changes them.
+
+#[allow(
+    non_camel_case_types,
+    non_snake_case,
+    non_upper_case_globals,
+    dead_code,
+    clippy::all
+)]
 mod ffi {
     include!(concat!(env!("OUT_DIR"), "/foam_bindings.rs"));
 }
-pub use ffi::*;
+
+use std::ffi::{CStr, CString};
+use std::os::raw::{c_char, c_int};
+use std::ptr::NonNull;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// An OpenFOAM error (FatalError/FatalIOError caught in the shim), or a misuse of the shim.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{message}")]
+pub struct FoamError {
+    /// OpenFOAM's message, with the file and line where OpenFOAM names them.
+    pub message: String,
+}
+
+/// Result of a shim call.
+pub type Result<T> = std::result::Result<T, FoamError>;
+
+fn last_error() -> FoamError {
+    // SAFETY: foam_last_error returns a valid NUL-terminated string owned by the shim.
+    let msg = unsafe { CStr::from_ptr(ffi::foam_last_error()) };
+    FoamError {
+        message: msg.to_string_lossy().into_owned(),
+    }
+}
+
+fn check(rc: c_int) -> Result<()> {
+    if rc == 0 {
+        Ok(())
+    } else {
+        Err(last_error())
+    }
+}
+
+fn cstr(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        // SAFETY: the shim hands out NUL-terminated strings that live as long as the case.
+        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+    }
+}
+
+/// Build a slice from a shim pointer, empty for a null pointer or zero length.
+///
+/// # Safety
+/// `p` must point at `n` valid values that outlive `'a` and are not written meanwhile.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> &'a [T] {
+    if p.is_null() || n == 0 {
+        &[]
+    } else {
+        std::slice::from_raw_parts(p, n)
+    }
+}
+
+/// Mutable variant of [`slice`].
+///
+/// # Safety
+/// As [`slice`], and no other reference to the values may exist during `'a`.
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
+    if p.is_null() || n == 0 {
+        &mut []
+    } else {
+        std::slice::from_raw_parts_mut(p, n)
+    }
+}
+
+/// OpenFOAM version string the program runs with, e.g. `OpenFOAM-v1912 (api 1912)`.
+pub fn version() -> String {
+    // SAFETY: static strings of the shim.
+    unsafe { format!("{} build {}", cstr(ffi::foam_version()), cstr(ffi::foam_build())) }
+}
+
+/// Flush OpenFOAM's Info stream and stdout (Rust and C++ share the terminal).
+pub fn flush() {
+    // SAFETY: no arguments; flushes C++ streams.
+    unsafe { ffi::foam_flush() }
+}
+
+/// Geometry of one boundary patch as the finite-volume discretisation sees it.
+#[derive(Debug, Clone)]
+pub struct Patch {
+    /// Patch name (boundary file).
+    pub name: String,
+    /// fvPatch type: wall, patch, empty, symmetryPlane, wedge, cyclic, ...
+    pub kind: String,
+    /// First face of the patch in the global face numbering.
+    pub start: usize,
+    /// Number of finite-volume faces (0 for empty patches).
+    pub size: usize,
+    /// Processor or cyclic patch.
+    pub coupled: bool,
+    /// Cell next to each face.
+    pub face_cells: &'static [i32],
+}
+
+impl Patch {
+    /// Global face indices of the patch.
+    pub fn faces(&self) -> std::ops::Range<usize> {
+        self.start..self.start + self.size
+    }
+}
+
+/// The static mesh: borrowed arrays of the fvMesh (OpenFOAM numbering).
+#[derive(Debug, Clone)]
+pub struct Mesh {
+    /// Number of cells.
+    pub n_cells: usize,
+    /// Number of internal faces.
+    pub n_internal_faces: usize,
+    /// Number of faces (internal and boundary).
+    pub n_faces: usize,
+    /// Cell centres.
+    pub cell_centres: &'static [[f64; 3]],
+    /// Cell volumes.
+    pub cell_volumes: &'static [f64],
+    /// Owner cell of each internal face.
+    pub owner: &'static [i32],
+    /// Neighbour cell of each internal face.
+    pub neighbour: &'static [i32],
+    /// Face area vectors (Sf) of all faces.
+    pub face_areas: &'static [[f64; 3]],
+    /// Face centres of all faces.
+    pub face_centres: &'static [[f64; 3]],
+    /// |Sf| of all faces (0 on empty patches).
+    pub mag_face_areas: &'static [f64],
+    /// Linear interpolation weights (owner side) of the internal faces.
+    pub weights: &'static [f64],
+    /// Boundary patches in order.
+    pub patches: Vec<Patch>,
+}
+
+/// One boundary patch of a volume or surface field.
+#[derive(Debug)]
+pub struct FieldPatch<'a> {
+    /// fvPatchField type (zeroGradient, fixedValue, inletOutlet, ...).
+    pub kind: String,
+    /// Face values.
+    pub values: &'a mut [f64],
+    /// Whether the condition fixes the face value.
+    pub fixes_value: bool,
+    /// Processor/cyclic condition.
+    pub coupled: bool,
+    /// A wetting (alphaContactAngle) condition.
+    pub contact_angle: bool,
+}
+
+/// Performance of a linear solve.
+#[derive(Debug, Clone, Copy)]
+pub struct SolverPerf {
+    /// Initial residual.
+    pub initial_residual: f64,
+    /// Final residual.
+    pub final_residual: f64,
+    /// Iterations.
+    pub n_iterations: i32,
+}
+
+/// Time state of the case.
+#[derive(Debug, Clone, Copy)]
+pub struct TimeInfo {
+    /// Current time value.
+    pub value: f64,
+    /// Current time step.
+    pub delta_t: f64,
+    /// endTime of controlDict.
+    pub end_time: f64,
+    /// Time index (0 at start of a fresh run).
+    pub time_index: i32,
+    /// Time index at start.
+    pub start_time_index: i32,
+    /// The current time is a write time.
+    pub write_time: bool,
+    /// CPU time used.
+    pub elapsed_cpu: f64,
+    /// Wall clock time used.
+    pub elapsed_clock: f64,
+}
+
+/// Matrix of a scalar equation in OpenFOAM's LDU layout (boundary terms folded in).
+pub struct LduSystem<'a> {
+    /// Diagonal (cells).
+    pub diag: &'a [f64],
+    /// Upper coefficients (internal faces).
+    pub upper: &'a [f64],
+    /// Lower coefficients (internal faces).
+    pub lower: &'a [f64],
+    /// Source (cells).
+    pub source: &'a [f64],
+}
+
+static OPENED: AtomicBool = AtomicBool::new(false);
+
+/// An open OpenFOAM case (interFoam's createFields plus the porosity field).
+pub struct Case {
+    raw: NonNull<ffi::FoamCase>,
+    mesh: Mesh,
+}
+
+impl Case {
+    /// Open a case from OpenFOAM-style arguments (`-case DIR` ...); `args[0]` is the program
+    /// name. Only one case per process can be opened.
+    pub fn open(args: &[String]) -> Result<Case> {
+        if OPENED.swap(true, Ordering::SeqCst) {
+            return Err(FoamError {
+                message: "an OpenFOAM case is already open in this process".into(),
+            });
+        }
+        let cargs: Vec<CString> = args
+            .iter()
+            .map(|a| CString::new(a.as_str()))
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|_| FoamError {
+                message: "a command-line argument contains a NUL byte".into(),
+            })?;
+        let mut argv: Vec<*mut c_char> = cargs.iter().map(|a| a.as_ptr() as *mut c_char).collect();
+        argv.push(std::ptr::null_mut());
+        let argc = c_int::try_from(cargs.len()).map_err(|_| FoamError {
+            message: "too many arguments".into(),
+        })?;
+        let mut raw: *mut ffi::FoamCase = std::ptr::null_mut();
+        // SAFETY: argv is a NULL-terminated array of valid C strings. OpenFOAM's argList
+        // keeps copies of them (it stores them as std::string).
+        let rc = unsafe { ffi::foam_open(argc, argv.as_mut_ptr(), &mut raw) };
+        flush();
+        check(rc)?;
+        let raw = NonNull::new(raw).ok_or_else(|| FoamError {
+            message: "foam_open returned no case".into(),
+        })?;
+        let mesh = Self::read_mesh(raw)?;
+        Ok(Case { raw, mesh })
+    }
+
+    fn read_mesh(raw: NonNull<ffi::FoamCase>) -> Result<Mesh> {
+        // SAFETY: FoamMesh is plain data filled by the shim.
+        let mut m: ffi::FoamMesh = unsafe { std::mem::zeroed() };
+        // SAFETY: raw is a valid case.
+        check(unsafe { ffi::foam_mesh(raw.as_ptr(), &mut m) })?;
+        let nc = m.n_cells as usize;
+        let ni = m.n_internal_faces as usize;
+        let nf = m.n_faces as usize;
+        let mut patches = Vec::new();
+        for i in 0..m.n_patches {
+            // SAFETY: plain data.
+            let mut p: ffi::FoamPatch = unsafe { std::mem::zeroed() };
+            // SAFETY: valid case and patch index.
+            check(unsafe { ffi::foam_patch(raw.as_ptr(), i, &mut p) })?;
+            patches.push(Patch {
+                name: cstr(p.name),
+                kind: cstr(p.type_),
+                start: p.start as usize,
+                size: p.size as usize,
+                coupled: p.coupled != 0,
+                // SAFETY: the static mesh's arrays live for the process (the case is never freed).
+                face_cells: unsafe { slice(p.face_cells, p.size as usize) },
+            });
+        }
+        // SAFETY: the static mesh's arrays live as long as the process; Vector is 3 doubles.
+        unsafe {
+            Ok(Mesh {
+                n_cells: nc,
+                n_internal_faces: ni,
+                n_faces: nf,
+                cell_centres: slice(m.cell_centres as *const [f64; 3], nc),
+                cell_volumes: slice(m.cell_volumes, nc),
+                owner: slice(m.owner, ni),
+                neighbour: slice(m.neighbour, ni),
+                face_areas: slice(m.face_areas as *const [f64; 3], nf),
+                face_centres: slice(m.face_centres as *const [f64; 3], nf),
+                mag_face_areas: slice(m.mag_face_areas, nf),
+                weights: slice(m.weights, ni),
+                patches,
+            })
+        }
+    }
+
+    fn ptr(&self) -> *mut ffi::FoamCase {
+        self.raw.as_ptr()
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// Case directory.
+    pub fn path(&self) -> String {
+        // SAFETY: valid case.
+        cstr(unsafe { ffi::foam_case_path(self.ptr()) })
+    }
+
+    /// Name of the phase-1 fraction field, e.g. `alpha.water`.
+    pub fn alpha1_name(&self) -> String {
+        // SAFETY: valid case.
+        cstr(unsafe { ffi::foam_alpha1_name(self.ptr()) })
+    }
+
+    /// Name of the phase-2 fraction field, e.g. `alpha.air`.
+    pub fn alpha2_name(&self) -> String {
+        // SAFETY: valid case.
+        cstr(unsafe { ffi::foam_alpha2_name(self.ptr()) })
+    }
+
+    /// alpha1 internal values (writable; storing the old-time level as OpenFOAM does).
+    pub fn alpha1_mut(&mut self) -> &mut [f64] {
+        // SAFETY: n_cells values owned by the field; borrowed mutably from self.
+        unsafe { slice_mut(ffi::foam_alpha1(self.ptr()), self.mesh.n_cells) }
+    }
+
+    fn field_patch<'a>(
+        &'a mut self,
+        f: unsafe extern "C" fn(*mut ffi::FoamCase, c_int, *mut ffi::FoamFieldPatch) -> c_int,
+        patchi: usize,
+    ) -> Result<FieldPatch<'a>> {
+        // SAFETY: plain data.
+        let mut p: ffi::FoamFieldPatch = unsafe { std::mem::zeroed() };
+        // SAFETY: valid case; patchi checked by the shim.
+        check(unsafe { f(self.ptr(), patchi as c_int, &mut p) })?;
+        Ok(FieldPatch {
+            kind: cstr(p.type_),
+            // SAFETY: the patch values belong to the field, borrowed mutably from self.
+            values: unsafe { slice_mut(p.values, p.size as usize) },
+            fixes_value: p.fixes_value != 0,
+            coupled: p.coupled != 0,
+            contact_angle: p.contact_angle != 0,
+        })
+    }
+
+    /// A boundary patch of alpha1.
+    pub fn alpha1_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
+        self.field_patch(ffi::foam_alpha1_patch, patchi)
+    }
+
+    /// Upwind value coefficients (face value = vic*cell + vbc) of alpha1 on a patch.
+    pub fn alpha1_value_coeffs(&mut self, patchi: usize, vic: &mut [f64], vbc: &mut [f64]) -> Result<()> {
+        let n = self.mesh.patches[patchi].size;
+        assert!(vic.len() == n && vbc.len() == n, "coefficient buffers must have the patch size");
+        // SAFETY: buffers hold the patch size.
+        check(unsafe {
+            ffi::foam_alpha1_value_coeffs(self.ptr(), patchi as c_int, vic.as_mut_ptr(), vbc.as_mut_ptr())
+        })
+    }
+
+    /// Evaluate alpha1's boundary conditions.
+    pub fn alpha1_correct_boundary_conditions(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_alpha1_correct_bcs(self.ptr()) })
+    }
+
+    /// Keep a copy of alpha1 for [`Case::alpha1_blend_with_copy`].
+    pub fn alpha1_store_copy(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_alpha1_store_copy(self.ptr()) })
+    }
+
+    /// alpha1 = f*alpha1 + (1 - f)*copy, boundary values by OpenFOAM's assignment rules.
+    pub fn alpha1_blend_with_copy(&mut self, f: f64) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_alpha1_blend_with_copy(self.ptr(), f) })
+    }
+
+    /// Solve the alpha1 equation with its fvSolution solver; alpha1 is updated in place.
+    pub fn solve_alpha1(&mut self, sys: &LduSystem<'_>) -> Result<SolverPerf> {
+        let (nc, ni) = (self.mesh.n_cells, self.mesh.n_internal_faces);
+        assert!(sys.diag.len() == nc && sys.source.len() == nc);
+        assert!(sys.upper.len() == ni && sys.lower.len() == ni);
+        // SAFETY: plain data.
+        let mut perf: ffi::FoamSolverPerf = unsafe { std::mem::zeroed() };
+        // SAFETY: arrays of the mesh sizes (checked above).
+        let rc = unsafe {
+            ffi::foam_solve_alpha1(
+                self.ptr(),
+                sys.diag.as_ptr(),
+                sys.upper.as_ptr(),
+                sys.lower.as_ptr(),
+                sys.source.as_ptr(),
+                &mut perf,
+            )
+        };
+        check(rc)?;
+        Ok(SolverPerf {
+            initial_residual: perf.initial_residual,
+            final_residual: perf.final_residual,
+            n_iterations: perf.n_iterations,
+        })
+    }
+
+    /// Porosity eps_f (internal values, writable).
+    pub fn voidfraction_mut(&mut self) -> &mut [f64] {
+        // SAFETY: n_cells values owned by the field.
+        unsafe { slice_mut(ffi::foam_voidfraction(self.ptr()), self.mesh.n_cells) }
+    }
+
+    /// Whether the case has a voidfraction file (else eps_f = 1).
+    pub fn has_voidfraction_file(&self) -> bool {
+        // SAFETY: valid case.
+        unsafe { ffi::foam_has_voidfraction_file(self.ptr()) != 0 }
+    }
+
+    /// Volumetric face flux phi, internal faces.
+    pub fn phi(&self) -> &[f64] {
+        // SAFETY: n_internal_faces values; immutable while self is borrowed.
+        unsafe { slice(ffi::foam_phi(self.ptr()), self.mesh.n_internal_faces) }
+    }
+
+    /// A boundary patch of phi.
+    pub fn phi_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
+        self.field_patch(ffi::foam_phi_patch, patchi)
+    }
+
+    /// Velocity (cells).
+    pub fn u(&self) -> &[[f64; 3]] {
+        // SAFETY: n_cells vectors.
+        unsafe { slice(ffi::foam_U(self.ptr()) as *const [f64; 3], self.mesh.n_cells) }
+    }
+
+    /// Mass flux rhoPhi, internal faces (writable).
+    pub fn rho_phi_mut(&mut self) -> &mut [f64] {
+        // SAFETY: n_internal_faces values.
+        unsafe { slice_mut(ffi::foam_rhoPhi(self.ptr()), self.mesh.n_internal_faces) }
+    }
+
+    /// A boundary patch of rhoPhi.
+    pub fn rho_phi_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
+        self.field_patch(ffi::foam_rhoPhi_patch, patchi)
+    }
+
+    /// MULES alpha flux of the last step (alphaPhi0.<phase>), internal faces (writable).
+    pub fn alpha_phi10_mut(&mut self) -> &mut [f64] {
+        // SAFETY: n_internal_faces values.
+        unsafe { slice_mut(ffi::foam_alphaPhi10(self.ptr()), self.mesh.n_internal_faces) }
+    }
+
+    /// A boundary patch of alphaPhi0.
+    pub fn alpha_phi10_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
+        self.field_patch(ffi::foam_alphaPhi10_patch, patchi)
+    }
+
+    /// phi on all faces (internal faces, then each patch's faces at their global index).
+    pub fn phi_all_faces(&mut self, out: &mut [f64]) -> Result<()> {
+        let ni = self.mesh.n_internal_faces;
+        out[..ni].copy_from_slice(self.phi());
+        for i in 0..self.mesh.patches.len() {
+            let r = self.mesh.patches[i].faces();
+            out[r].copy_from_slice(self.phi_patch(i)?.values);
+        }
+        Ok(())
+    }
+
+    /// alpha1 in cells and on the boundary faces (at their global face index).
+    pub fn alpha1_all(&mut self, cells: &mut [f64], faces: &mut [f64]) -> Result<()> {
+        cells.copy_from_slice(self.alpha1_mut());
+        for i in 0..self.mesh.patches.len() {
+            let r = self.mesh.patches[i].faces();
+            faces[r].copy_from_slice(self.alpha1_patch(i)?.values);
+        }
+        Ok(())
+    }
+
+    /// Densities (rho1, rho2) of the two fluids.
+    pub fn phase_densities(&self) -> Result<(f64, f64)> {
+        let (mut r1, mut r2) = (0.0, 0.0);
+        // SAFETY: valid pointers.
+        check(unsafe { ffi::foam_phase_densities(self.ptr(), &mut r1, &mut r2) })?;
+        Ok((r1, r2))
+    }
+
+    fn lookup(&self, f: impl FnOnce(*mut c_char, c_int) -> c_int) -> Result<Option<String>> {
+        let mut buf = vec![0 as c_char; 4096];
+        match f(buf.as_mut_ptr(), buf.len() as c_int) {
+            0 => Ok(Some(cstr(buf.as_ptr()))),
+            1 => Ok(None),
+            _ => Err(last_error()),
+        }
+    }
+
+    /// An entry of the solver dictionary of `field` in system/fvSolution, as text.
+    pub fn solver_dict_entry(&self, field: &str, key: &str) -> Result<Option<String>> {
+        let f = CString::new(field).expect("field name without NUL");
+        let k = CString::new(key).expect("key without NUL");
+        // SAFETY: valid strings and buffer.
+        self.lookup(|b, n| unsafe { ffi::foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n) })
+    }
+
+    /// An entry of system/controlDict, as text.
+    pub fn control_dict_entry(&self, key: &str) -> Result<Option<String>> {
+        let k = CString::new(key).expect("key without NUL");
+        // SAFETY: valid strings and buffer.
+        self.lookup(|b, n| unsafe { ffi::foam_control_dict_entry(self.ptr(), k.as_ptr(), b, n) })
+    }
+
+    /// The scheme of `kind` (div, ddt, grad, interpolation, laplacian, snGrad) for `name`.
+    pub fn scheme(&self, kind: &str, name: &str) -> Result<String> {
+        let k = CString::new(kind).expect("kind without NUL");
+        let n = CString::new(name).expect("name without NUL");
+        let mut buf = vec![0 as c_char; 1024];
+        // SAFETY: valid strings and buffer.
+        check(unsafe { ffi::foam_scheme(self.ptr(), k.as_ptr(), n.as_ptr(), buf.as_mut_ptr(), buf.len() as c_int) })?;
+        Ok(cstr(buf.as_ptr()))
+    }
+
+    /// Time state.
+    pub fn time(&self) -> Result<TimeInfo> {
+        // SAFETY: plain data.
+        let mut t: ffi::FoamTimeInfo = unsafe { std::mem::zeroed() };
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_time(self.ptr(), &mut t) })?;
+        Ok(TimeInfo {
+            value: t.value,
+            delta_t: t.delta_t,
+            end_time: t.end_time,
+            time_index: t.time_index,
+            start_time_index: t.start_time_index,
+            write_time: t.write_time != 0,
+            elapsed_cpu: t.elapsed_cpu,
+            elapsed_clock: t.elapsed_clock,
+        })
+    }
+
+    /// Time::run(): false once endTime is reached.
+    pub fn run(&mut self) -> Result<bool> {
+        let mut r = 0;
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_run(self.ptr(), &mut r) })?;
+        Ok(r != 0)
+    }
+
+    /// Time::setDeltaT (adjusting to hit write times, as OpenFOAM does).
+    pub fn set_delta_t(&mut self, dt: f64) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_set_delta_t(self.ptr(), dt) })
+    }
+
+    /// ++runTime.
+    pub fn increment_time(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_increment_time(self.ptr()) })
+    }
+
+    /// Name of the current time (directory name).
+    pub fn time_name(&self) -> String {
+        // SAFETY: valid case.
+        cstr(unsafe { ffi::foam_time_name(self.ptr()) })
+    }
+
+    /// runTime.write(): writes the fields at write times.
+    pub fn write(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        let rc = unsafe { ffi::foam_write(self.ptr()) };
+        flush();
+        check(rc)
+    }
+
+    /// Print OpenFOAM's ExecutionTime line.
+    pub fn print_execution_time(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        let rc = unsafe { ffi::foam_print_execution_time(self.ptr()) };
+        flush();
+        check(rc)
+    }
+
+    /// pimple.loop(): whether another outer corrector is due.
+    pub fn pimple_loop(&mut self) -> Result<bool> {
+        let mut r = 0;
+        // SAFETY: valid case.
+        let rc = unsafe { ffi::foam_pimple_loop(self.ptr(), &mut r) };
+        flush();
+        check(rc)?;
+        Ok(r != 0)
+    }
+
+    /// alpha2 = 1 - alpha1, mixture.correct(), rho and eps_f*rho.
+    pub fn mixture_correct(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { ffi::foam_mixture_correct(self.ptr()) })
+    }
+
+    /// interFoam's UEqn and pEqn loop with porosity, then turbulence->correct().
+    pub fn momentum_pressure(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        let rc = unsafe { ffi::foam_momentum_pressure(self.ptr()) };
+        flush();
+        check(rc)
+    }
+}

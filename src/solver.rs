@@ -1,0 +1,96 @@
+//! The cfdemSolverVOF time loop (interFoam.C's structure): Courant numbers and time step,
+//! then per PIMPLE corrector the Rust VOF, the mixture update and OpenFOAM's momentum and
+//! pressure; fields written by OpenFOAM at the write times.
+
+use std::io::IsTerminal;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::courant::{courant_numbers, print_courant, set_delta_t, set_initial_delta_t, TimeControls};
+use crate::error::Result;
+use crate::foam::{self, Case};
+use crate::vof::{AlphaEqn, Porosity};
+
+/// Versions printed at start-up.
+pub fn banner() -> String {
+    format!(
+        "cfdemSolverVOF {} (Rust three-phase VOF)\n  OpenFOAM: {} (Debian package openfoam {})\n  LIGGGHTS: built against Debian libliggghts-dev {}; loaded only for cases with a DEM/ folder",
+        env!("CARGO_PKG_VERSION"),
+        foam::version(),
+        env!("CFDEM_OPENFOAM_DEB"),
+        env!("CFDEM_LIGGGHTS_DEB"),
+    )
+}
+
+fn progress_bar(start: f64, end: f64) -> Option<ProgressBar> {
+    // The log goes to stdout; the bar goes to stderr when stderr is a terminal and the log
+    // is redirected (as by Allrun's runApplication), so the two do not interleave.
+    if !std::io::stderr().is_terminal() || std::io::stdout().is_terminal() || end <= start {
+        return None;
+    }
+    let pb = ProgressBar::new(1000);
+    pb.set_style(
+        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg} (ETA {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    Some(pb)
+}
+
+/// Run the solver on the case named by OpenFOAM-style arguments (`args[0]` = program name).
+pub fn run(args: &[String]) -> Result<()> {
+    println!("{}\n", banner());
+    let mut case = Case::open(args)?;
+    let mut vof = AlphaEqn::new(&mut case)?;
+    let mut tc = TimeControls::read(&case)?;
+    let mesh = case.mesh().clone();
+    let eps: Vec<f64> = case.voidfraction_mut().to_vec();
+
+    let mut phi = vec![0.0; mesh.n_faces];
+    let mut alpha = vec![0.0; mesh.n_cells];
+    let mut alpha_b = vec![0.0; mesh.n_faces];
+    let mut work = Vec::new();
+
+    // CourantNo.H + setInitialDeltaT.H
+    case.phi_all_faces(&mut phi)?;
+    case.alpha1_all(&mut alpha, &mut alpha_b)?;
+    let t0 = case.time()?;
+    let co = courant_numbers(&mesh, &phi, &alpha, t0.delta_t, &mut work);
+    print_courant(&co, false);
+    set_initial_delta_t(&mut case, &tc, co.max)?;
+
+    println!("\nStarting time loop\n");
+    let bar = progress_bar(t0.value, t0.end_time);
+    while case.run()? {
+        tc = TimeControls::read(&case).unwrap_or(tc);
+        case.phi_all_faces(&mut phi)?;
+        case.alpha1_all(&mut alpha, &mut alpha_b)?;
+        let dt = case.time()?.delta_t;
+        let co = courant_numbers(&mesh, &phi, &alpha, dt, &mut work);
+        print_courant(&co, true);
+        set_delta_t(&mut case, &tc, &co)?;
+
+        case.increment_time()?;
+        println!("Time = {}\n", case.time_name());
+
+        while case.pimple_loop()? {
+            vof.solve(&mut case, Porosity { old: &eps, new: &eps })?;
+            case.mixture_correct()?;
+            case.momentum_pressure()?;
+        }
+
+        case.write()?;
+        case.print_execution_time()?;
+        if let Some(pb) = &bar {
+            let t = case.time()?;
+            let frac = ((t.value - t0.value) / (t0.end_time - t0.value)).clamp(0.0, 1.0);
+            pb.set_position((frac * 1000.0) as u64);
+            pb.set_message(format!("Time = {}", case.time_name()));
+        }
+    }
+    if let Some(pb) = bar {
+        pb.finish_and_clear();
+    }
+    println!("End\n");
+    foam::flush();
+    Ok(())
+}

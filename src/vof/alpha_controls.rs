@@ -1,0 +1,148 @@
+//! The alpha controls of fvSolution (interFoam's alphaControls.H plus the MULES limiter
+//! settings) and the schemes the VOF uses, checked before the first time step.
+
+use super::interpolation::Scheme;
+use super::mules::LimiterControls;
+use crate::dict::{required, typed};
+use crate::error::{Error, Result};
+use crate::foam::Case;
+
+const FV_SOLUTION: &str = "system/fvSolution";
+const FV_SCHEMES: &str = "system/fvSchemes";
+
+/// Settings of the alpha equation.
+#[derive(Debug, Clone)]
+pub struct AlphaControls {
+    /// nAlphaCorr: MULES correctors per time step.
+    pub n_alpha_corr: usize,
+    /// nAlphaSubCycles: sub-steps of the alpha equation per time step.
+    pub n_alpha_sub_cycles: usize,
+    /// MULESCorr: semi-implicit predictor plus limited corrections.
+    pub mules_corr: bool,
+    /// cAlpha: interface compression coefficient.
+    pub c_alpha: f64,
+    /// Limiter settings.
+    pub limiter: LimiterControls,
+    /// Scheme of div(phirb,alpha).
+    pub phirb_scheme: Scheme,
+}
+
+impl AlphaControls {
+    /// Read and check the controls of `alpha1` (e.g. `alpha.water`).
+    pub fn read(case: &Case, alpha1: &str) -> Result<AlphaControls> {
+        let key = |k: &str| format!("solvers/\"{alpha1}.*\"/{k}");
+        let get = |k: &str| case.solver_dict_entry(alpha1, k).map_err(Error::from);
+        let n_alpha_corr: i64 = required(FV_SOLUTION, &key("nAlphaCorr"), get("nAlphaCorr")?, "2")?;
+        let n_sub: i64 = required(FV_SOLUTION, &key("nAlphaSubCycles"), get("nAlphaSubCycles")?, "1")?;
+        let mules_corr = typed::<bool>(FV_SOLUTION, &key("MULESCorr"), get("MULESCorr")?)?.unwrap_or(false);
+        let c_alpha: f64 = required(FV_SOLUTION, &key("cAlpha"), get("cAlpha")?, "1")?;
+        let n_limiter_iter: i64 = required(FV_SOLUTION, &key("nLimiterIter"), get("nLimiterIter")?, "3")?;
+        let smooth_limiter = typed::<f64>(FV_SOLUTION, &key("smoothLimiter"), get("smoothLimiter")?)?.unwrap_or(0.0);
+        let extrema_coeff = typed::<f64>(FV_SOLUTION, &key("extremaCoeff"), get("extremaCoeff")?)?.unwrap_or(0.0);
+        let boundary_extrema_coeff =
+            typed::<f64>(FV_SOLUTION, &key("boundaryExtremaCoeff"), get("boundaryExtremaCoeff")?)?
+                .unwrap_or(extrema_coeff);
+        if n_alpha_corr < 0 {
+            return Err(Error::input(FV_SOLUTION, &key("nAlphaCorr"), "must not be negative", "use 1 to 3"));
+        }
+        if n_sub < 1 {
+            return Err(Error::input(FV_SOLUTION, &key("nAlphaSubCycles"), "must be at least 1", "use 1"));
+        }
+        if n_limiter_iter < 0 {
+            return Err(Error::input(FV_SOLUTION, &key("nLimiterIter"), "must not be negative", "use 3 to 5"));
+        }
+        for (k, what) in [
+            ("icAlpha", "isotropic interface compression"),
+            ("scAlpha", "shear interface compression"),
+        ] {
+            if typed::<f64>(FV_SOLUTION, &key(k), get(k)?)?.unwrap_or(0.0) != 0.0 {
+                return Err(Error::input(
+                    FV_SOLUTION,
+                    &key(k),
+                    format!("{what} is not supported by cfdemSolverVOF"),
+                    format!("remove `{k}` or set it to 0"),
+                ));
+            }
+        }
+        if typed::<bool>(FV_SOLUTION, &key("alphaApplyPrevCorr"), get("alphaApplyPrevCorr")?)?.unwrap_or(false) {
+            return Err(Error::input(
+                FV_SOLUTION,
+                &key("alphaApplyPrevCorr"),
+                "applying the previous corrector's compression flux is not supported",
+                "remove `alphaApplyPrevCorr` or set it to no",
+            ));
+        }
+        let phirb_scheme = check_schemes(case, alpha1)?;
+        Ok(AlphaControls {
+            n_alpha_corr: n_alpha_corr as usize,
+            n_alpha_sub_cycles: n_sub as usize,
+            mules_corr,
+            c_alpha,
+            limiter: LimiterControls {
+                n_limiter_iter: n_limiter_iter as usize,
+                smooth_limiter,
+                extrema_coeff,
+                boundary_extrema_coeff,
+            },
+            phirb_scheme,
+        })
+    }
+}
+
+fn normalise(s: &str) -> String {
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Check that the schemes the VOF computes are the ones it implements.
+fn check_schemes(case: &Case, alpha1: &str) -> Result<Scheme> {
+    let div = |name: &str| case.scheme("div", name).map_err(Error::from);
+    let alpha_div = div("div(phi,alpha)")?;
+    if Scheme::from_gauss(&alpha_div) != Some(Scheme::VanLeer) {
+        return Err(Error::input(
+            FV_SCHEMES,
+            "divSchemes/div(phi,alpha)",
+            format!("scheme `{}` is not supported by the VOF", normalise(&alpha_div)),
+            "use `div(phi,alpha) Gauss vanLeer;`",
+        ));
+    }
+    let phirb = div("div(phirb,alpha)")?;
+    let phirb_scheme = Scheme::from_gauss(&phirb).ok_or_else(|| {
+        Error::input(
+            FV_SCHEMES,
+            "divSchemes/div(phirb,alpha)",
+            format!("scheme `{}` is not supported by the VOF", normalise(&phirb)),
+            "use `div(phirb,alpha) Gauss linear;` (or Gauss vanLeer)",
+        )
+    })?;
+    let ddt = case.scheme("ddt", "ddt(alpha)")?;
+    if normalise(&ddt) != "Euler" {
+        return Err(Error::input(
+            FV_SCHEMES,
+            "ddtSchemes/ddt(alpha)",
+            format!("time scheme `{}` is not supported by the VOF", normalise(&ddt)),
+            "use `default Euler;` in ddtSchemes",
+        ));
+    }
+    let alpha2 = case.alpha2_name();
+    for name in [format!("grad({alpha1})"), format!("grad({alpha2})"), "nHat".to_string()] {
+        let g = case.scheme("grad", &name)?;
+        if normalise(&g) != "Gauss linear" {
+            return Err(Error::input(
+                FV_SCHEMES,
+                &format!("gradSchemes/{name}"),
+                format!("gradient scheme `{}` is not supported by the VOF", normalise(&g)),
+                "use `default Gauss linear;` in gradSchemes",
+            ));
+        }
+    }
+    let i = case.scheme("interpolation", "interpolate(nHat)")?;
+    if normalise(&i) != "linear" {
+        return Err(Error::input(
+            FV_SCHEMES,
+            "interpolationSchemes/interpolate(nHat)",
+            format!("interpolation scheme `{}` is not supported by the VOF", normalise(&i)),
+            "use `default linear;` in interpolationSchemes",
+        ));
+    }
+    Ok(phirb_scheme)
+}

@@ -1,0 +1,414 @@
+//! The three-phase VOF equation (model eq. 8): transport of eps_f*alpha1 with interface
+//! compression, a semi-implicit upwind predictor (MULESCorr) and nAlphaCorr limited
+//! explicit corrections, as interFoam's alphaEqn.H/alphaEqnSubCycle.H do it for alpha1.
+//! With eps_f = 1 every porosity factor is an exact multiplication by 1.0 and the update is
+//! interFoam's to round-off.
+
+use super::alpha_controls::AlphaControls;
+use super::interface::{delta_n, n_hatf};
+use super::interpolation::{gauss_grad, interpolate, linear, pos0, Scheme};
+use super::mules::{Correction, Mules, PatchLimit};
+use crate::dict::fmt_g;
+use crate::error::{Error, Result};
+use crate::foam::{Case, LduSystem, Mesh};
+
+/// Boundary conditions of alpha1 the VOF has been checked with.
+pub const SUPPORTED_ALPHA_BCS: &[&str] = &[
+    "zeroGradient",
+    "fixedValue",
+    "uniformFixedValue",
+    "inletOutlet",
+    "uniformInletOutlet",
+    "empty",
+    "symmetryPlane",
+    "symmetry",
+    "wedge",
+    "calculated",
+];
+
+/// The alpha equation and its work arrays.
+pub struct AlphaEqn {
+    controls: AlphaControls,
+    alpha1_name: String,
+    rho1: f64,
+    rho2: f64,
+    delta_n: f64,
+    patch_limits: Vec<PatchLimit>,
+    last_time_index: Option<i32>,
+    mules: Mules,
+    // cells
+    alpha: Vec<f64>,
+    alpha2: Vec<f64>,
+    alpha_old: Vec<f64>,
+    alpha_start: Vec<f64>,
+    grad: Vec<[f64; 3]>,
+    grad2: Vec<[f64; 3]>,
+    diag: Vec<f64>,
+    source: Vec<f64>,
+    eps_sub_old: Vec<f64>,
+    eps_sub_new: Vec<f64>,
+    // faces (internal, then patch faces at their global index)
+    alpha_b: Vec<f64>,
+    alpha2_b: Vec<f64>,
+    phi: Vec<f64>,
+    phic: Vec<f64>,
+    minus_phir: Vec<f64>,
+    phirb: Vec<f64>,
+    af: Vec<f64>,
+    a2f: Vec<f64>,
+    alpha_phi10: Vec<f64>,
+    un: Vec<f64>,
+    corr: Vec<f64>,
+    rho_phi: Vec<f64>,
+    rho_phi_sum: Vec<f64>,
+    // internal faces
+    upper: Vec<f64>,
+    lower: Vec<f64>,
+    n_hat: Vec<f64>,
+    gradf: Vec<[f64; 3]>,
+    // per patch
+    vic: Vec<Vec<f64>>,
+    vbc: Vec<Vec<f64>>,
+}
+
+/// Porosity at the start and at the end of the step.
+#[derive(Clone, Copy)]
+pub struct Porosity<'a> {
+    /// eps_f at the old time.
+    pub old: &'a [f64],
+    /// eps_f at the new time.
+    pub new: &'a [f64],
+}
+
+impl AlphaEqn {
+    /// Read the controls and check the case's alpha1 boundary conditions and schemes.
+    pub fn new(case: &mut Case) -> Result<AlphaEqn> {
+        let alpha1_name = case.alpha1_name();
+        let controls = AlphaControls::read(case, &alpha1_name)?;
+        let (rho1, rho2) = case.phase_densities()?;
+        let mesh = case.mesh().clone();
+        let time = case.time_name();
+        let file = format!("{}/{}", if time.is_empty() { "0".to_string() } else { time }, alpha1_name);
+        let mut patch_limits = Vec::new();
+        for (i, patch) in mesh.patches.iter().enumerate() {
+            let fp = case.alpha1_patch(i)?;
+            let key = format!("boundaryField/{}/type", patch.name);
+            if fp.coupled || patch.coupled {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    format!("coupled (`{}`) patches are not supported by the VOF yet", fp.kind),
+                    "use a non-coupled mesh (no cyclic/processor patches) and run serially",
+                ));
+            }
+            if fp.contact_angle || !SUPPORTED_ALPHA_BCS.contains(&fp.kind.as_str()) {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    format!("boundary condition `{}` is not supported by the VOF", fp.kind),
+                    format!("use one of: {}", SUPPORTED_ALPHA_BCS.join(", ")),
+                ));
+            }
+            patch_limits.push(if patch.kind == "wedge" {
+                PatchLimit::Wedge
+            } else if fp.fixes_value {
+                PatchLimit::FixesValue
+            } else {
+                PatchLimit::Free
+            });
+        }
+        let (nc, nf, ni) = (mesh.n_cells, mesh.n_faces, mesh.n_internal_faces);
+        let cells = || vec![0.0; nc];
+        let faces = || vec![0.0; nf];
+        Ok(AlphaEqn {
+            delta_n: delta_n(&mesh),
+            controls,
+            alpha1_name,
+            rho1,
+            rho2,
+            patch_limits,
+            last_time_index: None,
+            mules: Mules::default(),
+            alpha: cells(),
+            alpha2: cells(),
+            alpha_old: cells(),
+            alpha_start: cells(),
+            grad: vec![[0.0; 3]; nc],
+            grad2: vec![[0.0; 3]; nc],
+            diag: cells(),
+            source: cells(),
+            eps_sub_old: cells(),
+            eps_sub_new: cells(),
+            alpha_b: faces(),
+            alpha2_b: faces(),
+            phi: faces(),
+            phic: faces(),
+            minus_phir: faces(),
+            phirb: faces(),
+            af: faces(),
+            a2f: faces(),
+            alpha_phi10: faces(),
+            un: faces(),
+            corr: faces(),
+            rho_phi: faces(),
+            rho_phi_sum: faces(),
+            upper: vec![0.0; ni],
+            lower: vec![0.0; ni],
+            n_hat: vec![0.0; ni],
+            gradf: vec![[0.0; 3]; ni],
+            vic: mesh.patches.iter().map(|p| vec![0.0; p.size]).collect(),
+            vbc: mesh.patches.iter().map(|p| vec![0.0; p.size]).collect(),
+        })
+    }
+
+    /// The controls in use.
+    pub fn controls(&self) -> &AlphaControls {
+        &self.controls
+    }
+
+    fn load_alpha(&mut self, case: &mut Case) -> Result<()> {
+        Ok(case.alpha1_all(&mut self.alpha, &mut self.alpha_b)?)
+    }
+
+    fn load_phi(&mut self, case: &mut Case) -> Result<()> {
+        Ok(case.phi_all_faces(&mut self.phi)?)
+    }
+
+    fn print_phase_fraction(&self, mesh: &Mesh) {
+        let sum_v: f64 = mesh.cell_volumes.iter().sum();
+        let sum_va: f64 = mesh.cell_volumes.iter().zip(&self.alpha).map(|(v, a)| v * a).sum();
+        let mut mn = f64::INFINITY;
+        let mut mx = f64::NEG_INFINITY;
+        let boundary = mesh.patches.iter().flat_map(|p| self.alpha_b[p.faces()].iter());
+        for a in self.alpha.iter().chain(boundary) {
+            mn = mn.min(*a);
+            mx = mx.max(*a);
+        }
+        println!(
+            "Phase-1 volume fraction = {}  Min({n}) = {}  Max({n}) = {}",
+            fmt_g(sum_va / sum_v),
+            fmt_g(mn),
+            fmt_g(mx),
+            n = self.alpha1_name
+        );
+    }
+
+    /// Solve the alpha equation for the current time step (called inside the PIMPLE loop
+    /// where interFoam solves alpha), then set the mass flux rhoPhi for the momentum
+    /// equation and the MULES flux alphaPhi0.
+    pub fn solve(&mut self, case: &mut Case, eps: Porosity<'_>) -> Result<()> {
+        let time = case.time()?;
+        if self.last_time_index != Some(time.time_index) {
+            // First outer corrector of the time step: alpha1.oldTime()
+            self.alpha_old.copy_from_slice(case.alpha1_mut());
+            self.last_time_index = Some(time.time_index);
+        }
+        self.load_phi(case)?;
+        let mesh = case.mesh().clone();
+        let ni = mesh.n_internal_faces;
+        // phic = cAlpha*|phi/magSf|; no compression on non-coupled boundary faces
+        for f in 0..ni {
+            self.phic[f] = self.controls.c_alpha * (self.phi[f] / mesh.mag_face_areas[f]).abs();
+        }
+        for p in &mesh.patches {
+            self.phic[p.faces()].iter_mut().for_each(|x| *x = 0.0);
+        }
+
+        let n_sub = self.controls.n_alpha_sub_cycles;
+        if n_sub == 1 {
+            let start = std::mem::take(&mut self.alpha_start);
+            let old = std::mem::take(&mut self.alpha_old);
+            let r = self.step(case, &mesh, time.delta_t, &old, eps);
+            self.alpha_old = old;
+            self.alpha_start = start;
+            r?;
+        } else {
+            let dt_sub = time.delta_t / n_sub as f64;
+            self.rho_phi_sum.iter_mut().for_each(|x| *x = 0.0);
+            self.alpha_start.copy_from_slice(&self.alpha_old);
+            for k in 0..n_sub {
+                let (f0, f1) = (k as f64 / n_sub as f64, (k + 1) as f64 / n_sub as f64);
+                for i in 0..mesh.n_cells {
+                    self.eps_sub_old[i] = eps.old[i] + f0 * (eps.new[i] - eps.old[i]);
+                    self.eps_sub_new[i] = eps.old[i] + f1 * (eps.new[i] - eps.old[i]);
+                }
+                let start = std::mem::take(&mut self.alpha_start);
+                let (eo, en) = (std::mem::take(&mut self.eps_sub_old), std::mem::take(&mut self.eps_sub_new));
+                let r = self.step(case, &mesh, dt_sub, &start, Porosity { old: &eo, new: &en });
+                self.eps_sub_old = eo;
+                self.eps_sub_new = en;
+                self.alpha_start = start;
+                r?;
+                let frac = dt_sub / time.delta_t;
+                for (s, r) in self.rho_phi_sum.iter_mut().zip(&self.rho_phi) {
+                    *s += frac * r;
+                }
+                self.alpha_start.copy_from_slice(&self.alpha);
+            }
+            self.rho_phi.copy_from_slice(&self.rho_phi_sum);
+        }
+
+        // Hand rhoPhi and alphaPhi0 to OpenFOAM.
+        case.rho_phi_mut().copy_from_slice(&self.rho_phi[..ni]);
+        case.alpha_phi10_mut().copy_from_slice(&self.alpha_phi10[..ni]);
+        for (i, p) in mesh.patches.iter().enumerate() {
+            case.rho_phi_patch(i)?.values.copy_from_slice(&self.rho_phi[p.faces()]);
+            case.alpha_phi10_patch(i)?.values.copy_from_slice(&self.alpha_phi10[p.faces()]);
+        }
+        Ok(())
+    }
+
+    /// One (sub-)step of length dt from alpha_old.
+    fn step(&mut self, case: &mut Case, mesh: &Mesh, dt: f64, alpha_old: &[f64], eps: Porosity<'_>) -> Result<()> {
+        let rdt = 1.0 / dt;
+        let (nc, ni) = (mesh.n_cells, mesh.n_internal_faces);
+        let v = mesh.cell_volumes;
+        let (own, nei) = (mesh.owner, mesh.neighbour);
+
+        if self.controls.mules_corr {
+            // Semi-implicit upwind predictor: ddt(eps, alpha) + div(phi, alpha) = 0
+            let mut div_diag = std::mem::take(&mut self.source);
+            div_diag.iter_mut().for_each(|x| *x = 0.0);
+            for f in 0..ni {
+                let w = pos0(self.phi[f]);
+                self.lower[f] = -w * self.phi[f];
+                self.upper[f] = self.lower[f] + self.phi[f];
+                div_diag[own[f] as usize] -= self.lower[f];
+                div_diag[nei[f] as usize] -= self.upper[f];
+            }
+            for c in 0..nc {
+                self.diag[c] = rdt * eps.new[c] * v[c] + div_diag[c];
+            }
+            self.source = div_diag;
+            for c in 0..nc {
+                self.source[c] = rdt * eps.old[c] * alpha_old[c] * v[c];
+            }
+            for (i, p) in mesh.patches.iter().enumerate() {
+                case.alpha1_value_coeffs(i, &mut self.vic[i], &mut self.vbc[i])?;
+                for (j, f) in p.faces().enumerate() {
+                    self.diag[p.face_cells[j] as usize] += self.phi[f] * self.vic[i][j];
+                }
+            }
+            for (i, p) in mesh.patches.iter().enumerate() {
+                for (j, f) in p.faces().enumerate() {
+                    self.source[p.face_cells[j] as usize] += -self.phi[f] * self.vbc[i][j];
+                }
+            }
+            case.solve_alpha1(&LduSystem {
+                diag: &self.diag,
+                upper: &self.upper,
+                lower: &self.lower,
+                source: &self.source,
+            })?;
+            self.load_alpha(case)?;
+            self.print_phase_fraction(mesh);
+            // alphaPhi10 = the predictor's upwind flux (fvMatrix::flux)
+            for f in 0..ni {
+                self.alpha_phi10[f] =
+                    self.upper[f] * self.alpha[nei[f] as usize] - self.lower[f] * self.alpha[own[f] as usize];
+            }
+            for (i, p) in mesh.patches.iter().enumerate() {
+                for (j, f) in p.faces().enumerate() {
+                    let ic = self.phi[f] * self.vic[i][j];
+                    let bc = -self.phi[f] * self.vbc[i][j];
+                    self.alpha_phi10[f] = ic * self.alpha[p.face_cells[j] as usize] - bc;
+                }
+            }
+        } else {
+            return Err(Error::input(
+                "system/fvSolution",
+                &format!("solvers/\"{}.*\"/MULESCorr", self.alpha1_name),
+                "the explicit MULES variant (MULESCorr no) is not implemented",
+                "set `MULESCorr yes;`",
+            ));
+        }
+
+        for a_corr in 0..self.controls.n_alpha_corr {
+            self.alpha_flux(mesh);
+            for f in 0..mesh.n_faces {
+                self.corr[f] = self.un[f] - self.alpha_phi10[f];
+            }
+            if a_corr > 0 {
+                case.alpha1_store_copy()?;
+            }
+            self.mules.limit_and_correct(
+                Correction {
+                    mesh,
+                    r_delta_t: rdt,
+                    rho: eps.new,
+                    psi: &mut self.alpha,
+                    psi_b: &self.alpha_b,
+                    patch_limits: &self.patch_limits,
+                    phi: &self.un,
+                    phi_corr: &mut self.corr,
+                },
+                &self.controls.limiter,
+            );
+            println!("MULES: Correcting {}", self.alpha1_name);
+            case.alpha1_mut().copy_from_slice(&self.alpha);
+            case.alpha1_correct_boundary_conditions()?;
+            if a_corr == 0 {
+                for f in 0..mesh.n_faces {
+                    self.alpha_phi10[f] += self.corr[f];
+                }
+            } else {
+                case.alpha1_blend_with_copy(0.5)?;
+                for f in 0..mesh.n_faces {
+                    self.alpha_phi10[f] += 0.5 * self.corr[f];
+                }
+            }
+            self.load_alpha(case)?;
+        }
+
+        for f in 0..mesh.n_faces {
+            self.rho_phi[f] = self.alpha_phi10[f] * (self.rho1 - self.rho2) + self.phi[f] * self.rho2;
+        }
+        self.print_phase_fraction(mesh);
+        Ok(())
+    }
+
+    /// The unlimited high-order alpha flux: phi*alpha_f(vanLeer) plus the compression flux
+    /// phirb*alpha_f with phirb = -(-phir*alpha2_f), phir = phic*nHatf.
+    fn alpha_flux(&mut self, mesh: &Mesh) {
+        let ni = mesh.n_internal_faces;
+        for c in 0..mesh.n_cells {
+            self.alpha2[c] = 1.0 - self.alpha[c];
+        }
+        for p in &mesh.patches {
+            for f in p.faces() {
+                self.alpha2_b[f] = 1.0 - self.alpha_b[f];
+            }
+        }
+        // Gauss linear gradient of alpha1 (used by the normal and by vanLeer)
+        linear(mesh, &self.alpha, &self.alpha_b, &mut self.af);
+        gauss_grad(mesh, &self.af, &mut self.grad);
+        n_hatf(mesh, &self.grad, self.delta_n, &mut self.gradf, &mut self.n_hat);
+        for f in 0..ni {
+            self.minus_phir[f] = -(self.phic[f] * self.n_hat[f]);
+        }
+        for p in &mesh.patches {
+            self.minus_phir[p.faces()].iter_mut().for_each(|x| *x = -0.0);
+        }
+
+        // phi*interpolate(alpha1) with vanLeer
+        interpolate(mesh, Scheme::VanLeer, &self.phi, &self.alpha, &self.alpha_b, &self.grad, &mut self.af);
+        for f in 0..mesh.n_faces {
+            self.un[f] = self.phi[f] * self.af[f];
+        }
+        // -flux(-phir, alpha2) then flux(phirb, alpha1)
+        let scheme = self.controls.phirb_scheme;
+        if scheme == Scheme::VanLeer {
+            linear(mesh, &self.alpha2, &self.alpha2_b, &mut self.a2f);
+            gauss_grad(mesh, &self.a2f, &mut self.grad2);
+        }
+        interpolate(mesh, scheme, &self.minus_phir, &self.alpha2, &self.alpha2_b, &self.grad2, &mut self.a2f);
+        for f in 0..mesh.n_faces {
+            self.phirb[f] = -(self.minus_phir[f] * self.a2f[f]);
+        }
+        interpolate(mesh, scheme, &self.phirb, &self.alpha, &self.alpha_b, &self.grad, &mut self.af);
+        for f in 0..mesh.n_faces {
+            self.un[f] += self.phirb[f] * self.af[f];
+        }
+        // unused entries of empty patches stay zero
+    }
+}

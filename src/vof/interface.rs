@@ -1,0 +1,26 @@
+//! Interface normal flux nHatf (interfaceProperties::calculateK of OpenFOAM v1912): the
+//! linear face interpolate of the Gauss linear gradient of alpha1, normalised with the
+//! stabilisation deltaN = 1e-8/cbrt(mean cell volume), dotted with Sf.
+
+use super::interpolation::linear_vector;
+use crate::foam::Mesh;
+
+/// Stabilisation of the normal: 1e-8/average(V)^(1/3).
+pub fn delta_n(mesh: &Mesh) -> f64 {
+    let sum: f64 = mesh.cell_volumes.iter().sum();
+    let mean = sum / mesh.n_cells as f64;
+    1e-8 / mean.powf(1.0 / 3.0)
+}
+
+/// nHatf on the internal faces from the cell gradient of alpha1 (boundary faces carry no
+/// compression flux, so their normal is not needed).
+pub fn n_hatf(mesh: &Mesh, grad: &[[f64; 3]], delta_n: f64, gradf: &mut [[f64; 3]], out: &mut [f64]) {
+    linear_vector(mesh, grad, gradf);
+    for f in 0..mesh.n_internal_faces {
+        let g = &gradf[f];
+        let m = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt() + delta_n;
+        let n = [g[0] / m, g[1] / m, g[2] / m];
+        let sf = &mesh.face_areas[f];
+        out[f] = n[0] * sf[0] + n[1] * sf[1] + n[2] * sf[2];
+    }
+}

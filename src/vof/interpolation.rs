@@ -1,0 +1,180 @@
+//! Finite-volume interpolation and gradient on the shim's arrays, operation for operation as
+//! OpenFOAM v1912 computes them (surfaceInterpolationScheme, limitedSurfaceInterpolationScheme
+//! with the vanLeer limiter of NVDTVD, gaussGrad with linear interpolation).
+//!
+//! Face fields are indexed by global face: internal faces first, then each patch's faces at
+//! `patch.start..patch.start + patch.size`. Boundary values of a cell field are given in the
+//! same face-indexed layout (only the patch entries are read).
+
+use crate::foam::Mesh;
+
+/// OpenFOAM's pos0: 1 for x >= 0, else 0.
+#[inline]
+pub fn pos0(x: f64) -> f64 {
+    if x >= 0.0 {
+        1.0
+    } else {
+        0.0
+    }
+}
+
+#[inline]
+fn sign(x: f64) -> f64 {
+    if x >= 0.0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+#[inline]
+fn dot(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// Interpolation scheme of a convection term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Scheme {
+    /// Central (linear) interpolation.
+    Linear,
+    /// TVD vanLeer limited interpolation.
+    VanLeer,
+}
+
+impl Scheme {
+    /// Parse the interpolation part of a `Gauss <scheme>` convection scheme.
+    pub fn from_gauss(text: &str) -> Option<Scheme> {
+        let words: Vec<&str> = text.split_whitespace().collect();
+        match words.as_slice() {
+            ["Gauss", "linear"] => Some(Scheme::Linear),
+            ["Gauss", "vanLeer"] => Some(Scheme::VanLeer),
+            _ => None,
+        }
+    }
+}
+
+/// Copy the boundary values into a face field (non-coupled patches take the patch value).
+fn boundary_values(mesh: &Mesh, bvals: &[f64], out: &mut [f64]) {
+    for p in &mesh.patches {
+        let r = p.faces();
+        out[r.clone()].copy_from_slice(&bvals[r]);
+    }
+}
+
+/// Linear interpolation to faces: w*(vP - vN) + vN; boundary faces take the patch values.
+pub fn linear(mesh: &Mesh, cells: &[f64], bvals: &[f64], out: &mut [f64]) {
+    for f in 0..mesh.n_internal_faces {
+        let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+        out[f] = mesh.weights[f] * (cells[p] - cells[n]) + cells[n];
+    }
+    boundary_values(mesh, bvals, out);
+}
+
+/// Linear interpolation of a vector field to the internal faces.
+pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], out: &mut [[f64; 3]]) {
+    for f in 0..mesh.n_internal_faces {
+        let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+        let w = mesh.weights[f];
+        for k in 0..3 {
+            out[f][k] = w * (cells[p][k] - cells[n][k]) + cells[n][k];
+        }
+    }
+}
+
+/// Gauss gradient from face values (all faces): sum(Sf*v_f)/V.
+pub fn gauss_grad(mesh: &Mesh, faces: &[f64], out: &mut [[f64; 3]]) {
+    out.iter_mut().for_each(|g| *g = [0.0; 3]);
+    for f in 0..mesh.n_internal_faces {
+        let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+        let sf = &mesh.face_areas[f];
+        let s = [sf[0] * faces[f], sf[1] * faces[f], sf[2] * faces[f]];
+        for k in 0..3 {
+            out[p][k] += s[k];
+            out[n][k] -= s[k];
+        }
+    }
+    for patch in &mesh.patches {
+        for (i, f) in patch.faces().enumerate() {
+            let c = patch.face_cells[i] as usize;
+            let sf = &mesh.face_areas[f];
+            for k in 0..3 {
+                out[c][k] += sf[k] * faces[f];
+            }
+        }
+    }
+    for (g, v) in out.iter_mut().zip(mesh.cell_volumes) {
+        for gk in g.iter_mut() {
+            *gk /= v;
+        }
+    }
+}
+
+/// vanLeer limiter of OpenFOAM's NVDTVD form.
+#[inline]
+fn van_leer_limiter(flux: f64, phi_p: f64, phi_n: f64, grad_p: &[f64; 3], grad_n: &[f64; 3], d: &[f64; 3]) -> f64 {
+    let gradf = phi_n - phi_p;
+    let gradcf = if flux > 0.0 { dot(d, grad_p) } else { dot(d, grad_n) };
+    let r = if gradcf.abs() >= 1000.0 * gradf.abs() {
+        2.0 * 1000.0 * sign(gradcf) * sign(gradf) - 1.0
+    } else {
+        2.0 * (gradcf / gradf) - 1.0
+    };
+    (r + r.abs()) / (1.0 + r.abs())
+}
+
+/// Interpolation of `cells` to faces with `scheme`, upwinded by `flux` where the scheme
+/// needs it. `grad` is the Gauss linear gradient of `cells` (used by vanLeer).
+pub fn interpolate(
+    mesh: &Mesh,
+    scheme: Scheme,
+    flux: &[f64],
+    cells: &[f64],
+    bvals: &[f64],
+    grad: &[[f64; 3]],
+    out: &mut [f64],
+) {
+    match scheme {
+        Scheme::Linear => linear(mesh, cells, bvals, out),
+        Scheme::VanLeer => {
+            let c = mesh.cell_centres;
+            for f in 0..mesh.n_internal_faces {
+                let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
+                let d = [c[n][0] - c[p][0], c[n][1] - c[p][1], c[n][2] - c[p][2]];
+                let lim = van_leer_limiter(flux[f], cells[p], cells[n], &grad[p], &grad[n], &d);
+                let w = lim * mesh.weights[f] + (1.0 - lim) * pos0(flux[f]);
+                out[f] = w * (cells[p] - cells[n]) + cells[n];
+            }
+            boundary_values(mesh, bvals, out);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn van_leer_limits() {
+        let z = [0.0; 3];
+        // smooth monotone profile: r = 1 -> limiter 1 (central)
+        let g = [1.0, 0.0, 0.0];
+        let d = [1.0, 0.0, 0.0];
+        let l = van_leer_limiter(1.0, 0.0, 1.0, &g, &z, &d);
+        assert!((l - 1.0).abs() < 1e-15);
+        // local extremum: gradient opposite to the face difference -> limiter 0 (upwind)
+        let g = [-1.0, 0.0, 0.0];
+        assert_eq!(van_leer_limiter(1.0, 0.0, 1.0, &g, &z, &d), 0.0);
+        // flat face difference: r capped, limiter close to 2
+        let g = [1.0, 0.0, 0.0];
+        let l = van_leer_limiter(1.0, 0.5, 0.5, &g, &z, &d);
+        assert!(l > 1.99 && l < 2.0);
+    }
+
+    #[test]
+    fn scheme_names() {
+        assert_eq!(Scheme::from_gauss("Gauss vanLeer"), Some(Scheme::VanLeer));
+        assert_eq!(Scheme::from_gauss("Gauss  linear"), Some(Scheme::Linear));
+        assert_eq!(Scheme::from_gauss("Gauss interfaceCompression vanLeer 1"), None);
+        assert_eq!(Scheme::from_gauss("bounded Gauss upwind"), None);
+    }
+}

@@ -1,0 +1,245 @@
+//! Semi-implicit MULES correction (OpenFOAM v1912 CMULES: limiterCorr, limitCorr, correct)
+//! for the transport of eps_f*alpha1: the bounded limiter of a correction flux against the
+//! global bounds [0, 1], with rho = eps_f at the new time.
+//!
+//! Operation order follows CMULESTemplates.C so that with eps_f = 1 the result is
+//! interFoam's to round-off.
+
+use crate::foam::Mesh;
+
+const SMALL: f64 = 1e-15;
+const ROOTVSMALL: f64 = 1e-150;
+
+/// Limiter settings of the alpha solver dictionary.
+#[derive(Debug, Clone, Copy)]
+pub struct LimiterControls {
+    /// nLimiterIter (required).
+    pub n_limiter_iter: usize,
+    /// smoothLimiter (default 0).
+    pub smooth_limiter: f64,
+    /// extremaCoeff (default 0).
+    pub extrema_coeff: f64,
+    /// boundaryExtremaCoeff (default extremaCoeff).
+    pub boundary_extrema_coeff: f64,
+}
+
+/// What the limiter needs to know of a boundary patch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PatchLimit {
+    /// A wedge patch: no correction flux through it.
+    Wedge,
+    /// The condition fixes the value: the face value bounds the cell.
+    FixesValue,
+    /// Other non-coupled patches: outflow faces limited by the cell.
+    Free,
+}
+
+/// Work arrays of the limiter, kept between calls.
+#[derive(Debug, Default)]
+pub struct Mules {
+    psi_maxn: Vec<f64>,
+    psi_minn: Vec<f64>,
+    sum_phip: Vec<f64>,
+    m_sum_phim: Vec<f64>,
+    suml_phip: Vec<f64>,
+    m_suml_phim: Vec<f64>,
+    lambda: Vec<f64>,
+    psi_if: Vec<f64>,
+}
+
+/// Inputs of one limited correction.
+pub struct Correction<'a> {
+    /// The mesh.
+    pub mesh: &'a Mesh,
+    /// 1/dt.
+    pub r_delta_t: f64,
+    /// eps_f at the new time (the "rho" of MULES).
+    pub rho: &'a [f64],
+    /// alpha1 (cells), corrected in place.
+    pub psi: &'a mut [f64],
+    /// alpha1 boundary values (face-indexed).
+    pub psi_b: &'a [f64],
+    /// Limiter kind of each patch.
+    pub patch_limits: &'a [PatchLimit],
+    /// The high-order flux the correction belongs to (face-indexed, all faces).
+    pub phi: &'a [f64],
+    /// Correction flux (face-indexed), limited in place.
+    pub phi_corr: &'a mut [f64],
+}
+
+impl Mules {
+    fn resize(&mut self, nc: usize, nf: usize) {
+        for v in [
+            &mut self.psi_maxn,
+            &mut self.psi_minn,
+            &mut self.sum_phip,
+            &mut self.m_sum_phim,
+            &mut self.suml_phip,
+            &mut self.m_suml_phim,
+            &mut self.psi_if,
+        ] {
+            v.resize(nc, 0.0);
+        }
+        self.lambda.resize(nf, 0.0);
+    }
+
+    /// limitCorr + correct: limit `phi_corr` so that alpha1 stays in [0, 1], then update
+    /// alpha1 = (rho*alpha1/dt - div(phi_corr))/(rho/dt).
+    pub fn limit_and_correct(&mut self, c: Correction<'_>, ctl: &LimiterControls) {
+        let mesh = c.mesh;
+        let (nc, ni) = (mesh.n_cells, mesh.n_internal_faces);
+        self.resize(nc, mesh.n_faces);
+        let rdt = c.r_delta_t;
+        let (psi_max, psi_min) = (1.0_f64, 0.0_f64);
+        let own = mesh.owner;
+        let nei = mesh.neighbour;
+        let v = mesh.cell_volumes;
+
+        self.lambda.iter_mut().for_each(|l| *l = 1.0);
+        self.psi_maxn.iter_mut().for_each(|x| *x = psi_min);
+        self.psi_minn.iter_mut().for_each(|x| *x = psi_max);
+        self.sum_phip.iter_mut().for_each(|x| *x = 0.0);
+        self.m_sum_phim.iter_mut().for_each(|x| *x = 0.0);
+
+        let psi: &[f64] = c.psi;
+        let phi_corr: &[f64] = c.phi_corr;
+        for f in 0..ni {
+            let (o, n) = (own[f] as usize, nei[f] as usize);
+            self.psi_maxn[o] = self.psi_maxn[o].max(psi[n]);
+            self.psi_minn[o] = self.psi_minn[o].min(psi[n]);
+            self.psi_maxn[n] = self.psi_maxn[n].max(psi[o]);
+            self.psi_minn[n] = self.psi_minn[n].min(psi[o]);
+            let pc = phi_corr[f];
+            if pc > 0.0 {
+                self.sum_phip[o] += pc;
+                self.m_sum_phim[n] += pc;
+            } else {
+                self.m_sum_phim[o] -= pc;
+                self.sum_phip[n] -= pc;
+            }
+        }
+        let bdelta = (ctl.boundary_extrema_coeff - ctl.extrema_coeff).max(0.0);
+        for (patch, limit) in mesh.patches.iter().zip(c.patch_limits) {
+            for (i, f) in patch.faces().enumerate() {
+                let cell = patch.face_cells[i] as usize;
+                if *limit == PatchLimit::FixesValue {
+                    self.psi_maxn[cell] = self.psi_maxn[cell].max(c.psi_b[f]);
+                    self.psi_minn[cell] = self.psi_minn[cell].min(c.psi_b[f]);
+                } else if bdelta > 0.0 {
+                    let extrema = bdelta * (psi_max - psi_min);
+                    self.psi_maxn[cell] += extrema;
+                    self.psi_minn[cell] -= extrema;
+                }
+            }
+            for (i, f) in patch.faces().enumerate() {
+                let cell = patch.face_cells[i] as usize;
+                let pc = phi_corr[f];
+                if pc > 0.0 {
+                    self.sum_phip[cell] += pc;
+                } else {
+                    self.m_sum_phim[cell] -= pc;
+                }
+            }
+        }
+        for i in 0..nc {
+            let mut mx = (self.psi_maxn[i] + ctl.extrema_coeff * (psi_max - psi_min)).min(psi_max);
+            let mut mn = (self.psi_minn[i] - ctl.extrema_coeff * (psi_max - psi_min)).max(psi_min);
+            if ctl.smooth_limiter > SMALL {
+                mx = (ctl.smooth_limiter * psi[i] + (1.0 - ctl.smooth_limiter) * mx).min(psi_max);
+                mn = (ctl.smooth_limiter * psi[i] + (1.0 - ctl.smooth_limiter) * mn).max(psi_min);
+            }
+            let rho_rdt = c.rho[i] * rdt;
+            let rho_psi_rdt = c.rho[i] * psi[i] * rdt;
+            self.psi_maxn[i] = v[i] * (rho_rdt * mx - rho_psi_rdt);
+            self.psi_minn[i] = v[i] * (-(rho_rdt * mn) + rho_psi_rdt);
+        }
+
+        for _ in 0..ctl.n_limiter_iter {
+            self.suml_phip.iter_mut().for_each(|x| *x = 0.0);
+            self.m_suml_phim.iter_mut().for_each(|x| *x = 0.0);
+            for f in 0..ni {
+                let (o, n) = (own[f] as usize, nei[f] as usize);
+                let lpc = self.lambda[f] * phi_corr[f];
+                if lpc > 0.0 {
+                    self.suml_phip[o] += lpc;
+                    self.m_suml_phim[n] += lpc;
+                } else {
+                    self.m_suml_phim[o] -= lpc;
+                    self.suml_phip[n] -= lpc;
+                }
+            }
+            for patch in &mesh.patches {
+                for (i, f) in patch.faces().enumerate() {
+                    let cell = patch.face_cells[i] as usize;
+                    let lpc = self.lambda[f] * phi_corr[f];
+                    if lpc > 0.0 {
+                        self.suml_phip[cell] += lpc;
+                    } else {
+                        self.m_suml_phim[cell] -= lpc;
+                    }
+                }
+            }
+            for i in 0..nc {
+                self.suml_phip[i] = ((self.suml_phip[i] + self.psi_maxn[i]) / (self.m_sum_phim[i] + ROOTVSMALL))
+                    .min(1.0)
+                    .max(0.0);
+                self.m_suml_phim[i] = ((self.m_suml_phim[i] + self.psi_minn[i]) / (self.sum_phip[i] + ROOTVSMALL))
+                    .min(1.0)
+                    .max(0.0);
+            }
+            let lambdam = &self.suml_phip;
+            let lambdap = &self.m_suml_phim;
+            for f in 0..ni {
+                let (o, n) = (own[f] as usize, nei[f] as usize);
+                let bound = if phi_corr[f] > 0.0 {
+                    lambdap[o].min(lambdam[n])
+                } else {
+                    lambdam[o].min(lambdap[n])
+                };
+                self.lambda[f] = self.lambda[f].min(bound);
+            }
+            for (patch, limit) in mesh.patches.iter().zip(c.patch_limits) {
+                for (i, f) in patch.faces().enumerate() {
+                    let cell = patch.face_cells[i] as usize;
+                    match limit {
+                        PatchLimit::Wedge => self.lambda[f] = 0.0,
+                        // Limit outlet faces only
+                        PatchLimit::FixesValue | PatchLimit::Free => {
+                            if c.phi[f] + phi_corr[f] > SMALL * SMALL {
+                                let bound = if phi_corr[f] > 0.0 { lambdap[cell] } else { lambdam[cell] };
+                                self.lambda[f] = self.lambda[f].min(bound);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+
+        // phiCorr *= lambda
+        for f in 0..ni {
+            c.phi_corr[f] *= self.lambda[f];
+        }
+        for patch in &mesh.patches {
+            for f in patch.faces() {
+                c.phi_corr[f] *= self.lambda[f];
+            }
+        }
+
+        // correct: psi = (rho*psi*rDeltaT - surfaceIntegrate(phiCorr))/(rho*rDeltaT)
+        self.psi_if.iter_mut().for_each(|x| *x = 0.0);
+        for f in 0..ni {
+            let (o, n) = (own[f] as usize, nei[f] as usize);
+            self.psi_if[o] += c.phi_corr[f];
+            self.psi_if[n] -= c.phi_corr[f];
+        }
+        for patch in &mesh.patches {
+            for (i, f) in patch.faces().enumerate() {
+                self.psi_if[patch.face_cells[i] as usize] += c.phi_corr[f];
+            }
+        }
+        for i in 0..nc {
+            let psi_if = self.psi_if[i] / v[i];
+            c.psi[i] = (c.rho[i] * c.psi[i] * rdt - psi_if) / (c.rho[i] * rdt);
+        }
+    }
+}
