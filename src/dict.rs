@@ -55,29 +55,48 @@ impl EntryType for bool {
     }
 }
 
-/// Convert an optional entry text to a value, erroring on malformed text.
+/// Split a key path `a/b/key` into the dictionary (`a/b`, empty at top level) and the key.
+fn split_key(key: &str) -> (&str, &str) {
+    match key.rsplit_once('/') {
+        Some((dict, leaf)) => (dict, leaf),
+        None => ("", key),
+    }
+}
+
+fn location(file: &str, dict: &str) -> String {
+    if dict.is_empty() {
+        file.to_string()
+    } else {
+        format!("the `{dict}` dictionary of {file}")
+    }
+}
+
+/// Convert an optional entry text to a value, erroring on malformed text. `key` is the
+/// entry's path in the file, e.g. `solvers/"alpha.water.*"/nAlphaCorr`.
 pub fn typed<T: EntryType>(file: &str, key: &str, text: Option<String>) -> Result<Option<T>> {
     match text {
         None => Ok(None),
         Some(t) => T::parse(&t).map(Some).ok_or_else(|| {
+            let (dict, leaf) = split_key(key);
             Error::input(
                 file,
                 key,
                 format!("expected {}, found `{}`", T::WHAT, t.trim()),
-                format!("write `{key} <{}>;`", T::WHAT),
+                format!("write `{leaf} <{}>;` in {}", T::WHAT, location(file, dict)),
             )
         }),
     }
 }
 
-/// A required entry.
+/// A required entry; `example` is a sensible value for the fix message.
 pub fn required<T: EntryType>(file: &str, key: &str, text: Option<String>, example: &str) -> Result<T> {
     typed(file, key, text)?.ok_or_else(|| {
+        let (dict, leaf) = split_key(key);
         Error::input(
             file,
             key,
             "required entry is missing",
-            format!("add `{key} {example};` to the dictionary"),
+            format!("add `{leaf} {example};` to {}", location(file, dict)),
         )
     })
 }
@@ -147,6 +166,10 @@ mod tests {
         let m = e.to_string();
         assert!(m.contains("system/fvSolution") && m.contains("nAlphaCorr") && m.contains("fix"));
         let e = required::<f64>("system/controlDict", "maxAlphaCo", None, "1").unwrap_err();
-        assert!(e.to_string().contains("add `maxAlphaCo 1;`"));
+        assert!(e.to_string().contains("add `maxAlphaCo 1;` to system/controlDict"));
+        let e = required::<i64>("system/fvSolution", "solvers/\"alpha.water.*\"/nLimiterIter", None, "3").unwrap_err();
+        assert!(e
+            .to_string()
+            .contains("add `nLimiterIter 3;` to the `solvers/\"alpha.water.*\"` dictionary of system/fvSolution"));
     }
 }

@@ -7,7 +7,7 @@ use crate::foam::FoamError;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// OpenFOAM stopped with a FatalError/FatalIOError.
-    #[error("OpenFOAM: {0}")]
+    #[error("OpenFOAM: {0}\n    fix: {hint}", hint = foam_hint(&.0.message))]
     Foam(#[from] FoamError),
     /// A setting of the case that cannot be used.
     #[error("{file}: `{key}`: {problem}\n    fix: {fix}")]
@@ -35,6 +35,25 @@ impl Error {
             problem: problem.into(),
             fix: fix.into(),
         }
+    }
+}
+
+/// A fix for the common OpenFOAM start-up errors.
+fn foam_hint(message: &str) -> String {
+    if message.contains("cannot open case directory") {
+        "run cfdemSolverVOF inside an OpenFOAM case folder, or pass `-case <folder>`".into()
+    } else if let Some(rest) = message.split("cannot find file \"").nth(1) {
+        let path = rest.split('"').next().unwrap_or(rest);
+        format!(
+            "create {path}: an interFoam-type case needs 0/U, 0/p_rgh, 0/alpha.<phase> (setFields), \
+             constant/transportProperties, constant/g and system/controlDict, fvSchemes, fvSolution"
+        )
+    } else if message.contains("file:") {
+        "correct the entry at the file and line named above".into()
+    } else if message.contains("keyword") && message.contains("undefined") {
+        "add the missing keyword to the dictionary named above".into()
+    } else {
+        "see OpenFOAM's message above".into()
     }
 }
 

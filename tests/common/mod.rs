@@ -1,0 +1,110 @@
+//! Helpers of the integration tests: copy cases, run OpenFOAM utilities and the solvers.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Upstream interFoam dam break (openfoam-examples).
+pub const UPSTREAM_DAM_BREAK: &str =
+    "/usr/share/doc/openfoam-examples/examples/multiphase/interFoam/laminar/damBreak/damBreak";
+
+/// The solver binary under test.
+pub fn solver() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_cfdemSolverVOF"))
+}
+
+/// A folder of this repository.
+pub fn repo(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)
+}
+
+/// Copy a folder recursively (files made writable).
+pub fn copy_dir(src: &Path, dst: &Path) {
+    std::fs::create_dir_all(dst).unwrap();
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        let to = dst.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &to);
+        } else {
+            std::fs::copy(e.path(), &to).unwrap();
+            let mut p = std::fs::metadata(&to).unwrap().permissions();
+            #[allow(clippy::permissions_set_readonly_false)]
+            p.set_readonly(false);
+            std::fs::set_permissions(&to, p).unwrap();
+        }
+    }
+}
+
+/// Run a program in `dir` with OpenFOAM's environment; returns its output.
+pub fn run_in(dir: &Path, program: &Path, args: &[&str]) -> Output {
+    Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run {}: {e}", program.display()))
+}
+
+/// Run a program and require success, writing its output to log.<name> in `dir`.
+pub fn run_ok(dir: &Path, program: &str, args: &[&str]) {
+    let out = run_in(dir, Path::new(program), args);
+    let name = Path::new(program).file_name().unwrap().to_string_lossy().to_string();
+    std::fs::write(dir.join(format!("log.{name}")), &out.stdout).unwrap();
+    assert!(
+        out.status.success(),
+        "{program} failed in {}:\n{}\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Set the `application` of a case's controlDict.
+pub fn set_application(case: &Path, app: &str) {
+    set_entry(&case.join("system/controlDict"), "application", app);
+}
+
+/// Replace the value of a top-level `key value;` line of a dictionary file.
+pub fn set_entry(file: &Path, key: &str, value: &str) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut found = false;
+    let out: Vec<String> = text
+        .lines()
+        .map(|l| {
+            let t = l.trim_start();
+            if t.split_whitespace().next() == Some(key) && t.ends_with(';') {
+                found = true;
+                let indent = &l[..l.len() - t.len()];
+                format!("{indent}{key} {value};")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert!(found, "no `{key}` in {}", file.display());
+    std::fs::write(file, out.join("\n") + "\n").unwrap();
+}
+
+/// Mesh and initial field of a case prepared like the upstream Allrun: blockMesh, then
+/// 0/alpha.water from alpha.water.orig and setFields.
+pub fn mesh_and_set_fields(case: &Path) {
+    run_ok(case, "blockMesh", &[]);
+    let orig = case.join("0/alpha.water.orig");
+    if orig.exists() {
+        std::fs::copy(&orig, case.join("0/alpha.water")).unwrap();
+    }
+    run_ok(case, "setFields", &[]);
+}
+
+/// Write cell volumes and centres (0/V, 0/C) for the comparisons.
+pub fn write_cell_geometry(case: &Path) {
+    run_ok(case, "postProcess", &["-func", "writeCellVolumes", "-time", "0"]);
+    run_ok(case, "postProcess", &["-func", "writeCellCentres", "-time", "0"]);
+}
+
+/// The upstream dam break, copied unchanged, meshed and initialised, in `dir`.
+pub fn upstream_dam_break(dir: &Path) {
+    copy_dir(Path::new(UPSTREAM_DAM_BREAK), dir);
+    mesh_and_set_fields(dir);
+}
