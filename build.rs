@@ -1,5 +1,6 @@
-//! Builds the OpenFOAM shim (foam-lib/) with `cc`, generates its Rust bindings with
-//! `bindgen` from the shim's C header only, and links the OpenFOAM v1912 libraries.
+//! Builds the OpenFOAM shim (foam-lib/) with `cc` into a shared library linked with the
+//! OpenFOAM v1912 libraries (loaded by the solver at run time), and generates its Rust
+//! bindings with `bindgen` (dynamic loading, through libloading) from the shim's C header.
 //!
 //! Headers come from the Debian source package of the installed OpenFOAM, unpacked by
 //! `scripts/setup.sh` into `$CFDEM_VOF_CACHE` (default `~/.cache/cfdemSolverVOF`).
@@ -46,6 +47,9 @@ const LIBS: &[&str] = &[
 ];
 
 const FOAM_LIB_DIR: &str = "/usr/lib";
+
+/// File name of the shared library holding the shim and its OpenFOAM links.
+const SHIM_LIB: &str = "libcfdem_foam_shim.so";
 
 fn fail(msg: &str) -> ! {
     eprintln!("\nerror: cannot build cfdemSolverVOF: {msg}\n  fix: {FIX}\n");
@@ -129,6 +133,7 @@ fn main() {
         .flag("-std=c++11")
         .flag("-m64")
         .flag("-pthread")
+        .flag("-fPIC")
         .flag("-ftemplate-depth-100")
         .flag("-Wno-unused-parameter")
         .flag("-Wno-old-style-cast")
@@ -141,33 +146,51 @@ fn main() {
         .define("linux64", None)
         .define("NoRepository", None)
         .opt_level(2)
+        .cargo_metadata(false)
         .warnings(false);
     for inc in INCLUDES {
         build.include(src.join(inc));
     }
-    build.compile("foam_shim");
+    let objects = build.compile_intermediates();
 
-    // OpenFOAM's libraries, linked even though no Rust symbol names them directly
-    // (run-time selection tables register themselves at load time).
-    println!("cargo:rustc-link-search=native={FOAM_LIB_DIR}");
-    println!("cargo:rustc-link-search=native={FOAM_LIB_DIR}/openmpi-system");
-    println!("cargo:rustc-link-arg=-Wl,--no-as-needed");
+    // The shim is linked with OpenFOAM's libraries into a shared library that the solver
+    // loads at run time (libloading): OpenFOAM reads $WM_PROJECT_DIR/etc in its static
+    // initialisers, so it must not be loaded before the solver has set up the environment,
+    // and programs that do not open a case (foamCompare, most tests) do not load it at all.
+    let out = PathBuf::from(env::var("OUT_DIR").expect("OUT_DIR set by cargo"));
+    let shim = out.join(SHIM_LIB);
+    let mut link = build.get_compiler().to_command();
+    link.arg("-shared")
+        .arg("-o")
+        .arg(&shim)
+        .args(&objects)
+        .arg(format!("-L{FOAM_LIB_DIR}"))
+        .arg(format!("-Wl,-rpath,{FOAM_LIB_DIR}"))
+        .arg("-Wl,--no-as-needed");
     for lib in LIBS {
-        println!("cargo:rustc-link-arg=-l{lib}");
+        link.arg(format!("-l{lib}"));
     }
+    link.arg("-lm");
+    let status = link
+        .status()
+        .unwrap_or_else(|e| fail(&format!("cannot run the C++ linker for the shim: {e}")));
+    if !status.success() {
+        fail("linking the OpenFOAM shim failed (see the linker messages above)");
+    }
+    println!("cargo:rustc-env=CFDEM_FOAM_SHIM={}", shim.display());
     // libm before any dlopen of libliggghts.so.3 (see liggghts-bridge).
+    println!("cargo:rustc-link-arg=-Wl,--no-as-needed");
     println!("cargo:rustc-link-arg=-lm");
-    println!("cargo:rustc-link-arg=-Wl,-rpath,{FOAM_LIB_DIR}");
-    println!("cargo:rustc-link-lib=dylib=stdc++");
 
     let bindings = bindgen::Builder::default()
         .header("foam-lib/foam_shim.h")
         .allowlist_function("foam_.*")
         .allowlist_type("Foam.*")
+        .dynamic_library_name("FoamShim")
+        .dynamic_link_require_all(true)
         .layout_tests(false)
         .generate()
         .unwrap_or_else(|e| fail(&format!("bindgen failed on foam-lib/foam_shim.h ({e}); libclang-dev is needed")));
-    let out = PathBuf::from(env::var("OUT_DIR").expect("OUT_DIR set by cargo"));
     bindings
         .write_to_file(out.join("foam_bindings.rs"))
         .unwrap_or_else(|e| fail(&format!("cannot write bindings: {e}")));

@@ -196,8 +196,11 @@ const char* foam_last_error(void)
 
 const char* foam_version(void)
 {
-    static std::string v = std::string("OpenFOAM-") + foamVersion::version
-        + " (api " + std::to_string(foamVersion::api) + ")";
+    // Debian's build leaves the version string empty: fall back to the API level.
+    static std::string v = std::string("OpenFOAM ")
+        + (foamVersion::version.empty() ? "v" + std::to_string(foamVersion::api) : foamVersion::version)
+        + " (api " + std::to_string(foamVersion::api)
+        + (foamVersion::build.empty() ? std::string() : ", build " + foamVersion::build) + ")";
     return v.c_str();
 }
 

@@ -16,7 +16,7 @@ pub fn banner() -> String {
     format!(
         "cfdemSolverVOF {} (Rust three-phase VOF)\n  OpenFOAM: {} (Debian package openfoam {})\n  LIGGGHTS: built against Debian libliggghts-dev {}; loaded only for cases with a DEM/ folder",
         env!("CARGO_PKG_VERSION"),
-        foam::version(),
+        foam::version().unwrap_or_else(|e| format!("not loadable: {e}")),
         env!("CFDEM_OPENFOAM_DEB"),
         env!("CFDEM_LIGGGHTS_DEB"),
     )

@@ -20,6 +20,7 @@ use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int};
 use std::ptr::NonNull;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::OnceLock;
 
 /// An OpenFOAM error (FatalError/FatalIOError caught in the shim), or a misuse of the shim.
 #[derive(Debug, Clone, thiserror::Error)]
@@ -32,9 +33,55 @@ pub struct FoamError {
 /// Result of a shim call.
 pub type Result<T> = std::result::Result<T, FoamError>;
 
+/// The loaded shim library (OpenFOAM and the shim), or why it could not be loaded.
+static SHIM: OnceLock<std::result::Result<ffi::FoamShim, String>> = OnceLock::new();
+
+/// Load the shim library on first use. OpenFOAM's libraries read `$WM_PROJECT_DIR/etc`
+/// while they load, so the variable is set to Debian's location first if it is unset.
+pub fn load() -> Result<()> {
+    let r = SHIM.get_or_init(|| {
+        if std::env::var_os("WM_PROJECT_DIR").is_none() {
+            std::env::set_var("WM_PROJECT_DIR", "/usr/share/openfoam");
+        }
+        let mut candidates = Vec::new();
+        if let Some(p) = std::env::var_os("CFDEM_FOAM_SHIM") {
+            candidates.push(std::path::PathBuf::from(p));
+        }
+        if let Some(dir) = std::env::current_exe().ok().and_then(|e| e.parent().map(|d| d.to_path_buf())) {
+            candidates.push(dir.join("libcfdem_foam_shim.so"));
+        }
+        candidates.push(std::path::PathBuf::from(env!("CFDEM_FOAM_SHIM")));
+        let mut errors = Vec::new();
+        for c in candidates.iter().filter(|c| c.exists()) {
+            // SAFETY: loading the shim runs OpenFOAM's static initialisers, which only read
+            // the environment and etc files; the library stays loaded for the process.
+            match unsafe { ffi::FoamShim::new(c) } {
+                Ok(lib) => return Ok(lib),
+                Err(e) => errors.push(format!("{}: {e}", c.display())),
+            }
+        }
+        if errors.is_empty() {
+            errors.push(format!("not found at {}", env!("CFDEM_FOAM_SHIM")));
+        }
+        Err(format!(
+            "cannot load the OpenFOAM shim library libcfdem_foam_shim.so ({})\n    fix: run ./scripts/setup.sh, then `cargo build --release`; or point CFDEM_FOAM_SHIM at the library",
+            errors.join("; ")
+        ))
+    });
+    r.as_ref().map(|_| ()).map_err(|e| FoamError { message: e.clone() })
+}
+
+/// The loaded shim; only called once a [`Case`] exists or after [`load`] succeeded.
+fn sh() -> &'static ffi::FoamShim {
+    match SHIM.get() {
+        Some(Ok(lib)) => lib,
+        _ => unreachable!("the OpenFOAM shim is loaded before any use"),
+    }
+}
+
 fn last_error() -> FoamError {
     // SAFETY: foam_last_error returns a valid NUL-terminated string owned by the shim.
-    let msg = unsafe { CStr::from_ptr(ffi::foam_last_error()) };
+    let msg = unsafe { CStr::from_ptr(sh().foam_last_error()) };
     FoamError {
         message: msg.to_string_lossy().into_owned(),
     }
@@ -81,16 +128,20 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> &'a mut [T] {
     }
 }
 
-/// OpenFOAM version string the program runs with, e.g. `OpenFOAM-v1912 (api 1912)`.
-pub fn version() -> String {
+/// OpenFOAM version string the program runs with, e.g. `OpenFOAM v1912 (api 1912)`.
+pub fn version() -> Result<String> {
+    load()?;
     // SAFETY: static strings of the shim.
-    unsafe { format!("{} build {}", cstr(ffi::foam_version()), cstr(ffi::foam_build())) }
+    Ok(unsafe { cstr(sh().foam_version()) })
 }
 
-/// Flush OpenFOAM's Info stream and stdout (Rust and C++ share the terminal).
+/// Flush OpenFOAM's Info stream and stdout (Rust and C++ share the terminal); nothing to
+/// do if OpenFOAM is not loaded.
 pub fn flush() {
-    // SAFETY: no arguments; flushes C++ streams.
-    unsafe { ffi::foam_flush() }
+    if let Some(Ok(lib)) = SHIM.get() {
+        // SAFETY: no arguments; flushes C++ streams.
+        unsafe { lib.foam_flush() }
+    }
 }
 
 /// Geometry of one boundary patch as the finite-volume discretisation sees it.
@@ -217,6 +268,7 @@ impl Case {
     /// Open a case from OpenFOAM-style arguments (`-case DIR` ...); `args[0]` is the program
     /// name. Only one case per process can be opened.
     pub fn open(args: &[String]) -> Result<Case> {
+        load()?;
         if OPENED.swap(true, Ordering::SeqCst) {
             return Err(FoamError {
                 message: "an OpenFOAM case is already open in this process".into(),
@@ -237,7 +289,7 @@ impl Case {
         let mut raw: *mut ffi::FoamCase = std::ptr::null_mut();
         // SAFETY: argv is a NULL-terminated array of valid C strings. OpenFOAM's argList
         // keeps copies of them (it stores them as std::string).
-        let rc = unsafe { ffi::foam_open(argc, argv.as_mut_ptr(), &mut raw) };
+        let rc = unsafe { sh().foam_open(argc, argv.as_mut_ptr(), &mut raw) };
         flush();
         check(rc)?;
         let raw = NonNull::new(raw).ok_or_else(|| FoamError {
@@ -251,7 +303,7 @@ impl Case {
         // SAFETY: FoamMesh is plain data filled by the shim.
         let mut m: ffi::FoamMesh = unsafe { std::mem::zeroed() };
         // SAFETY: raw is a valid case.
-        check(unsafe { ffi::foam_mesh(raw.as_ptr(), &mut m) })?;
+        check(unsafe { sh().foam_mesh(raw.as_ptr(), &mut m) })?;
         let nc = m.n_cells as usize;
         let ni = m.n_internal_faces as usize;
         let nf = m.n_faces as usize;
@@ -260,7 +312,7 @@ impl Case {
             // SAFETY: plain data.
             let mut p: ffi::FoamPatch = unsafe { std::mem::zeroed() };
             // SAFETY: valid case and patch index.
-            check(unsafe { ffi::foam_patch(raw.as_ptr(), i, &mut p) })?;
+            check(unsafe { sh().foam_patch(raw.as_ptr(), i, &mut p) })?;
             patches.push(Patch {
                 name: cstr(p.name),
                 kind: cstr(p.type_),
@@ -302,36 +354,36 @@ impl Case {
     /// Case directory.
     pub fn path(&self) -> String {
         // SAFETY: valid case.
-        cstr(unsafe { ffi::foam_case_path(self.ptr()) })
+        cstr(unsafe { sh().foam_case_path(self.ptr()) })
     }
 
     /// Name of the phase-1 fraction field, e.g. `alpha.water`.
     pub fn alpha1_name(&self) -> String {
         // SAFETY: valid case.
-        cstr(unsafe { ffi::foam_alpha1_name(self.ptr()) })
+        cstr(unsafe { sh().foam_alpha1_name(self.ptr()) })
     }
 
     /// Name of the phase-2 fraction field, e.g. `alpha.air`.
     pub fn alpha2_name(&self) -> String {
         // SAFETY: valid case.
-        cstr(unsafe { ffi::foam_alpha2_name(self.ptr()) })
+        cstr(unsafe { sh().foam_alpha2_name(self.ptr()) })
     }
 
     /// alpha1 internal values (writable; storing the old-time level as OpenFOAM does).
     pub fn alpha1_mut(&mut self) -> &mut [f64] {
         // SAFETY: n_cells values owned by the field; borrowed mutably from self.
-        unsafe { slice_mut(ffi::foam_alpha1(self.ptr()), self.mesh.n_cells) }
+        unsafe { slice_mut(sh().foam_alpha1(self.ptr()), self.mesh.n_cells) }
     }
 
     fn field_patch<'a>(
         &'a mut self,
-        f: unsafe extern "C" fn(*mut ffi::FoamCase, c_int, *mut ffi::FoamFieldPatch) -> c_int,
+        f: unsafe fn(&ffi::FoamShim, *mut ffi::FoamCase, c_int, *mut ffi::FoamFieldPatch) -> c_int,
         patchi: usize,
     ) -> Result<FieldPatch<'a>> {
         // SAFETY: plain data.
         let mut p: ffi::FoamFieldPatch = unsafe { std::mem::zeroed() };
         // SAFETY: valid case; patchi checked by the shim.
-        check(unsafe { f(self.ptr(), patchi as c_int, &mut p) })?;
+        check(unsafe { f(sh(), self.ptr(), patchi as c_int, &mut p) })?;
         Ok(FieldPatch {
             kind: cstr(p.type_),
             // SAFETY: the patch values belong to the field, borrowed mutably from self.
@@ -344,7 +396,7 @@ impl Case {
 
     /// A boundary patch of alpha1.
     pub fn alpha1_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
-        self.field_patch(ffi::foam_alpha1_patch, patchi)
+        self.field_patch(ffi::FoamShim::foam_alpha1_patch, patchi)
     }
 
     /// Upwind value coefficients (face value = vic*cell + vbc) of alpha1 on a patch.
@@ -353,26 +405,26 @@ impl Case {
         assert!(vic.len() == n && vbc.len() == n, "coefficient buffers must have the patch size");
         // SAFETY: buffers hold the patch size.
         check(unsafe {
-            ffi::foam_alpha1_value_coeffs(self.ptr(), patchi as c_int, vic.as_mut_ptr(), vbc.as_mut_ptr())
+            sh().foam_alpha1_value_coeffs(self.ptr(), patchi as c_int, vic.as_mut_ptr(), vbc.as_mut_ptr())
         })
     }
 
     /// Evaluate alpha1's boundary conditions.
     pub fn alpha1_correct_boundary_conditions(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_alpha1_correct_bcs(self.ptr()) })
+        check(unsafe { sh().foam_alpha1_correct_bcs(self.ptr()) })
     }
 
     /// Keep a copy of alpha1 for [`Case::alpha1_blend_with_copy`].
     pub fn alpha1_store_copy(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_alpha1_store_copy(self.ptr()) })
+        check(unsafe { sh().foam_alpha1_store_copy(self.ptr()) })
     }
 
     /// alpha1 = f*alpha1 + (1 - f)*copy, boundary values by OpenFOAM's assignment rules.
     pub fn alpha1_blend_with_copy(&mut self, f: f64) -> Result<()> {
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_alpha1_blend_with_copy(self.ptr(), f) })
+        check(unsafe { sh().foam_alpha1_blend_with_copy(self.ptr(), f) })
     }
 
     /// Solve the alpha1 equation with its fvSolution solver; alpha1 is updated in place.
@@ -384,7 +436,7 @@ impl Case {
         let mut perf: ffi::FoamSolverPerf = unsafe { std::mem::zeroed() };
         // SAFETY: arrays of the mesh sizes (checked above).
         let rc = unsafe {
-            ffi::foam_solve_alpha1(
+            sh().foam_solve_alpha1(
                 self.ptr(),
                 sys.diag.as_ptr(),
                 sys.upper.as_ptr(),
@@ -404,52 +456,52 @@ impl Case {
     /// Porosity eps_f (internal values, writable).
     pub fn voidfraction_mut(&mut self) -> &mut [f64] {
         // SAFETY: n_cells values owned by the field.
-        unsafe { slice_mut(ffi::foam_voidfraction(self.ptr()), self.mesh.n_cells) }
+        unsafe { slice_mut(sh().foam_voidfraction(self.ptr()), self.mesh.n_cells) }
     }
 
     /// Whether the case has a voidfraction file (else eps_f = 1).
     pub fn has_voidfraction_file(&self) -> bool {
         // SAFETY: valid case.
-        unsafe { ffi::foam_has_voidfraction_file(self.ptr()) != 0 }
+        unsafe { sh().foam_has_voidfraction_file(self.ptr()) != 0 }
     }
 
     /// Volumetric face flux phi, internal faces.
     pub fn phi(&self) -> &[f64] {
         // SAFETY: n_internal_faces values; immutable while self is borrowed.
-        unsafe { slice(ffi::foam_phi(self.ptr()), self.mesh.n_internal_faces) }
+        unsafe { slice(sh().foam_phi(self.ptr()), self.mesh.n_internal_faces) }
     }
 
     /// A boundary patch of phi.
     pub fn phi_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
-        self.field_patch(ffi::foam_phi_patch, patchi)
+        self.field_patch(ffi::FoamShim::foam_phi_patch, patchi)
     }
 
     /// Velocity (cells).
     pub fn u(&self) -> &[[f64; 3]] {
         // SAFETY: n_cells vectors.
-        unsafe { slice(ffi::foam_U(self.ptr()) as *const [f64; 3], self.mesh.n_cells) }
+        unsafe { slice(sh().foam_U(self.ptr()) as *const [f64; 3], self.mesh.n_cells) }
     }
 
     /// Mass flux rhoPhi, internal faces (writable).
     pub fn rho_phi_mut(&mut self) -> &mut [f64] {
         // SAFETY: n_internal_faces values.
-        unsafe { slice_mut(ffi::foam_rhoPhi(self.ptr()), self.mesh.n_internal_faces) }
+        unsafe { slice_mut(sh().foam_rhoPhi(self.ptr()), self.mesh.n_internal_faces) }
     }
 
     /// A boundary patch of rhoPhi.
     pub fn rho_phi_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
-        self.field_patch(ffi::foam_rhoPhi_patch, patchi)
+        self.field_patch(ffi::FoamShim::foam_rhoPhi_patch, patchi)
     }
 
     /// MULES alpha flux of the last step (alphaPhi0.<phase>), internal faces (writable).
     pub fn alpha_phi10_mut(&mut self) -> &mut [f64] {
         // SAFETY: n_internal_faces values.
-        unsafe { slice_mut(ffi::foam_alphaPhi10(self.ptr()), self.mesh.n_internal_faces) }
+        unsafe { slice_mut(sh().foam_alphaPhi10(self.ptr()), self.mesh.n_internal_faces) }
     }
 
     /// A boundary patch of alphaPhi0.
     pub fn alpha_phi10_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
-        self.field_patch(ffi::foam_alphaPhi10_patch, patchi)
+        self.field_patch(ffi::FoamShim::foam_alphaPhi10_patch, patchi)
     }
 
     /// phi on all faces (internal faces, then each patch's faces at their global index).
@@ -477,7 +529,7 @@ impl Case {
     pub fn phase_densities(&self) -> Result<(f64, f64)> {
         let (mut r1, mut r2) = (0.0, 0.0);
         // SAFETY: valid pointers.
-        check(unsafe { ffi::foam_phase_densities(self.ptr(), &mut r1, &mut r2) })?;
+        check(unsafe { sh().foam_phase_densities(self.ptr(), &mut r1, &mut r2) })?;
         Ok((r1, r2))
     }
 
@@ -495,14 +547,14 @@ impl Case {
         let f = CString::new(field).expect("field name without NUL");
         let k = CString::new(key).expect("key without NUL");
         // SAFETY: valid strings and buffer.
-        self.lookup(|b, n| unsafe { ffi::foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n) })
+        self.lookup(|b, n| unsafe { sh().foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n) })
     }
 
     /// An entry of system/controlDict, as text.
     pub fn control_dict_entry(&self, key: &str) -> Result<Option<String>> {
         let k = CString::new(key).expect("key without NUL");
         // SAFETY: valid strings and buffer.
-        self.lookup(|b, n| unsafe { ffi::foam_control_dict_entry(self.ptr(), k.as_ptr(), b, n) })
+        self.lookup(|b, n| unsafe { sh().foam_control_dict_entry(self.ptr(), k.as_ptr(), b, n) })
     }
 
     /// The scheme of `kind` (div, ddt, grad, interpolation, laplacian, snGrad) for `name`.
@@ -511,7 +563,7 @@ impl Case {
         let n = CString::new(name).expect("name without NUL");
         let mut buf = vec![0 as c_char; 1024];
         // SAFETY: valid strings and buffer.
-        check(unsafe { ffi::foam_scheme(self.ptr(), k.as_ptr(), n.as_ptr(), buf.as_mut_ptr(), buf.len() as c_int) })?;
+        check(unsafe { sh().foam_scheme(self.ptr(), k.as_ptr(), n.as_ptr(), buf.as_mut_ptr(), buf.len() as c_int) })?;
         Ok(cstr(buf.as_ptr()))
     }
 
@@ -520,7 +572,7 @@ impl Case {
         // SAFETY: plain data.
         let mut t: ffi::FoamTimeInfo = unsafe { std::mem::zeroed() };
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_time(self.ptr(), &mut t) })?;
+        check(unsafe { sh().foam_time(self.ptr(), &mut t) })?;
         Ok(TimeInfo {
             value: t.value,
             delta_t: t.delta_t,
@@ -537,32 +589,32 @@ impl Case {
     pub fn run(&mut self) -> Result<bool> {
         let mut r = 0;
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_run(self.ptr(), &mut r) })?;
+        check(unsafe { sh().foam_run(self.ptr(), &mut r) })?;
         Ok(r != 0)
     }
 
     /// Time::setDeltaT (adjusting to hit write times, as OpenFOAM does).
     pub fn set_delta_t(&mut self, dt: f64) -> Result<()> {
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_set_delta_t(self.ptr(), dt) })
+        check(unsafe { sh().foam_set_delta_t(self.ptr(), dt) })
     }
 
     /// ++runTime.
     pub fn increment_time(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_increment_time(self.ptr()) })
+        check(unsafe { sh().foam_increment_time(self.ptr()) })
     }
 
     /// Name of the current time (directory name).
     pub fn time_name(&self) -> String {
         // SAFETY: valid case.
-        cstr(unsafe { ffi::foam_time_name(self.ptr()) })
+        cstr(unsafe { sh().foam_time_name(self.ptr()) })
     }
 
     /// runTime.write(): writes the fields at write times.
     pub fn write(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        let rc = unsafe { ffi::foam_write(self.ptr()) };
+        let rc = unsafe { sh().foam_write(self.ptr()) };
         flush();
         check(rc)
     }
@@ -570,7 +622,7 @@ impl Case {
     /// Print OpenFOAM's ExecutionTime line.
     pub fn print_execution_time(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        let rc = unsafe { ffi::foam_print_execution_time(self.ptr()) };
+        let rc = unsafe { sh().foam_print_execution_time(self.ptr()) };
         flush();
         check(rc)
     }
@@ -579,7 +631,7 @@ impl Case {
     pub fn pimple_loop(&mut self) -> Result<bool> {
         let mut r = 0;
         // SAFETY: valid case.
-        let rc = unsafe { ffi::foam_pimple_loop(self.ptr(), &mut r) };
+        let rc = unsafe { sh().foam_pimple_loop(self.ptr(), &mut r) };
         flush();
         check(rc)?;
         Ok(r != 0)
@@ -588,13 +640,13 @@ impl Case {
     /// alpha2 = 1 - alpha1, mixture.correct(), rho and eps_f*rho.
     pub fn mixture_correct(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        check(unsafe { ffi::foam_mixture_correct(self.ptr()) })
+        check(unsafe { sh().foam_mixture_correct(self.ptr()) })
     }
 
     /// interFoam's UEqn and pEqn loop with porosity, then turbulence->correct().
     pub fn momentum_pressure(&mut self) -> Result<()> {
         // SAFETY: valid case.
-        let rc = unsafe { ffi::foam_momentum_pressure(self.ptr()) };
+        let rc = unsafe { sh().foam_momentum_pressure(self.ptr()) };
         flush();
         check(rc)
     }
