@@ -9,7 +9,7 @@ set -euo pipefail
 
 CACHE="${CFDEM_VOF_CACHE:-$HOME/.cache/cfdemSolverVOF}"
 PKGS=(openfoam libopenfoam openfoam-examples liggghts libliggghts3 libliggghts-dev
-      libclang-dev clang dpkg-dev python3)
+      libclang-dev clang dpkg-dev python3 fonts-dejavu-core)
 
 log() { printf '[setup] %s\n' "$*"; }
 SUDO=""

@@ -8,3 +8,4 @@ pub mod error;
 pub mod foam;
 pub mod solver;
 pub mod vof;
+pub mod post;

@@ -1,0 +1,297 @@
+//! Cell-by-cell comparison of a scalar field between two cases on the same mesh.
+
+use super::case::{match_times, Case, CellGeometry, TimeDir};
+use super::check::{Check, TolSpec};
+use super::error::{Error, Result};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Comparison of one write time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldStats {
+    /// The write time (of the case compared).
+    pub time: TimeDir,
+    /// Volume-weighted mean of `|a - b|`: `sum(V |a - b|) / sum(V)`.
+    pub mean_abs_diff: f64,
+    /// Largest `|a - b|` over the cells.
+    pub max_abs_diff: f64,
+    /// `sum(a V)` of the case (the liquid volume for a phase fraction).
+    pub volume_case: f64,
+    /// `sum(b V)` of the reference.
+    pub volume_ref: f64,
+    /// `(volume_case - volume_ref) / |volume_ref|` (0 if both are 0).
+    pub volume_rel_diff: f64,
+    /// Smallest cell value of the case.
+    pub min_case: f64,
+    /// Largest cell value of the case.
+    pub max_case: f64,
+    /// Smallest cell value of the reference.
+    pub min_ref: f64,
+    /// Largest cell value of the reference.
+    pub max_ref: f64,
+}
+
+/// Statistics of `a` (case) against `b` (reference) for cell volumes `v`.
+///
+/// The three slices must have the same length, which is not zero.
+pub fn field_stats(time: TimeDir, a: &[f64], b: &[f64], v: &[f64]) -> FieldStats {
+    debug_assert!(a.len() == b.len() && a.len() == v.len());
+    let (mut sum_v, mut sum_d, mut max_d) = (0.0, 0.0, 0.0f64);
+    let (mut vol_a, mut vol_b) = (0.0, 0.0);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let (mut lo_b, mut hi_b) = (f64::INFINITY, f64::NEG_INFINITY);
+    for ((&x, &y), &w) in a.iter().zip(b).zip(v) {
+        let d = (x - y).abs();
+        sum_v += w;
+        sum_d += w * d;
+        max_d = max_d.max(d);
+        vol_a += w * x;
+        vol_b += w * y;
+        lo = lo.min(x);
+        hi = hi.max(x);
+        lo_b = lo_b.min(y);
+        hi_b = hi_b.max(y);
+    }
+    FieldStats {
+        time,
+        mean_abs_diff: sum_d / sum_v,
+        max_abs_diff: max_d,
+        volume_case: vol_a,
+        volume_ref: vol_b,
+        volume_rel_diff: rel_diff(vol_a, vol_b),
+        min_case: lo,
+        max_case: hi,
+        min_ref: lo_b,
+        max_ref: hi_b,
+    }
+}
+
+/// `(a - b) / |b|`, 0 if `a == b`, infinite if only `b` is 0.
+fn rel_diff(a: f64, b: f64) -> f64 {
+    if a == b {
+        0.0
+    } else if b == 0.0 {
+        f64::INFINITY
+    } else {
+        (a - b) / b.abs()
+    }
+}
+
+/// Comparison of a field over all write times common to two cases.
+#[derive(Debug, Clone)]
+pub struct FieldComparison {
+    /// The field compared.
+    pub field: String,
+    /// Number of cells.
+    pub n_cells: usize,
+    /// One row per common write time, sorted by time.
+    pub rows: Vec<FieldStats>,
+    /// Write times of the case that the reference does not have.
+    pub only_case: Vec<TimeDir>,
+    /// Write times of the reference that the case does not have.
+    pub only_ref: Vec<TimeDir>,
+}
+
+/// Compares `field` of `case` with that of `reference` at every common write time, using
+/// the cell volumes of `geometry` (the mesh of `case`).
+pub fn compare_cases(
+    case: &Case,
+    reference: &Case,
+    field: &str,
+    geometry: &CellGeometry,
+) -> Result<FieldComparison> {
+    let m = match_times(&case.times()?, &reference.times()?);
+    if m.common.is_empty() {
+        return Err(Error::Invalid(format!(
+            "{} and {} have no write time in common",
+            case.root.display(),
+            reference.root.display()
+        )));
+    }
+    let n = geometry.len();
+    let mut rows = Vec::with_capacity(m.common.len());
+    for (ta, tb) in &m.common {
+        let a = case.scalar_field(ta, field, n)?;
+        let b = reference.scalar_field(tb, field, n)?;
+        rows.push(field_stats(ta.clone(), &a, &b, &geometry.volumes));
+    }
+    Ok(FieldComparison {
+        field: field.to_string(),
+        n_cells: n,
+        rows,
+        only_case: m.only_a,
+        only_ref: m.only_b,
+    })
+}
+
+impl FieldComparison {
+    /// Times present in one case only.
+    fn unmatched(&self) -> Vec<f64> {
+        let mut t: Vec<f64> = self
+            .only_case
+            .iter()
+            .chain(&self.only_ref)
+            .map(|t| t.value)
+            .collect();
+        t.sort_by(f64::total_cmp);
+        t
+    }
+
+    fn worst(&self, name: &str, spec: TolSpec, f: impl Fn(&FieldStats) -> f64) -> Check {
+        Check::worst_of(
+            format!("{}.{name}{}", self.field, spec.range_label()),
+            spec,
+            self.rows.iter().map(|r| (r.time.value, Some(f(r)))),
+            &self.unmatched(),
+        )
+    }
+
+    /// Worst volume-weighted mean `|a - b|` over the times of `spec`.
+    pub fn check_mean(&self, spec: TolSpec) -> Check {
+        self.worst("mean_abs_diff", spec, |r| r.mean_abs_diff)
+    }
+
+    /// Worst `|sum(a V) - sum(b V)| / |sum(b V)|` over the times of `spec`.
+    pub fn check_volume(&self, spec: TolSpec) -> Check {
+        self.worst("volume_rel_diff", spec, |r| r.volume_rel_diff.abs())
+    }
+
+    /// Worst excursion of the case's values out of [0, 1]: `max(-min, max - 1, 0)`.
+    pub fn check_bounds(&self, spec: TolSpec) -> Check {
+        self.worst("bounds", spec, |r| {
+            (-r.min_case).max(r.max_case - 1.0).max(0.0)
+        })
+    }
+
+    /// Worst excursion of the case's values beyond the range of the reference's values at
+    /// the same time: `max(min_ref - min_case, max_case - max_ref, 0)`.
+    pub fn check_bounds_vs_ref(&self, spec: TolSpec) -> Check {
+        self.worst("bounds_excess_over_ref", spec, |r| {
+            (r.min_ref - r.min_case)
+                .max(r.max_case - r.max_ref)
+                .max(0.0)
+        })
+    }
+
+    /// Worst relative change of the case's `sum(a V)` from the first common write time.
+    pub fn check_conservation(&self, spec: TolSpec) -> Check {
+        let v0 = self.rows[0].volume_case;
+        self.worst("conservation", spec, |r| rel_diff(r.volume_case, v0).abs())
+    }
+
+    /// The comparison as a text table, one line per write time.
+    pub fn table(&self) -> String {
+        let mut s = format!(
+            "{:>10} {:>12} {:>12} {:>14} {:>14} {:>12} {:>12} {:>12} {:>12}\n",
+            "time",
+            "mean|diff|",
+            "max|diff|",
+            "volume(case)",
+            "volume(ref)",
+            "rel.vol.diff",
+            "min(case)",
+            "max(case)",
+            "min(ref)"
+        );
+        for r in &self.rows {
+            let _ = writeln!(
+                s,
+                "{:>10} {:>12.4e} {:>12.4e} {:>14.7e} {:>14.7e} {:>12.4e} {:>12.4e} {:>12.8} {:>12.4e}",
+                r.time.name,
+                r.mean_abs_diff,
+                r.max_abs_diff,
+                r.volume_case,
+                r.volume_ref,
+                r.volume_rel_diff,
+                r.min_case,
+                r.max_case,
+                r.min_ref
+            );
+        }
+        s
+    }
+
+    /// Writes the comparison as CSV, one row per write time.
+    pub fn write_csv(&self, path: &Path) -> Result<()> {
+        let mut s = String::from(
+            "time,mean_abs_diff,max_abs_diff,volume_case,volume_ref,volume_rel_diff,\
+             min_case,max_case,min_ref,max_ref\n",
+        );
+        for r in &self.rows {
+            let _ = writeln!(
+                s,
+                "{},{},{},{},{},{},{},{},{},{}",
+                r.time.name,
+                r.mean_abs_diff,
+                r.max_abs_diff,
+                r.volume_case,
+                r.volume_ref,
+                r.volume_rel_diff,
+                r.min_case,
+                r.max_case,
+                r.min_ref,
+                r.max_ref
+            );
+        }
+        std::fs::write(path, s).map_err(|e| Error::io(path, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn t0() -> TimeDir {
+        TimeDir {
+            name: "0".into(),
+            value: 0.0,
+        }
+    }
+
+    #[test]
+    fn volume_weighted_mean() {
+        let v = [1.0, 3.0];
+        let s = field_stats(t0(), &[1.0, 0.5], &[0.0, 0.5], &v);
+        assert_eq!(s.mean_abs_diff, 0.25);
+        assert_eq!(s.max_abs_diff, 1.0);
+        assert_eq!(s.volume_case, 2.5);
+        assert_eq!(s.volume_ref, 1.5);
+        assert!((s.volume_rel_diff - 2.0 / 3.0).abs() < 1e-15);
+        assert_eq!((s.min_case, s.max_case), (0.5, 1.0));
+        let s = field_stats(t0(), &[0.0, 0.0], &[0.0, 0.0], &v);
+        assert_eq!((s.mean_abs_diff, s.volume_rel_diff), (0.0, 0.0));
+    }
+
+    #[test]
+    fn checks_over_rows() {
+        let mut rows = vec![field_stats(t0(), &[1.0, 0.0], &[1.0, 0.0], &[1.0, 1.0])];
+        let t1 = TimeDir {
+            name: "0.5".into(),
+            value: 0.5,
+        };
+        rows.push(field_stats(
+            t1,
+            &[1.0 + 1e-7, -2e-6],
+            &[1.0, 0.0],
+            &[1.0, 1.0],
+        ));
+        let c = FieldComparison {
+            field: "alpha.water".into(),
+            n_cells: 2,
+            rows,
+            only_case: vec![],
+            only_ref: vec![],
+        };
+        let b = c.check_bounds("1e-6".parse().unwrap());
+        assert_eq!(b.name, "alpha.water.bounds[all]");
+        assert!((b.measured - 2e-6).abs() < 1e-18 && !b.passed());
+        assert!(c.check_mean("1e-4:0.2".parse().unwrap()).passed());
+        assert!(!c.check_mean("1e-7".parse().unwrap()).passed());
+        assert!(c.check_volume("1e-3".parse().unwrap()).passed());
+        let k = c.check_conservation("1e-9".parse().unwrap());
+        assert!((k.measured - 1.9e-6).abs() < 1e-12, "{k}");
+        let r = c.check_bounds_vs_ref("0".parse().unwrap());
+        assert!((r.measured - 2e-6).abs() < 1e-18, "{r}");
+        assert!(c.table().lines().count() == 3);
+    }
+}

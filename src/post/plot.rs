@@ -1,0 +1,274 @@
+//! PNG plot of front position and column height against time.
+//!
+//! Text is drawn with plotters' pure-Rust `ab_glyph` backend from a TrueType font file read
+//! at run time (Debian package `fonts-dejavu-core`, or `--font`).
+
+use super::error::{Error, Result};
+use super::front::{FrontSample, Scaling, XyData};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// Font files tried in turn when none is given.
+pub const FONT_CANDIDATES: &[&str] = &[
+    "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/TTF/DejaVuSans.ttf",
+    "/usr/share/fonts/dejavu/DejaVuSans.ttf",
+    "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
+    "/usr/share/fonts/truetype/freefont/FreeSans.ttf",
+];
+
+/// Name the font is registered under.
+const FAMILY: &str = "sans-serif";
+
+/// Loads a TrueType font for the plot text: `path`, else the environment variable
+/// `FOAMCOMPARE_FONT`, else the first of [`FONT_CANDIDATES`] that exists.
+pub fn load_font(path: Option<&Path>) -> Result<PathBuf> {
+    let chosen = match path {
+        Some(p) => p.to_path_buf(),
+        None => match std::env::var_os("FOAMCOMPARE_FONT") {
+            Some(p) => PathBuf::from(p),
+            None => FONT_CANDIDATES
+                .iter()
+                .map(PathBuf::from)
+                .find(|p| p.is_file())
+                .ok_or_else(|| Error::Missing {
+                    path: PathBuf::from(FONT_CANDIDATES[0]),
+                    msg: "no TrueType font found for the plot text: install the Debian \
+                          package fonts-dejavu-core, or pass --font FILE.ttf"
+                        .into(),
+                })?,
+        },
+    };
+    let bytes = std::fs::read(&chosen).map_err(|e| Error::io(&chosen, e))?;
+    // plotters keeps fonts for the life of the program.
+    let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    plotters::style::register_font(FAMILY, FontStyle::Normal, bytes)
+        .map_err(|_| Error::Invalid(format!("{}: not a usable TrueType font", chosen.display())))?;
+    Ok(chosen)
+}
+
+/// One solver's results.
+#[derive(Debug, Clone, Copy)]
+pub struct PlotSeries<'a> {
+    /// Legend label.
+    pub label: &'a str,
+    /// The samples.
+    pub samples: &'a [FrontSample],
+}
+
+/// What to draw.
+#[derive(Debug, Clone)]
+pub struct FrontPlot<'a> {
+    /// Title above the plots.
+    pub title: String,
+    /// Solvers, drawn in this order.
+    pub series: Vec<PlotSeries<'a>>,
+    /// Scales of the column; plots are dimensionless when `dimensionless` is set.
+    pub scaling: Scaling,
+    /// Dimensionless axes (`Z` vs `T`, `H` vs `tau`) instead of metres and seconds.
+    pub dimensionless: bool,
+    /// Experimental front `Z(T)`, drawn as points when dimensionless.
+    pub mm_front: Option<&'a XyData>,
+    /// Experimental height `H(tau)`, drawn as points when dimensionless.
+    pub mm_height: Option<&'a XyData>,
+}
+
+const COLOURS: [RGBColor; 4] = [
+    RGBColor(0, 90, 200),
+    RGBColor(220, 50, 30),
+    RGBColor(0, 150, 60),
+    RGBColor(150, 0, 150),
+];
+
+struct Panel<'a> {
+    caption: String,
+    legend: SeriesLabelPosition,
+    x_label: String,
+    y_label: String,
+    lines: Vec<(&'a str, Vec<(f64, f64)>)>,
+    points: Option<(String, Vec<(f64, f64)>)>,
+}
+
+fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
+    Error::Plot {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    }
+}
+
+/// Draws front (top) and height (bottom) against time into the PNG `path`.
+///
+/// Call [`load_font`] first.
+pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
+    let s = plot.scaling;
+    let nd = plot.dimensionless;
+    // "Martin & Moyce (1952) Phil. Trans. ..." -> "Martin & Moyce (1952)"
+    let mm_label = |d: &XyData| {
+        d.comments
+            .first()
+            .map(|c| match c.find(')') {
+                Some(k) => c[..=k].to_string(),
+                None => c.split(',').next().unwrap_or(c).trim().to_string(),
+            })
+            .filter(|c| !c.is_empty())
+            .unwrap_or_else(|| "experiment".to_string())
+    };
+    let front_panel = Panel {
+        caption: "Water front along the floor".into(),
+        legend: SeriesLabelPosition::LowerRight,
+        x_label: if nd {
+            format!("T = n t √(g/a),  n² = h₀/a = {:.3}", s.n2())
+        } else {
+            "t [s]".into()
+        },
+        y_label: if nd {
+            format!("Z = x/a,  a = {:.4} m", s.a)
+        } else {
+            "front x [m]".into()
+        },
+        lines: plot
+            .series
+            .iter()
+            .map(|ser| {
+                let pts = ser
+                    .samples
+                    .iter()
+                    .filter_map(|p| {
+                        let t = p.time.value;
+                        p.front
+                            .map(|x| if nd { (s.big_t(t), s.z(x)) } else { (t, x) })
+                    })
+                    .collect();
+                (ser.label, pts)
+            })
+            .collect(),
+        points: plot
+            .mm_front
+            .filter(|_| nd)
+            .map(|d| (mm_label(d), d.points.clone())),
+    };
+    let height_panel = Panel {
+        caption: "Liquid column height at the wall".into(),
+        legend: SeriesLabelPosition::UpperRight,
+        x_label: if nd {
+            "τ = t √(g/a)".into()
+        } else {
+            "t [s]".into()
+        },
+        y_label: if nd {
+            format!("H = η/h₀,  h₀ = {:.4} m", s.h0)
+        } else {
+            "height η [m]".into()
+        },
+        lines: plot
+            .series
+            .iter()
+            .map(|ser| {
+                let pts = ser
+                    .samples
+                    .iter()
+                    .filter_map(|p| {
+                        let t = p.time.value;
+                        p.height
+                            .map(|h| if nd { (s.tau(t), s.big_h(h)) } else { (t, h) })
+                    })
+                    .collect();
+                (ser.label, pts)
+            })
+            .collect(),
+        points: plot
+            .mm_height
+            .filter(|_| nd)
+            .map(|d| (mm_label(d), d.points.clone())),
+    };
+
+    let root = BitMapBackend::new(path, (1000, 1200)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| plot_err(path, e))?;
+    let root = root
+        .titled(&plot.title, (FAMILY, 26))
+        .map_err(|e| plot_err(path, e))?;
+    let areas = root.split_evenly((2, 1));
+    for (area, panel) in areas.iter().zip([front_panel, height_panel]) {
+        draw_panel(area, &panel).map_err(|e| plot_err(path, e))?;
+    }
+    root.present().map_err(|e| plot_err(path, e))?;
+    Ok(())
+}
+
+/// Draws one panel; errors as text.
+fn draw_panel(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    p: &Panel,
+) -> std::result::Result<(), String> {
+    let all = p
+        .lines
+        .iter()
+        .flat_map(|l| l.1.iter())
+        .chain(p.points.iter().flat_map(|d| d.1.iter()));
+    let (mut x_max, mut y_max) = (0.0f64, 0.0f64);
+    for &(x, y) in all {
+        if x.is_finite() && y.is_finite() {
+            x_max = x_max.max(x);
+            y_max = y_max.max(y);
+        }
+    }
+    let x_max = if x_max > 0.0 { x_max * 1.05 } else { 1.0 };
+    let y_max = if y_max > 0.0 { y_max * 1.1 } else { 1.0 };
+    let mut chart = ChartBuilder::on(area)
+        .caption(&p.caption, (FAMILY, 22))
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..x_max, 0.0..y_max)
+        .map_err(erase)?;
+    chart
+        .configure_mesh()
+        .x_desc(&p.x_label)
+        .y_desc(&p.y_label)
+        .label_style((FAMILY, 16))
+        .axis_desc_style((FAMILY, 18))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(erase)?;
+    for (k, (label, pts)) in p.lines.iter().enumerate() {
+        let c = COLOURS[k % COLOURS.len()];
+        chart
+            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
+            .map_err(erase)?
+            .label(*label)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        if k % 2 == 0 {
+            chart
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
+                .map_err(erase)?;
+        } else {
+            chart
+                .draw_series(pts.iter().map(|&q| Cross::new(q, 5, c.stroke_width(2))))
+                .map_err(erase)?;
+        }
+    }
+    if let Some((label, pts)) = &p.points {
+        chart
+            .draw_series(
+                pts.iter()
+                    .map(|&q| TriangleMarker::new(q, 6, BLACK.filled())),
+            )
+            .map_err(erase)?
+            .label(label.as_str())
+            .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(p.legend.clone())
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FAMILY, 16))
+        .draw()
+        .map_err(erase)?;
+    Ok(())
+}
+
+/// A drawing error as text.
+fn erase(e: impl std::fmt::Display) -> String {
+    e.to_string()
+}
