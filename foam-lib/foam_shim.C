@@ -187,6 +187,22 @@ struct FoamCase
 };
 
 
+namespace
+{
+// continuityErrs.H: the volume-weighted continuity error of the step, accumulated.
+void printContinuityErrors(FoamCase& c, const volScalarField& contErr)
+{
+    const scalar dt = c.runTime->deltaTValue();
+    const scalar sumLocalContErr = dt*mag(contErr)().weightedAverage(c.mesh->V()).value();
+    const scalar globalContErr = dt*contErr.weightedAverage(c.mesh->V()).value();
+    c.cumulativeContErrIO->value() += globalContErr;
+    Info<< "time step continuity errors : sum local = " << sumLocalContErr
+        << ", global = " << globalContErr
+        << ", cumulative = " << c.cumulativeContErrIO->value() << endl;
+}
+} // namespace
+
+
 extern "C" {
 
 const char* foam_last_error(void)
@@ -406,17 +422,7 @@ int foam_open(int argc, char** argv, FoamCase** out)
             geometricZeroField(),
             *c->pimple
         );
-        {
-            volScalarField contErr(fvc::div(phi));
-            scalar sumLocalContErr = runTime.deltaTValue()*
-                mag(contErr)().weightedAverage(mesh.V()).value();
-            scalar globalContErr = runTime.deltaTValue()*
-                contErr.weightedAverage(mesh.V()).value();
-            c->cumulativeContErrIO->value() += globalContErr;
-            Info<< "time step continuity errors : sum local = " << sumLocalContErr
-                << ", global = " << globalContErr
-                << ", cumulative = " << c->cumulativeContErrIO->value() << endl;
-        }
+        printContinuityErrors(*c, fvc::div(phi));
 
         c->turbulence->validate();
         c->casePath = runTime.path();
@@ -865,17 +871,7 @@ int foam_momentum_pressure(FoamCase* c)
                 }
             }
 
-            {
-                volScalarField contErr(fvc::div(phi) + fvc::ddt(eps));
-                scalar sumLocalContErr = runTime.deltaTValue()*
-                    mag(contErr)().weightedAverage(mesh.V()).value();
-                scalar globalContErr = runTime.deltaTValue()*
-                    contErr.weightedAverage(mesh.V()).value();
-                c->cumulativeContErrIO->value() += globalContErr;
-                Info<< "time step continuity errors : sum local = " << sumLocalContErr
-                    << ", global = " << globalContErr
-                    << ", cumulative = " << c->cumulativeContErrIO->value() << endl;
-            }
+            printContinuityErrors(*c, fvc::div(phi) + fvc::ddt(eps));
 
             p == p_rgh + rho*gh;
 

@@ -28,12 +28,22 @@ impl TimeControls {
     pub fn read(case: &Case) -> Result<TimeControls> {
         let get = |k: &str| case.control_dict_entry(k).map_err(Error::from);
         let c = TimeControls {
-            adjust_time_step: typed::<bool>(CONTROL_DICT, "adjustTimeStep", get("adjustTimeStep")?)?.unwrap_or(false),
+            adjust_time_step: typed::<bool>(
+                CONTROL_DICT,
+                "adjustTimeStep",
+                get("adjustTimeStep")?,
+            )?
+            .unwrap_or(false),
             max_co: typed::<f64>(CONTROL_DICT, "maxCo", get("maxCo")?)?.unwrap_or(1.0),
             max_alpha_co: required(CONTROL_DICT, "maxAlphaCo", get("maxAlphaCo")?, "1")?,
-            max_delta_t: typed::<f64>(CONTROL_DICT, "maxDeltaT", get("maxDeltaT")?)?.unwrap_or(GREAT),
+            max_delta_t: typed::<f64>(CONTROL_DICT, "maxDeltaT", get("maxDeltaT")?)?
+                .unwrap_or(GREAT),
         };
-        for (key, v) in [("maxCo", c.max_co), ("maxAlphaCo", c.max_alpha_co), ("maxDeltaT", c.max_delta_t)] {
+        for (key, v) in [
+            ("maxCo", c.max_co),
+            ("maxAlphaCo", c.max_alpha_co),
+            ("maxDeltaT", c.max_delta_t),
+        ] {
             if v <= 0.0 {
                 return Err(Error::input(
                     CONTROL_DICT,
@@ -87,7 +97,13 @@ pub struct CourantNumbers {
 }
 
 /// Flow and interface Courant numbers (interface cells: 0.01 <= alpha1 <= 0.99).
-pub fn courant_numbers(mesh: &Mesh, phi: &[f64], alpha: &[f64], dt: f64, work: &mut Vec<f64>) -> CourantNumbers {
+pub fn courant_numbers(
+    mesh: &Mesh,
+    phi: &[f64],
+    alpha: &[f64],
+    dt: f64,
+    work: &mut Vec<f64>,
+) -> CourantNumbers {
     work.resize(mesh.n_cells, 0.0);
     sum_mag_phi(mesh, phi, work);
     let (mean, max) = courant_of(mesh, work, dt);
@@ -110,7 +126,11 @@ pub fn courant_numbers(mesh: &Mesh, phi: &[f64], alpha: &[f64], dt: f64, work: &
 
 /// Print the Courant lines as interFoam does.
 pub fn print_courant(co: &CourantNumbers, with_alpha: bool) {
-    println!("Courant Number mean: {} max: {}", fmt_g(co.mean), fmt_g(co.max));
+    println!(
+        "Courant Number mean: {} max: {}",
+        fmt_g(co.mean),
+        fmt_g(co.max)
+    );
     if with_alpha {
         println!(
             "Interface Courant Number mean: {} max: {}",

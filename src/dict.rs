@@ -89,7 +89,12 @@ pub fn typed<T: EntryType>(file: &str, key: &str, text: Option<String>) -> Resul
 }
 
 /// A required entry; `example` is a sensible value for the fix message.
-pub fn required<T: EntryType>(file: &str, key: &str, text: Option<String>, example: &str) -> Result<T> {
+pub fn required<T: EntryType>(
+    file: &str,
+    key: &str,
+    text: Option<String>,
+    example: &str,
+) -> Result<T> {
     typed(file, key, text)?.ok_or_else(|| {
         let (dict, leaf) = split_key(key);
         Error::input(
@@ -105,7 +110,11 @@ pub fn required<T: EntryType>(file: &str, key: &str, text: Option<String>, examp
 /// read like OpenFOAM's.
 pub fn fmt_g(x: f64) -> String {
     if x == 0.0 {
-        return if x.is_sign_negative() { "-0".into() } else { "0".into() };
+        return if x.is_sign_negative() {
+            "-0".into()
+        } else {
+            "0".into()
+        };
     }
     if !x.is_finite() {
         return format!("{x}");
@@ -166,8 +175,16 @@ mod tests {
         let m = e.to_string();
         assert!(m.contains("system/fvSolution") && m.contains("nAlphaCorr") && m.contains("fix"));
         let e = required::<f64>("system/controlDict", "maxAlphaCo", None, "1").unwrap_err();
-        assert!(e.to_string().contains("add `maxAlphaCo 1;` to system/controlDict"));
-        let e = required::<i64>("system/fvSolution", "solvers/\"alpha.water.*\"/nLimiterIter", None, "3").unwrap_err();
+        assert!(e
+            .to_string()
+            .contains("add `maxAlphaCo 1;` to system/controlDict"));
+        let e = required::<i64>(
+            "system/fvSolution",
+            "solvers/\"alpha.water.*\"/nLimiterIter",
+            None,
+            "3",
+        )
+        .unwrap_err();
         assert!(e
             .to_string()
             .contains("add `nLimiterIter 3;` to the `solvers/\"alpha.water.*\"` dictionary of system/fvSolution"));

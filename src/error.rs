@@ -28,7 +28,12 @@ pub enum Error {
 
 impl Error {
     /// An input error.
-    pub fn input(file: &str, key: &str, problem: impl Into<String>, fix: impl Into<String>) -> Self {
+    pub fn input(
+        file: &str,
+        key: &str,
+        problem: impl Into<String>,
+        fix: impl Into<String>,
+    ) -> Self {
         Error::Input {
             file: file.to_string(),
             key: key.to_string(),

@@ -2,10 +2,13 @@
 //! foam-lib/) solves momentum and pressure; the three-phase VOF is computed here in Rust;
 //! LIGGGHTS 3.8 (liggghts-bridge) moves the particles.
 
+#[allow(clippy::needless_range_loop)]
 pub mod courant;
 pub mod dict;
 pub mod error;
 pub mod foam;
-pub mod solver;
-pub mod vof;
 pub mod post;
+pub mod solver;
+// Face and cell loops index several parallel arrays at once, as OpenFOAM's forAll does.
+#[allow(clippy::needless_range_loop)]
+pub mod vof;

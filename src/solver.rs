@@ -6,7 +6,9 @@ use std::io::IsTerminal;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::courant::{courant_numbers, print_courant, set_delta_t, set_initial_delta_t, TimeControls};
+use crate::courant::{
+    courant_numbers, print_courant, set_delta_t, set_initial_delta_t, TimeControls,
+};
 use crate::error::Result;
 use crate::foam::{self, Case};
 use crate::vof::{AlphaEqn, Porosity};
@@ -73,7 +75,13 @@ pub fn run(args: &[String]) -> Result<()> {
         println!("Time = {}\n", case.time_name());
 
         while case.pimple_loop()? {
-            vof.solve(&mut case, Porosity { old: &eps, new: &eps })?;
+            vof.solve(
+                &mut case,
+                Porosity {
+                    old: &eps,
+                    new: &eps,
+                },
+            )?;
             case.mixture_correct()?;
             case.momentum_pressure()?;
         }

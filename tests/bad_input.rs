@@ -17,7 +17,10 @@ fn snapshot(case: &Path) -> Vec<(String, Vec<u8>)> {
             for f in std::fs::read_dir(e.path()).unwrap() {
                 let f = f.unwrap();
                 if f.file_type().unwrap().is_file() {
-                    out.push((format!("{name}/{}", f.file_name().to_string_lossy()), std::fs::read(f.path()).unwrap()));
+                    out.push((
+                        format!("{name}/{}", f.file_name().to_string_lossy()),
+                        std::fs::read(f.path()).unwrap(),
+                    ));
                 }
             }
             out.push((name, Vec::new()));
@@ -44,7 +47,11 @@ fn check_bad(edit: impl FnOnce(&Path), expect: &[&str]) {
     for e in expect {
         assert!(stderr.contains(e), "the error names `{e}`");
     }
-    assert_eq!(snapshot(&case), before, "no time directory written or changed");
+    assert_eq!(
+        snapshot(&case),
+        before,
+        "no time directory written or changed"
+    );
 }
 
 fn edit_file(case: &Path, file: &str, from: &str, to: &str) {
@@ -61,19 +68,32 @@ fn missing_case_folder() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1));
     assert!(!stderr.contains("panicked"));
-    assert!(stderr.contains("noSuchCase") && stderr.contains("fix:"), "{stderr}");
+    assert!(
+        stderr.contains("noSuchCase") && stderr.contains("fix:"),
+        "{stderr}"
+    );
     assert!(!tmp.path().join("noSuchCase").exists());
 }
 
 #[test]
 fn missing_field_file() {
-    check_bad(|c| std::fs::remove_file(c.join("0/p_rgh")).unwrap(), &["0/p_rgh"]);
+    check_bad(
+        |c| std::fs::remove_file(c.join("0/p_rgh")).unwrap(),
+        &["0/p_rgh"],
+    );
 }
 
 #[test]
 fn malformed_dictionary_entry() {
     check_bad(
-        |c| edit_file(c, "system/fvSolution", "nAlphaCorr      2;", "nAlphaCorr      two;"),
+        |c| {
+            edit_file(
+                c,
+                "system/fvSolution",
+                "nAlphaCorr      2;",
+                "nAlphaCorr      two;",
+            )
+        },
         &["system/fvSolution", "nAlphaCorr", "two"],
     );
 }
@@ -81,7 +101,14 @@ fn malformed_dictionary_entry() {
 #[test]
 fn malformed_control_dict_entry() {
     check_bad(
-        |c| edit_file(c, "system/controlDict", "deltaT          0.001;", "deltaT          0.0o1;"),
+        |c| {
+            edit_file(
+                c,
+                "system/controlDict",
+                "deltaT          0.001;",
+                "deltaT          0.0o1;",
+            )
+        },
         &["controlDict", "deltaT"],
     );
 }
@@ -113,7 +140,12 @@ fn unsupported_alpha_boundary_condition() {
                 "type            constantAlphaContactAngle; theta0 70; limit gradient; value uniform 0;",
             )
         },
-        &["0/alpha.water", "boundaryField/leftWall/type", "constantAlphaContactAngle", "zeroGradient"],
+        &[
+            "0/alpha.water",
+            "boundaryField/leftWall/type",
+            "constantAlphaContactAngle",
+            "zeroGradient",
+        ],
     );
 }
 

@@ -27,15 +27,33 @@ fn dam_break_matches_interfoam() {
 
     let case = Case::open(&ours).unwrap();
     let geometry = case.geometry().unwrap();
-    let cmp = compare_cases(&case, &Case::open(&reference).unwrap(), "alpha.water", &geometry).unwrap();
+    let cmp = compare_cases(
+        &case,
+        &Case::open(&reference).unwrap(),
+        "alpha.water",
+        &geometry,
+    )
+    .unwrap();
     println!("{}", cmp.table());
     assert_eq!(cmp.rows.len(), 21, "write times 0, 0.05, ..., 1");
-    assert!(cmp.only_case.is_empty() && cmp.only_ref.is_empty(), "same write times");
+    assert!(
+        cmp.only_case.is_empty() && cmp.only_ref.is_empty(),
+        "same write times"
+    );
 
     let checks = [
-        cmp.check_mean(TolSpec { tol: 1e-4, t_max: Some(0.2) }),
-        cmp.check_mean(TolSpec { tol: 3e-2, t_max: None }),
-        cmp.check_volume(TolSpec { tol: 1e-3, t_max: None }),
+        cmp.check_mean(TolSpec {
+            tol: 1e-4,
+            t_max: Some(0.2),
+        }),
+        cmp.check_mean(TolSpec {
+            tol: 3e-2,
+            t_max: None,
+        }),
+        cmp.check_volume(TolSpec {
+            tol: 1e-3,
+            t_max: None,
+        }),
     ];
     for c in &checks {
         println!("{c}");
@@ -47,8 +65,16 @@ fn dam_break_matches_interfoam() {
     // that is interFoam's algorithm; what must hold is that ours is as bounded as
     // interFoam's: worst excursion equal to interFoam's within 1e-6.
     let excursion = |mn: f64, mx: f64| (-mn).max(mx - 1.0).max(0.0);
-    let ours_worst = cmp.rows.iter().map(|r| excursion(r.min_case, r.max_case)).fold(0.0, f64::max);
-    let ref_worst = cmp.rows.iter().map(|r| excursion(r.min_ref, r.max_ref)).fold(0.0, f64::max);
+    let ours_worst = cmp
+        .rows
+        .iter()
+        .map(|r| excursion(r.min_case, r.max_case))
+        .fold(0.0, f64::max);
+    let ref_worst = cmp
+        .rows
+        .iter()
+        .map(|r| excursion(r.min_ref, r.max_ref))
+        .fold(0.0, f64::max);
     println!("worst excursion out of [0, 1]: ours {ours_worst:.3e}, interFoam {ref_worst:.3e}");
     assert!((ours_worst - ref_worst).abs() <= 1e-6);
 }

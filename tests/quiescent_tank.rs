@@ -28,12 +28,22 @@ fn quiescent_tank_stays_at_rest() {
     let mut worst_dv: f64 = 0.0;
     for t in &times {
         let alpha = case.scalar_field(t, "alpha.water", n).unwrap();
-        let vol: f64 = alpha.iter().zip(&geometry.volumes).map(|(a, v)| a * v).sum();
+        let vol: f64 = alpha
+            .iter()
+            .zip(&geometry.volumes)
+            .map(|(a, v)| a * v)
+            .sum();
         let v0 = *v0.get_or_insert(vol);
         worst_dv = worst_dv.max(((vol - v0) / v0).abs());
         if t.value > 0.0 {
-            let u = read_field(&case.field_path(t, "U")).unwrap().vectors(n).unwrap();
-            let max_u = u.iter().map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt()).fold(0.0, f64::max);
+            let u = read_field(&case.field_path(t, "U"))
+                .unwrap()
+                .vectors(n)
+                .unwrap();
+            let max_u = u
+                .iter()
+                .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
+                .fold(0.0, f64::max);
             worst_u = worst_u.max(max_u);
         }
     }

@@ -15,7 +15,7 @@
 
 use cfdem_vof::post::case::Case;
 use cfdem_vof::post::check::{Check, TolSpec};
-use cfdem_vof::post::front::{self, Axis, FloorLines, FrontSample, Scaling};
+use cfdem_vof::post::front::{self, Axis, DamBreakLines, FrontSample, Scaling};
 use cfdem_vof::post::{metrics, plot, Error, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -42,7 +42,8 @@ enum Command {
     /// Compare a scalar field of two runs on the same mesh at every common write time:
     /// volume-weighted mean |a-b|, liquid volume sum(a V), min and max.
     Fields(FieldsArgs),
-    /// Water-front position along the floor and column height at the wall, for every
+    /// Water front (leading edge of the liquid: the furthest alpha = 0.5 crossing from the
+    /// wall along any horizontal row of cells) and column height at the wall, for every
     /// write time; plot against time, with Martin & Moyce (1952) data when given.
     Front(FrontArgs),
 }
@@ -103,13 +104,14 @@ struct FrontArgs {
     /// Martin & Moyce height data, columns tau,H (tau = t sqrt(g/a), H = eta/(n^2 a)).
     #[arg(long, value_name = "CSV")]
     mm_height: Option<PathBuf>,
-    /// Axis the front runs along.
+    /// Axis the front runs along (rows of cells are lines along it).
     #[arg(long, value_enum, default_value = "x")]
     horizontal: Axis,
     /// Vertical axis [default: the direction of constant/g, else y].
     #[arg(long, value_enum)]
     vertical: Option<Axis>,
-    /// Column width a [m] [default: the front at the first write time].
+    /// Column width a [m] [default: the front at the first write time, i.e. the column's
+    /// widest row].
     #[arg(long, value_name = "M")]
     column_width: Option<f64>,
     /// Column height h0 [m] [default: the height at the first write time].
@@ -192,7 +194,8 @@ fn run_fields(a: &FieldsArgs) -> Result<Vec<Check>> {
     }
     out!("{}", cmp.table().trim_end());
     let excursion = |mn: f64, mx: f64| (-mn).max(mx - 1.0).max(0.0);
-    let worst = |f: &dyn Fn(&metrics::FieldStats) -> f64| cmp.rows.iter().map(f).fold(0.0, f64::max);
+    let worst =
+        |f: &dyn Fn(&metrics::FieldStats) -> f64| cmp.rows.iter().map(f).fold(0.0, f64::max);
     out!(
         "INFO {}.excursion_out_of_[0,1] case={:e} reference={:e} (worst over the write times)",
         a.field,
@@ -261,7 +264,7 @@ fn run_front(a: &FrontArgs) -> Result<Vec<Check>> {
             .filter(|&g| g > 0.0)
             .unwrap_or(9.81),
     };
-    let lines = FloorLines::new(&geometry.centres, a.horizontal, vertical)?;
+    let lines = DamBreakLines::new(&geometry.centres, a.horizontal, vertical)?;
     let samples = front::front_series(&case, &a.field, &geometry, &lines)?;
     let ref_samples = match &reference {
         Some(r) => Some(front::front_series(r, &a.field, &geometry, &lines)?),
@@ -273,7 +276,7 @@ fn run_front(a: &FrontArgs) -> Result<Vec<Check>> {
         Some(w) => w,
         None => first.front.filter(|&w| w > 0.0).ok_or_else(|| {
             Error::Invalid(format!(
-                "{}: no liquid on the floor at the first write time {}: cannot find the \
+                "{}: no liquid at the first write time {}: cannot find the \
                  column width, pass --column-width",
                 a.case.display(),
                 first.time.name
@@ -294,7 +297,7 @@ fn run_front(a: &FrontArgs) -> Result<Vec<Check>> {
     let scaling = Scaling { a: width, h0, g };
     let (n_rows, n_cols) = lines.counts();
     out!(
-        "foamCompare front: {}, field {}, horizontal {} vertical {}: {} floor row(s), {} wall \
+        "foamCompare front: {}, field {}, horizontal {} vertical {}: {} horizontal row(s), {} wall \
          column(s), wall at {} = {:.6} m, floor at {} = {:.6} m",
         a.case.display(),
         a.field,

@@ -68,7 +68,9 @@ pub fn load() -> Result<()> {
             errors.join("; ")
         ))
     });
-    r.as_ref().map(|_| ()).map_err(|e| FoamError { message: e.clone() })
+    r.as_ref()
+        .map(|_| ())
+        .map_err(|e| FoamError { message: e.clone() })
 }
 
 /// The loaded shim; only called once a [`Case`] exists or after [`load`] succeeded.
@@ -400,12 +402,25 @@ impl Case {
     }
 
     /// Upwind value coefficients (face value = vic*cell + vbc) of alpha1 on a patch.
-    pub fn alpha1_value_coeffs(&mut self, patchi: usize, vic: &mut [f64], vbc: &mut [f64]) -> Result<()> {
+    pub fn alpha1_value_coeffs(
+        &mut self,
+        patchi: usize,
+        vic: &mut [f64],
+        vbc: &mut [f64],
+    ) -> Result<()> {
         let n = self.mesh.patches[patchi].size;
-        assert!(vic.len() == n && vbc.len() == n, "coefficient buffers must have the patch size");
+        assert!(
+            vic.len() == n && vbc.len() == n,
+            "coefficient buffers must have the patch size"
+        );
         // SAFETY: buffers hold the patch size.
         check(unsafe {
-            sh().foam_alpha1_value_coeffs(self.ptr(), patchi as c_int, vic.as_mut_ptr(), vbc.as_mut_ptr())
+            sh().foam_alpha1_value_coeffs(
+                self.ptr(),
+                patchi as c_int,
+                vic.as_mut_ptr(),
+                vbc.as_mut_ptr(),
+            )
         })
     }
 
@@ -479,7 +494,12 @@ impl Case {
     /// Velocity (cells).
     pub fn u(&self) -> &[[f64; 3]] {
         // SAFETY: n_cells vectors.
-        unsafe { slice(sh().foam_U(self.ptr()) as *const [f64; 3], self.mesh.n_cells) }
+        unsafe {
+            slice(
+                sh().foam_U(self.ptr()) as *const [f64; 3],
+                self.mesh.n_cells,
+            )
+        }
     }
 
     /// Mass flux rhoPhi, internal faces (writable).
@@ -547,7 +567,9 @@ impl Case {
         let f = CString::new(field).expect("field name without NUL");
         let k = CString::new(key).expect("key without NUL");
         // SAFETY: valid strings and buffer.
-        self.lookup(|b, n| unsafe { sh().foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n) })
+        self.lookup(|b, n| unsafe {
+            sh().foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n)
+        })
     }
 
     /// An entry of system/controlDict, as text.
@@ -563,7 +585,15 @@ impl Case {
         let n = CString::new(name).expect("name without NUL");
         let mut buf = vec![0 as c_char; 1024];
         // SAFETY: valid strings and buffer.
-        check(unsafe { sh().foam_scheme(self.ptr(), k.as_ptr(), n.as_ptr(), buf.as_mut_ptr(), buf.len() as c_int) })?;
+        check(unsafe {
+            sh().foam_scheme(
+                self.ptr(),
+                k.as_ptr(),
+                n.as_ptr(),
+                buf.as_mut_ptr(),
+                buf.len() as c_int,
+            )
+        })?;
         Ok(cstr(buf.as_ptr()))
     }
 

@@ -2,21 +2,26 @@
 //!
 //! From the cell centres only (no mesh topology):
 //!
-//! * the *bottom layer* is the layer of cells with the smallest vertical coordinate; it is
-//!   split into *rows* along the horizontal axis (one row per transverse position, a single
-//!   row in 2D);
+//! * a *row* is a horizontal line of cells: the cells with the same vertical coordinate
+//!   (and, in 3D, the same third coordinate), sorted along the horizontal axis; every
+//!   layer of the mesh is split into rows, not only the bottom one;
 //! * the *wall layer* is the layer of cells with the smallest horizontal coordinate; it is
 //!   split into *columns* along the vertical axis.
 //!
 //! Along a line of cells, liquid ends where the phase fraction drops from `>= 0.5` to
 //! `< 0.5` between two neighbouring cells (position interpolated linearly between their
 //! centres), or at a cell with `alpha >= 0.5` followed by a hole in the mesh (an obstacle)
-//! or by the end of the line (position: that cell's centre plus half its width).
+//! or by the end of the line (position: that cell's centre plus half its width). A line
+//! goes on past a hole: the cells beyond it are part of the same line.
 //!
-//! * **front** = the furthest such position along the rows, measured from the wall
-//!   (the wall is half a cell before the first cell centre), the largest over the rows;
-//! * **height** = the first such position going up the columns, measured from the floor,
-//!   0 if the lowest cell is dry, the largest over the columns.
+//! * **front** = the leading edge of the liquid: in every row the *last* place where
+//!   liquid ends (the furthest 0.5-crossing from the wall, the row's end if its last cell
+//!   is wet), measured from the wall at the smallest horizontal coordinate (half a cell
+//!   before the first cell centre); the largest over all rows, i.e. over all vertical
+//!   positions (and all transverse positions in 3D). Liquid that runs over an obstacle,
+//!   a surge that climbs the far wall or a detached drop therefore all count;
+//! * **height** = the first such position going up the wall columns, measured from the
+//!   floor, 0 if the lowest cell is dry, the largest over the columns.
 
 use super::case::{Case, CellGeometry, TimeDir};
 use super::error::{Error, Result};
@@ -149,9 +154,9 @@ fn mean(c: &[(f64, usize)]) -> f64 {
     c.iter().map(|x| x.0).sum::<f64>() / c.len() as f64
 }
 
-/// The bottom rows and wall columns of a mesh, ready to measure front and height.
+/// The horizontal rows and wall columns of a mesh, ready to measure front and height.
 #[derive(Debug, Clone)]
-pub struct FloorLines {
+pub struct DamBreakLines {
     /// Horizontal axis (the direction the front runs along).
     pub horizontal: Axis,
     /// Vertical axis (opposite to gravity).
@@ -164,9 +169,10 @@ pub struct FloorLines {
     columns: Vec<Line>,
 }
 
-impl FloorLines {
-    /// Finds the bottom rows and wall columns from the cell centres.
-    pub fn new(centres: &[[f64; 3]], horizontal: Axis, vertical: Axis) -> Result<FloorLines> {
+impl DamBreakLines {
+    /// Finds the rows (every vertical layer, split by the third coordinate) and the wall
+    /// columns from the cell centres.
+    pub fn new(centres: &[[f64; 3]], horizontal: Axis, vertical: Axis) -> Result<DamBreakLines> {
         if horizontal == vertical {
             return Err(Error::Invalid(format!(
                 "the horizontal and vertical axes are both {}",
@@ -220,18 +226,18 @@ impl FloorLines {
         }
         let floor = mean(&vert[0]) - 0.5 * (mean(&vert[1]) - mean(&vert[0]));
         let wall = mean(&horiz[0]) - 0.5 * (mean(&horiz[1]) - mean(&horiz[0]));
-        Ok(FloorLines {
+        Ok(DamBreakLines {
             horizontal,
             vertical,
             wall,
             floor,
-            rows: lines(&vert[0], h),
+            rows: vert.iter().flat_map(|layer| lines(layer, h)).collect(),
             columns: lines(&horiz[0], v),
         })
     }
 
-    /// Distance from the wall of the furthest liquid along the floor, `None` if the
-    /// bottom layer holds no liquid.
+    /// The leading edge of the liquid: distance from the wall of the last place where
+    /// liquid ends along a row, the largest over all rows; `None` if no cell is wet.
     pub fn front(&self, alpha: &[f64]) -> Option<f64> {
         self.rows
             .iter()
@@ -255,7 +261,7 @@ impl FloorLines {
             .reduce(f64::max)
     }
 
-    /// Number of bottom rows and wall columns.
+    /// Number of horizontal rows and wall columns.
     pub fn counts(&self) -> (usize, usize) {
         (self.rows.len(), self.columns.len())
     }
@@ -277,7 +283,7 @@ pub fn front_series(
     case: &Case,
     field: &str,
     geometry: &CellGeometry,
-    lines: &FloorLines,
+    lines: &DamBreakLines,
 ) -> Result<Vec<FrontSample>> {
     let mut out = Vec::new();
     for t in case.times()? {
@@ -448,8 +454,9 @@ mod tests {
     #[test]
     fn sharp_column_front_and_height() {
         let (c, ij) = mesh(10, 8, &[]);
-        let lines = FloorLines::new(&c, Axis::X, Axis::Y).unwrap();
-        assert_eq!(lines.counts(), (1, 1));
+        let lines = DamBreakLines::new(&c, Axis::X, Axis::Y).unwrap();
+        // One row per layer in 2D.
+        assert_eq!(lines.counts(), (8, 1));
         assert!(lines.wall.abs() < 1e-6 && lines.floor.abs() < 1e-6);
         let alpha: Vec<f64> = ij
             .iter()
@@ -479,14 +486,61 @@ mod tests {
     }
 
     #[test]
-    fn front_stops_at_obstacle_and_jumps_it() {
-        let (c, ij) = mesh(10, 4, &[(5, 0), (6, 0)]);
-        let lines = FloorLines::new(&c, Axis::X, Axis::Y).unwrap();
+    fn front_is_the_leading_edge_over_all_rows() {
+        let (c, ij) = mesh(10, 8, &[]);
+        let lines = DamBreakLines::new(&c, Axis::X, Axis::Y).unwrap();
+        // A surge whose nose is above the floor (the bottom row lags behind, as in a
+        // plunging front): the front is the furthest row, row 2 here.
+        let alpha: Vec<f64> = ij
+            .iter()
+            .map(|&(i, j)| match j {
+                0 => (i < 4) as u8 as f64,
+                1 => (i < 5) as u8 as f64,
+                2 => (i < 6) as u8 as f64,
+                _ => (i < 2) as u8 as f64,
+            })
+            .collect();
+        assert!((lines.front(&alpha).unwrap() - 6.0).abs() < 1e-6);
+        // In a row the last crossing counts, not the first: dry cells 2..4 then wet 5..6.
+        let alpha: Vec<f64> = ij
+            .iter()
+            .map(|&(i, j)| {
+                if j == 3 && (i < 2 || (5..7).contains(&i)) {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert!((lines.front(&alpha).unwrap() - 7.0).abs() < 1e-6);
+        // A wet last cell (a surge climbing the far wall, high up) ends at the row's end.
+        let alpha: Vec<f64> = ij
+            .iter()
+            .map(|&(i, j)| {
+                if i < 2 || (j == 6 && i == 9) {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert!((lines.front(&alpha).unwrap() - 10.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn front_runs_over_and_past_an_obstacle() {
+        // Obstacle: cells 5 and 6 of the two bottom layers are missing.
+        let (c, ij) = mesh(10, 4, &[(5, 0), (6, 0), (5, 1), (6, 1)]);
+        let lines = DamBreakLines::new(&c, Axis::X, Axis::Y).unwrap();
+        assert_eq!(lines.counts(), (4, 1));
+        // Water held up by the obstacle: it ends at the obstacle's face in the bottom rows,
+        // at the same place (interpolated) in the rows above.
         let alpha: Vec<f64> = ij
             .iter()
             .map(|&(i, _)| if i < 5 { 1.0 } else { 0.0 })
             .collect();
         assert!((lines.front(&alpha).unwrap() - 5.0).abs() < 1e-6);
+        // Liquid beyond the obstacle on the floor: the row goes on past the hole.
         let alpha: Vec<f64> = ij
             .iter()
             .map(|&(i, j)| {
@@ -498,6 +552,22 @@ mod tests {
             })
             .collect();
         assert!((lines.front(&alpha).unwrap() - 8.0).abs() < 1e-6);
+        // Liquid running over the top of the obstacle (row 2) ahead of the floor rows.
+        let alpha: Vec<f64> = ij
+            .iter()
+            .map(|&(i, j)| match j {
+                0 | 1 => (i < 5) as u8 as f64,
+                2 => (i < 8) as u8 as f64,
+                _ => 0.0,
+            })
+            .collect();
+        assert!((lines.front(&alpha).unwrap() - 8.0).abs() < 1e-6);
+        // Wet up to a hole, dry after it: ends at the face of the last wet cell.
+        let alpha: Vec<f64> = ij
+            .iter()
+            .map(|&(i, j)| if j == 1 && i < 5 { 1.0 } else { 0.0 })
+            .collect();
+        assert!((lines.front(&alpha).unwrap() - 5.0).abs() < 1e-6);
     }
 
     #[test]
@@ -510,7 +580,7 @@ mod tests {
                 c.push([i as f64 + 0.5, y, 0.0]);
             }
         }
-        let lines = FloorLines::new(&c, Axis::X, Axis::Y).unwrap();
+        let lines = DamBreakLines::new(&c, Axis::X, Axis::Y).unwrap();
         let alpha: Vec<f64> = c
             .iter()
             .map(|p| if p[1] < 6.0 { 1.0 } else { 0.0 })
@@ -520,6 +590,7 @@ mod tests {
 
     #[test]
     fn three_d_rows_and_gravity_axis() {
+        // 2 x 4 x 3 cells; front along y, vertical z, transverse x.
         let mut c = Vec::new();
         for k in 0..3 {
             for j in 0..4 {
@@ -528,17 +599,31 @@ mod tests {
                 }
             }
         }
-        let lines = FloorLines::new(&c, Axis::Y, Axis::Z).unwrap();
-        assert_eq!(lines.counts(), (2, 2));
+        let lines = DamBreakLines::new(&c, Axis::Y, Axis::Z).unwrap();
+        // Rows: 3 layers x 2 transverse positions; columns: 2 transverse positions.
+        assert_eq!(lines.counts(), (6, 2));
         let alpha: Vec<f64> = c
             .iter()
             .map(|p| if p[1] < 1.0 && p[0] < 1.0 { 1.0 } else { 0.0 })
             .collect();
         assert!((lines.front(&alpha).unwrap() - 1.0).abs() < 1e-9);
         assert!((lines.height(&alpha).unwrap() - 3.0).abs() < 1e-9);
+        // The furthest line is in the top layer at the other transverse position.
+        let alpha: Vec<f64> = c
+            .iter()
+            .map(|p| {
+                let far = p[2] > 2.0 && p[0] > 1.0 && p[1] < 3.0;
+                if p[1] < 1.0 || far {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        assert!((lines.front(&alpha).unwrap() - 3.0).abs() < 1e-9);
         assert_eq!(Axis::of_gravity([0.0, 0.0, -9.81]), Some(Axis::Z));
         assert_eq!(Axis::of_gravity([0.0; 3]), None);
-        assert!(FloorLines::new(&c, Axis::Z, Axis::Z).is_err());
+        assert!(DamBreakLines::new(&c, Axis::Z, Axis::Z).is_err());
     }
 
     #[test]

@@ -114,7 +114,9 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
             .unwrap_or_else(|| "experiment".to_string())
     };
     let front_panel = Panel {
-        caption: "Water front along the floor".into(),
+        caption:
+            "Water front x_f: last α = 0.5 crossing from the wall, max over all horizontal rows"
+                .into(),
         legend: SeriesLabelPosition::LowerRight,
         x_label: if nd {
             format!("T = n t √(g/a),  n² = h₀/a = {:.3}", s.n2())
@@ -122,9 +124,9 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
             "t [s]".into()
         },
         y_label: if nd {
-            format!("Z = x/a,  a = {:.4} m", s.a)
+            format!("front Z = x_f/a,  a = {:.4} m", s.a)
         } else {
-            "front x [m]".into()
+            "front x_f from the wall [m]".into()
         },
         lines: plot
             .series

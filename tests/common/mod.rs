@@ -49,7 +49,11 @@ pub fn run_in(dir: &Path, program: &Path, args: &[&str]) -> Output {
 /// Run a program and require success, writing its output to log.<name> in `dir`.
 pub fn run_ok(dir: &Path, program: &str, args: &[&str]) {
     let out = run_in(dir, Path::new(program), args);
-    let name = Path::new(program).file_name().unwrap().to_string_lossy().to_string();
+    let name = Path::new(program)
+        .file_name()
+        .unwrap()
+        .to_string_lossy()
+        .to_string();
     std::fs::write(dir.join(format!("log.{name}")), &out.stdout).unwrap();
     assert!(
         out.status.success(),
@@ -99,8 +103,16 @@ pub fn mesh_and_set_fields(case: &Path) {
 
 /// Write cell volumes and centres (0/V, 0/C) for the comparisons.
 pub fn write_cell_geometry(case: &Path) {
-    run_ok(case, "postProcess", &["-func", "writeCellVolumes", "-time", "0"]);
-    run_ok(case, "postProcess", &["-func", "writeCellCentres", "-time", "0"]);
+    run_ok(
+        case,
+        "postProcess",
+        &["-func", "writeCellVolumes", "-time", "0"],
+    );
+    run_ok(
+        case,
+        "postProcess",
+        &["-func", "writeCellCentres", "-time", "0"],
+    );
 }
 
 /// The upstream dam break, copied unchanged, meshed and initialised, in `dir`.
