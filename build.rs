@@ -10,7 +10,8 @@ use std::env;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const FIX: &str = "run ./scripts/setup.sh (it installs the Debian packages and the OpenFOAM headers)";
+const FIX: &str =
+    "run ./scripts/setup.sh (it installs the Debian packages and the OpenFOAM headers)";
 
 /// Include folders of interFoam's Make/options, relative to OpenFOAM's src/.
 const INCLUDES: &[&str] = &[
@@ -63,7 +64,8 @@ fn foam_src() -> PathBuf {
     let cache = env::var("CFDEM_VOF_CACHE")
         .map(PathBuf::from)
         .unwrap_or_else(|_| {
-            PathBuf::from(env::var("HOME").unwrap_or_else(|_| "/root".into())).join(".cache/cfdemSolverVOF")
+            PathBuf::from(env::var("HOME").unwrap_or_else(|_| "/root".into()))
+                .join(".cache/cfdemSolverVOF")
         });
     let version = Command::new("dpkg-query")
         .args(["-W", "-f=${Version}", "openfoam"])
@@ -105,7 +107,9 @@ fn main() {
         .filter(|p| !p.is_dir())
         .map(|p| p.display().to_string())
         .collect();
-    if !src.join("OpenFOAM/lnInclude/fvCFD.H").exists() && !src.join("finiteVolume/lnInclude/fvCFD.H").exists() {
+    if !src.join("OpenFOAM/lnInclude/fvCFD.H").exists()
+        && !src.join("finiteVolume/lnInclude/fvCFD.H").exists()
+    {
         missing.push(format!("{}/finiteVolume/lnInclude/fvCFD.H", src.display()));
     }
     let missing_libs: Vec<String> = LIBS
@@ -116,14 +120,23 @@ fn main() {
     if !missing.is_empty() || !missing_libs.is_empty() {
         let mut what = Vec::new();
         if !missing.is_empty() {
-            what.push(format!("OpenFOAM v1912 headers (lnInclude trees) missing: {}", missing.join(", ")));
+            what.push(format!(
+                "OpenFOAM v1912 headers (lnInclude trees) missing: {}",
+                missing.join(", ")
+            ));
         }
         if !missing_libs.is_empty() {
-            what.push(format!("OpenFOAM libraries missing: {}", missing_libs.join(", ")));
+            what.push(format!(
+                "OpenFOAM libraries missing: {}",
+                missing_libs.join(", ")
+            ));
         }
         fail(&what.join("; "));
     }
-    println!("cargo:rerun-if-changed={}", src.join("OpenFOAM/lnInclude").display());
+    println!(
+        "cargo:rerun-if-changed={}",
+        src.join("OpenFOAM/lnInclude").display()
+    );
 
     let mut build = cc::Build::new();
     build
@@ -190,11 +203,21 @@ fn main() {
         .dynamic_link_require_all(true)
         .layout_tests(false)
         .generate()
-        .unwrap_or_else(|e| fail(&format!("bindgen failed on foam-lib/foam_shim.h ({e}); libclang-dev is needed")));
+        .unwrap_or_else(|e| {
+            fail(&format!(
+                "bindgen failed on foam-lib/foam_shim.h ({e}); libclang-dev is needed"
+            ))
+        });
     bindings
         .write_to_file(out.join("foam_bindings.rs"))
         .unwrap_or_else(|e| fail(&format!("cannot write bindings: {e}")));
 
-    println!("cargo:rustc-env=CFDEM_OPENFOAM_DEB={}", package_version("openfoam"));
-    println!("cargo:rustc-env=CFDEM_LIGGGHTS_DEB={}", package_version("libliggghts-dev"));
+    println!(
+        "cargo:rustc-env=CFDEM_OPENFOAM_DEB={}",
+        package_version("openfoam")
+    );
+    println!(
+        "cargo:rustc-env=CFDEM_LIGGGHTS_DEB={}",
+        package_version("libliggghts-dev")
+    );
 }

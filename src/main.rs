@@ -5,7 +5,11 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    if args.iter().skip(1).any(|a| a == "-version" || a == "--version") {
+    if args
+        .iter()
+        .skip(1)
+        .any(|a| a == "-version" || a == "--version")
+    {
         println!("{}", cfdem_vof::solver::banner());
         return ExitCode::SUCCESS;
     }
@@ -13,7 +17,10 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             cfdem_vof::foam::flush();
-            eprintln!("\n--> cfdemSolverVOF: error:\n    {}\n", e.to_string().replace('\n', "\n    "));
+            eprintln!(
+                "\n--> cfdemSolverVOF: error:\n    {}\n",
+                e.to_string().replace('\n', "\n    ")
+            );
             ExitCode::FAILURE
         }
     }
