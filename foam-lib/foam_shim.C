@@ -268,6 +268,43 @@ int foam_open(int argc, char** argv, FoamCase** out)
             dimensionedScalar(dimless, Zero)
         );
 
+        // The mesh is static: a dynamic mesh or MRF zones would be silently ignored, so
+        // refuse them (interFoam would move/refine the mesh or add the MRF terms).
+        {
+            IOobject dynHeader
+            (
+                "dynamicMeshDict", runTime.constant(), mesh,
+                IOobject::MUST_READ, IOobject::NO_WRITE, false
+            );
+            if (dynHeader.typeHeaderOk<IOdictionary>(true))
+            {
+                IOdictionary dynDict(dynHeader);
+                const word type(dynDict.getOrDefault<word>("dynamicFvMesh", "staticFvMesh"));
+                if (type != "staticFvMesh")
+                {
+                    FatalIOErrorInFunction(dynDict)
+                        << "dynamicFvMesh " << type << ": moving or refining meshes are not"
+                        << " supported by cfdemSolverVOF (static meshes only)." << nl
+                        << "    fix: remove constant/dynamicMeshDict or set"
+                        << " `dynamicFvMesh staticFvMesh;`"
+                        << exit(FatalIOError);
+                }
+            }
+            IOobject mrfHeader
+            (
+                "MRFProperties", runTime.constant(), mesh,
+                IOobject::MUST_READ, IOobject::NO_WRITE, false
+            );
+            if (mrfHeader.typeHeaderOk<IOdictionary>(true))
+            {
+                IOdictionary mrfDict(mrfHeader);
+                FatalIOErrorInFunction(mrfDict)
+                    << "MRF zones are not supported by cfdemSolverVOF." << nl
+                    << "    fix: remove constant/MRFProperties"
+                    << exit(FatalIOError);
+            }
+        }
+
         c->pimple = new pimpleControl(mesh);
 
         Info<< "Reading field p_rgh\n" << endl;

@@ -7,7 +7,7 @@ use crate::foam::FoamError;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// OpenFOAM stopped with a FatalError/FatalIOError.
-    #[error("OpenFOAM: {0}\n    fix: {hint}", hint = foam_hint(&.0.message))]
+    #[error("OpenFOAM: {}", with_hint(&.0.message))]
     Foam(#[from] FoamError),
     /// A setting of the case that cannot be used.
     #[error("{file}: `{key}`: {problem}\n    fix: {fix}")]
@@ -40,6 +40,15 @@ impl Error {
             problem: problem.into(),
             fix: fix.into(),
         }
+    }
+}
+
+/// OpenFOAM's message with a fix, unless the message already gives one.
+fn with_hint(message: &str) -> String {
+    if message.contains("fix:") {
+        message.to_string()
+    } else {
+        format!("{message}\n    fix: {}", foam_hint(message))
     }
 }
 

@@ -156,3 +156,18 @@ fn unsupported_alpha_scheme() {
         &["system/fvSchemes", "div(phi,alpha)", "Gauss upwind"],
     );
 }
+
+#[test]
+fn dynamic_mesh_is_refused() {
+    check_bad(
+        |c| {
+            std::fs::write(
+                c.join("constant/dynamicMeshDict"),
+                "FoamFile { version 2.0; format ascii; class dictionary; object dynamicMeshDict; }\n\
+                 dynamicFvMesh dynamicRefineFvMesh;\n",
+            )
+            .unwrap()
+        },
+        &["dynamicMeshDict", "dynamicFvMesh", "staticFvMesh"],
+    );
+}
