@@ -122,7 +122,7 @@ pub fn fmt_g(x: f64) -> String {
     let sci = format!("{x:.5e}");
     let (mant, exp) = sci.split_once('e').expect("exponent");
     let e: i32 = exp.parse().expect("integer exponent");
-    if !(-5..6).contains(&e) {
+    if !(-4..6).contains(&e) {
         let mant = trim_zeros(mant);
         let sign = if e < 0 { '-' } else { '+' };
         format!("{mant}e{sign}{:02}", e.abs())

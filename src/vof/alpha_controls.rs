@@ -33,23 +33,54 @@ impl AlphaControls {
         let key = |k: &str| format!("solvers/\"{alpha1}.*\"/{k}");
         let get = |k: &str| case.solver_dict_entry(alpha1, k).map_err(Error::from);
         let n_alpha_corr: i64 = required(FV_SOLUTION, &key("nAlphaCorr"), get("nAlphaCorr")?, "2")?;
-        let n_sub: i64 = required(FV_SOLUTION, &key("nAlphaSubCycles"), get("nAlphaSubCycles")?, "1")?;
-        let mules_corr = typed::<bool>(FV_SOLUTION, &key("MULESCorr"), get("MULESCorr")?)?.unwrap_or(false);
+        let n_sub: i64 = required(
+            FV_SOLUTION,
+            &key("nAlphaSubCycles"),
+            get("nAlphaSubCycles")?,
+            "1",
+        )?;
+        let mules_corr =
+            typed::<bool>(FV_SOLUTION, &key("MULESCorr"), get("MULESCorr")?)?.unwrap_or(false);
         let c_alpha: f64 = required(FV_SOLUTION, &key("cAlpha"), get("cAlpha")?, "1")?;
-        let n_limiter_iter: i64 = required(FV_SOLUTION, &key("nLimiterIter"), get("nLimiterIter")?, "3")?;
-        let smooth_limiter = typed::<f64>(FV_SOLUTION, &key("smoothLimiter"), get("smoothLimiter")?)?.unwrap_or(0.0);
-        let extrema_coeff = typed::<f64>(FV_SOLUTION, &key("extremaCoeff"), get("extremaCoeff")?)?.unwrap_or(0.0);
-        let boundary_extrema_coeff =
-            typed::<f64>(FV_SOLUTION, &key("boundaryExtremaCoeff"), get("boundaryExtremaCoeff")?)?
-                .unwrap_or(extrema_coeff);
+        // CMULES (MULESCorr yes) requires nLimiterIter, explicit MULES defaults it to 3
+        let n_limiter_iter: i64 = if mules_corr {
+            required(FV_SOLUTION, &key("nLimiterIter"), get("nLimiterIter")?, "3")?
+        } else {
+            typed(FV_SOLUTION, &key("nLimiterIter"), get("nLimiterIter")?)?.unwrap_or(3)
+        };
+        let smooth_limiter =
+            typed::<f64>(FV_SOLUTION, &key("smoothLimiter"), get("smoothLimiter")?)?.unwrap_or(0.0);
+        let extrema_coeff =
+            typed::<f64>(FV_SOLUTION, &key("extremaCoeff"), get("extremaCoeff")?)?.unwrap_or(0.0);
+        let boundary_extrema_coeff = typed::<f64>(
+            FV_SOLUTION,
+            &key("boundaryExtremaCoeff"),
+            get("boundaryExtremaCoeff")?,
+        )?
+        .unwrap_or(extrema_coeff);
         if n_alpha_corr < 0 {
-            return Err(Error::input(FV_SOLUTION, &key("nAlphaCorr"), "must not be negative", "use 1 to 3"));
+            return Err(Error::input(
+                FV_SOLUTION,
+                &key("nAlphaCorr"),
+                "must not be negative",
+                "use 1 to 3",
+            ));
         }
         if n_sub < 1 {
-            return Err(Error::input(FV_SOLUTION, &key("nAlphaSubCycles"), "must be at least 1", "use 1"));
+            return Err(Error::input(
+                FV_SOLUTION,
+                &key("nAlphaSubCycles"),
+                "must be at least 1",
+                "use 1",
+            ));
         }
         if n_limiter_iter < 0 {
-            return Err(Error::input(FV_SOLUTION, &key("nLimiterIter"), "must not be negative", "use 3 to 5"));
+            return Err(Error::input(
+                FV_SOLUTION,
+                &key("nLimiterIter"),
+                "must not be negative",
+                "use 3 to 5",
+            ));
         }
         for (k, what) in [
             ("icAlpha", "isotropic interface compression"),
@@ -64,7 +95,13 @@ impl AlphaControls {
                 ));
             }
         }
-        if typed::<bool>(FV_SOLUTION, &key("alphaApplyPrevCorr"), get("alphaApplyPrevCorr")?)?.unwrap_or(false) {
+        if typed::<bool>(
+            FV_SOLUTION,
+            &key("alphaApplyPrevCorr"),
+            get("alphaApplyPrevCorr")?,
+        )?
+        .unwrap_or(false)
+        {
             return Err(Error::input(
                 FV_SOLUTION,
                 &key("alphaApplyPrevCorr"),
@@ -101,7 +138,10 @@ fn check_schemes(case: &Case, alpha1: &str) -> Result<Scheme> {
         return Err(Error::input(
             FV_SCHEMES,
             "divSchemes/div(phi,alpha)",
-            format!("scheme `{}` is not supported by the VOF", normalise(&alpha_div)),
+            format!(
+                "scheme `{}` is not supported by the VOF",
+                normalise(&alpha_div)
+            ),
             "use `div(phi,alpha) Gauss vanLeer;`",
         ));
     }
@@ -119,18 +159,28 @@ fn check_schemes(case: &Case, alpha1: &str) -> Result<Scheme> {
         return Err(Error::input(
             FV_SCHEMES,
             "ddtSchemes/ddt(alpha)",
-            format!("time scheme `{}` is not supported by the VOF", normalise(&ddt)),
+            format!(
+                "time scheme `{}` is not supported by the VOF",
+                normalise(&ddt)
+            ),
             "use `default Euler;` in ddtSchemes",
         ));
     }
     let alpha2 = case.alpha2_name();
-    for name in [format!("grad({alpha1})"), format!("grad({alpha2})"), "nHat".to_string()] {
+    for name in [
+        format!("grad({alpha1})"),
+        format!("grad({alpha2})"),
+        "nHat".to_string(),
+    ] {
         let g = case.scheme("grad", &name)?;
         if normalise(&g) != "Gauss linear" {
             return Err(Error::input(
                 FV_SCHEMES,
                 &format!("gradSchemes/{name}"),
-                format!("gradient scheme `{}` is not supported by the VOF", normalise(&g)),
+                format!(
+                    "gradient scheme `{}` is not supported by the VOF",
+                    normalise(&g)
+                ),
                 "use `default Gauss linear;` in gradSchemes",
             ));
         }
@@ -140,7 +190,10 @@ fn check_schemes(case: &Case, alpha1: &str) -> Result<Scheme> {
         return Err(Error::input(
             FV_SCHEMES,
             "interpolationSchemes/interpolate(nHat)",
-            format!("interpolation scheme `{}` is not supported by the VOF", normalise(&i)),
+            format!(
+                "interpolation scheme `{}` is not supported by the VOF",
+                normalise(&i)
+            ),
             "use `default linear;` in interpolationSchemes",
         ));
     }

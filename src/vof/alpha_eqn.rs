@@ -1,6 +1,7 @@
 //! The three-phase VOF equation (model eq. 8): transport of eps_f*alpha1 with interface
-//! compression, a semi-implicit upwind predictor (MULESCorr) and nAlphaCorr limited
-//! explicit corrections, as interFoam's alphaEqn.H/alphaEqnSubCycle.H do it for alpha1.
+//! compression, a semi-implicit upwind predictor and nAlphaCorr limited explicit
+//! corrections (MULESCorr yes) or nAlphaCorr explicit MULES solves (MULESCorr no), as
+//! interFoam's alphaEqn.H/alphaEqnSubCycle.H do it for alpha1.
 //! With eps_f = 1 every porosity factor is an exact multiplication by 1.0 and the update is
 //! interFoam's to round-off.
 
@@ -8,6 +9,7 @@ use super::alpha_controls::AlphaControls;
 use super::interface::{delta_n, n_hatf};
 use super::interpolation::{gauss_grad, interpolate, linear, pos0, Scheme};
 use super::mules::{Correction, Mules, PatchLimit};
+use super::mules_explicit::ExplicitSolve;
 use crate::dict::fmt_g;
 use crate::error::{Error, Result};
 use crate::foam::{Case, LduSystem, Mesh};
@@ -88,7 +90,15 @@ impl AlphaEqn {
         let (rho1, rho2) = case.phase_densities()?;
         let mesh = case.mesh().clone();
         let time = case.time_name();
-        let file = format!("{}/{}", if time.is_empty() { "0".to_string() } else { time }, alpha1_name);
+        let file = format!(
+            "{}/{}",
+            if time.is_empty() {
+                "0".to_string()
+            } else {
+                time
+            },
+            alpha1_name
+        );
         let mut patch_limits = Vec::new();
         for (i, patch) in mesh.patches.iter().enumerate() {
             let fp = case.alpha1_patch(i)?;
@@ -97,7 +107,10 @@ impl AlphaEqn {
                 return Err(Error::input(
                     &file,
                     &key,
-                    format!("coupled (`{}`) patches are not supported by the VOF yet", fp.kind),
+                    format!(
+                        "coupled (`{}`) patches are not supported by the VOF yet",
+                        fp.kind
+                    ),
                     "use a non-coupled mesh (no cyclic/processor patches) and run serially",
                 ));
             }
@@ -105,7 +118,10 @@ impl AlphaEqn {
                 return Err(Error::input(
                     &file,
                     &key,
-                    format!("boundary condition `{}` is not supported by the VOF", fp.kind),
+                    format!(
+                        "boundary condition `{}` is not supported by the VOF",
+                        fp.kind
+                    ),
                     format!("use one of: {}", SUPPORTED_ALPHA_BCS.join(", ")),
                 ));
             }
@@ -176,10 +192,18 @@ impl AlphaEqn {
 
     fn print_phase_fraction(&self, mesh: &Mesh) {
         let sum_v: f64 = mesh.cell_volumes.iter().sum();
-        let sum_va: f64 = mesh.cell_volumes.iter().zip(&self.alpha).map(|(v, a)| v * a).sum();
+        let sum_va: f64 = mesh
+            .cell_volumes
+            .iter()
+            .zip(&self.alpha)
+            .map(|(v, a)| v * a)
+            .sum();
         let mut mn = f64::INFINITY;
         let mut mx = f64::NEG_INFINITY;
-        let boundary = mesh.patches.iter().flat_map(|p| self.alpha_b[p.faces()].iter());
+        let boundary = mesh
+            .patches
+            .iter()
+            .flat_map(|p| self.alpha_b[p.faces()].iter());
         for a in self.alpha.iter().chain(boundary) {
             mn = mn.min(*a);
             mx = mx.max(*a);
@@ -233,7 +257,10 @@ impl AlphaEqn {
                     self.eps_sub_new[i] = eps.old[i] + f1 * (eps.new[i] - eps.old[i]);
                 }
                 let start = std::mem::take(&mut self.alpha_start);
-                let (eo, en) = (std::mem::take(&mut self.eps_sub_old), std::mem::take(&mut self.eps_sub_new));
+                let (eo, en) = (
+                    std::mem::take(&mut self.eps_sub_old),
+                    std::mem::take(&mut self.eps_sub_new),
+                );
                 let r = self.step(case, &mesh, dt_sub, &start, Porosity { old: &eo, new: &en });
                 self.eps_sub_old = eo;
                 self.eps_sub_new = en;
@@ -250,16 +277,28 @@ impl AlphaEqn {
 
         // Hand rhoPhi and alphaPhi0 to OpenFOAM.
         case.rho_phi_mut().copy_from_slice(&self.rho_phi[..ni]);
-        case.alpha_phi10_mut().copy_from_slice(&self.alpha_phi10[..ni]);
+        case.alpha_phi10_mut()
+            .copy_from_slice(&self.alpha_phi10[..ni]);
         for (i, p) in mesh.patches.iter().enumerate() {
-            case.rho_phi_patch(i)?.values.copy_from_slice(&self.rho_phi[p.faces()]);
-            case.alpha_phi10_patch(i)?.values.copy_from_slice(&self.alpha_phi10[p.faces()]);
+            case.rho_phi_patch(i)?
+                .values
+                .copy_from_slice(&self.rho_phi[p.faces()]);
+            case.alpha_phi10_patch(i)?
+                .values
+                .copy_from_slice(&self.alpha_phi10[p.faces()]);
         }
         Ok(())
     }
 
     /// One (sub-)step of length dt from alpha_old.
-    fn step(&mut self, case: &mut Case, mesh: &Mesh, dt: f64, alpha_old: &[f64], eps: Porosity<'_>) -> Result<()> {
+    fn step(
+        &mut self,
+        case: &mut Case,
+        mesh: &Mesh,
+        dt: f64,
+        alpha_old: &[f64],
+        eps: Porosity<'_>,
+    ) -> Result<()> {
         let rdt = 1.0 / dt;
         let (nc, ni) = (mesh.n_cells, mesh.n_internal_faces);
         let v = mesh.cell_volumes;
@@ -304,8 +343,8 @@ impl AlphaEqn {
             self.print_phase_fraction(mesh);
             // alphaPhi10 = the predictor's upwind flux (fvMatrix::flux)
             for f in 0..ni {
-                self.alpha_phi10[f] =
-                    self.upper[f] * self.alpha[nei[f] as usize] - self.lower[f] * self.alpha[own[f] as usize];
+                self.alpha_phi10[f] = self.upper[f] * self.alpha[nei[f] as usize]
+                    - self.lower[f] * self.alpha[own[f] as usize];
             }
             for (i, p) in mesh.patches.iter().enumerate() {
                 for (j, f) in p.faces().enumerate() {
@@ -315,16 +354,16 @@ impl AlphaEqn {
                 }
             }
         } else {
-            return Err(Error::input(
-                "system/fvSolution",
-                &format!("solvers/\"{}.*\"/MULESCorr", self.alpha1_name),
-                "the explicit MULES variant (MULESCorr no) is not implemented",
-                "set `MULESCorr yes;`",
-            ));
+            // Explicit MULES starts from alpha1 as the previous solve left it
+            self.load_alpha(case)?;
         }
 
         for a_corr in 0..self.controls.n_alpha_corr {
             self.alpha_flux(mesh);
+            if !self.controls.mules_corr {
+                self.explicit_solve(case, mesh, rdt, alpha_old, eps)?;
+                continue;
+            }
             for f in 0..mesh.n_faces {
                 self.corr[f] = self.un[f] - self.alpha_phi10[f];
             }
@@ -361,10 +400,46 @@ impl AlphaEqn {
         }
 
         for f in 0..mesh.n_faces {
-            self.rho_phi[f] = self.alpha_phi10[f] * (self.rho1 - self.rho2) + self.phi[f] * self.rho2;
+            self.rho_phi[f] =
+                self.alpha_phi10[f] * (self.rho1 - self.rho2) + self.phi[f] * self.rho2;
         }
         self.print_phase_fraction(mesh);
         Ok(())
+    }
+
+    /// One explicit MULES corrector (MULESCorr no): alphaPhi10 = the unlimited flux, then
+    /// MULES::explicitSolve limits it and advances alpha1 from alpha_old.
+    fn explicit_solve(
+        &mut self,
+        case: &mut Case,
+        mesh: &Mesh,
+        rdt: f64,
+        alpha_old: &[f64],
+        eps: Porosity<'_>,
+    ) -> Result<()> {
+        self.alpha_phi10.copy_from_slice(&self.un);
+        // explicitSolve corrects the boundary conditions before limiting
+        case.alpha1_correct_boundary_conditions()?;
+        self.load_alpha(case)?;
+        self.mules.limit_and_solve(
+            ExplicitSolve {
+                mesh,
+                r_delta_t: rdt,
+                rho_old: eps.old,
+                rho: eps.new,
+                psi: &mut self.alpha,
+                psi0: alpha_old,
+                psi_b: &self.alpha_b,
+                patch_limits: &self.patch_limits,
+                phi: &self.phi,
+                phi_psi: &mut self.alpha_phi10,
+            },
+            &self.controls.limiter,
+        );
+        println!("MULES: Solving for {}", self.alpha1_name);
+        case.alpha1_mut().copy_from_slice(&self.alpha);
+        case.alpha1_correct_boundary_conditions()?;
+        self.load_alpha(case)
     }
 
     /// The unlimited high-order alpha flux: phi*alpha_f(vanLeer) plus the compression flux
@@ -382,16 +457,32 @@ impl AlphaEqn {
         // Gauss linear gradient of alpha1 (used by the normal and by vanLeer)
         linear(mesh, &self.alpha, &self.alpha_b, &mut self.af);
         gauss_grad(mesh, &self.af, &mut self.grad);
-        n_hatf(mesh, &self.grad, self.delta_n, &mut self.gradf, &mut self.n_hat);
+        n_hatf(
+            mesh,
+            &self.grad,
+            self.delta_n,
+            &mut self.gradf,
+            &mut self.n_hat,
+        );
         for f in 0..ni {
             self.minus_phir[f] = -(self.phic[f] * self.n_hat[f]);
         }
         for p in &mesh.patches {
-            self.minus_phir[p.faces()].iter_mut().for_each(|x| *x = -0.0);
+            self.minus_phir[p.faces()]
+                .iter_mut()
+                .for_each(|x| *x = -0.0);
         }
 
         // phi*interpolate(alpha1) with vanLeer
-        interpolate(mesh, Scheme::VanLeer, &self.phi, &self.alpha, &self.alpha_b, &self.grad, &mut self.af);
+        interpolate(
+            mesh,
+            Scheme::VanLeer,
+            &self.phi,
+            &self.alpha,
+            &self.alpha_b,
+            &self.grad,
+            &mut self.af,
+        );
         for f in 0..mesh.n_faces {
             self.un[f] = self.phi[f] * self.af[f];
         }
@@ -401,11 +492,27 @@ impl AlphaEqn {
             linear(mesh, &self.alpha2, &self.alpha2_b, &mut self.a2f);
             gauss_grad(mesh, &self.a2f, &mut self.grad2);
         }
-        interpolate(mesh, scheme, &self.minus_phir, &self.alpha2, &self.alpha2_b, &self.grad2, &mut self.a2f);
+        interpolate(
+            mesh,
+            scheme,
+            &self.minus_phir,
+            &self.alpha2,
+            &self.alpha2_b,
+            &self.grad2,
+            &mut self.a2f,
+        );
         for f in 0..mesh.n_faces {
             self.phirb[f] = -(self.minus_phir[f] * self.a2f[f]);
         }
-        interpolate(mesh, scheme, &self.phirb, &self.alpha, &self.alpha_b, &self.grad, &mut self.af);
+        interpolate(
+            mesh,
+            scheme,
+            &self.phirb,
+            &self.alpha,
+            &self.alpha_b,
+            &self.grad,
+            &mut self.af,
+        );
         for f in 0..mesh.n_faces {
             self.un[f] += self.phirb[f] * self.af[f];
         }

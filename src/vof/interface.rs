@@ -14,7 +14,13 @@ pub fn delta_n(mesh: &Mesh) -> f64 {
 
 /// nHatf on the internal faces from the cell gradient of alpha1 (boundary faces carry no
 /// compression flux, so their normal is not needed).
-pub fn n_hatf(mesh: &Mesh, grad: &[[f64; 3]], delta_n: f64, gradf: &mut [[f64; 3]], out: &mut [f64]) {
+pub fn n_hatf(
+    mesh: &Mesh,
+    grad: &[[f64; 3]],
+    delta_n: f64,
+    gradf: &mut [[f64; 3]],
+    out: &mut [f64],
+) {
     linear_vector(mesh, grad, gradf);
     for f in 0..mesh.n_internal_faces {
         let g = &gradf[f];

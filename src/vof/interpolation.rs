@@ -111,9 +111,20 @@ pub fn gauss_grad(mesh: &Mesh, faces: &[f64], out: &mut [[f64; 3]]) {
 
 /// vanLeer limiter of OpenFOAM's NVDTVD form.
 #[inline]
-fn van_leer_limiter(flux: f64, phi_p: f64, phi_n: f64, grad_p: &[f64; 3], grad_n: &[f64; 3], d: &[f64; 3]) -> f64 {
+fn van_leer_limiter(
+    flux: f64,
+    phi_p: f64,
+    phi_n: f64,
+    grad_p: &[f64; 3],
+    grad_n: &[f64; 3],
+    d: &[f64; 3],
+) -> f64 {
     let gradf = phi_n - phi_p;
-    let gradcf = if flux > 0.0 { dot(d, grad_p) } else { dot(d, grad_n) };
+    let gradcf = if flux > 0.0 {
+        dot(d, grad_p)
+    } else {
+        dot(d, grad_n)
+    };
     let r = if gradcf.abs() >= 1000.0 * gradf.abs() {
         2.0 * 1000.0 * sign(gradcf) * sign(gradf) - 1.0
     } else {
@@ -174,7 +185,10 @@ mod tests {
     fn scheme_names() {
         assert_eq!(Scheme::from_gauss("Gauss vanLeer"), Some(Scheme::VanLeer));
         assert_eq!(Scheme::from_gauss("Gauss  linear"), Some(Scheme::Linear));
-        assert_eq!(Scheme::from_gauss("Gauss interfaceCompression vanLeer 1"), None);
+        assert_eq!(
+            Scheme::from_gauss("Gauss interfaceCompression vanLeer 1"),
+            None
+        );
         assert_eq!(Scheme::from_gauss("bounded Gauss upwind"), None);
     }
 }

@@ -6,6 +6,7 @@ pub mod alpha_eqn;
 pub mod interface;
 pub mod interpolation;
 pub mod mules;
+pub mod mules_explicit;
 
 pub use alpha_controls::AlphaControls;
 pub use alpha_eqn::{AlphaEqn, Porosity};

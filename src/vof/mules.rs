@@ -3,7 +3,8 @@
 //! global bounds [0, 1], with rho = eps_f at the new time.
 //!
 //! Operation order follows CMULESTemplates.C so that with eps_f = 1 the result is
-//! interFoam's to round-off.
+//! interFoam's to round-off. The pieces the explicit MULES limiter shares with it (local
+//! extrema, limiter iterations, face sums) are here too.
 
 use crate::foam::Mesh;
 
@@ -13,7 +14,7 @@ const ROOTVSMALL: f64 = 1e-150;
 /// Limiter settings of the alpha solver dictionary.
 #[derive(Debug, Clone, Copy)]
 pub struct LimiterControls {
-    /// nLimiterIter (required).
+    /// nLimiterIter (required by CMULES, default 3 for explicit MULES).
     pub n_limiter_iter: usize,
     /// smoothLimiter (default 0).
     pub smooth_limiter: f64,
@@ -37,14 +38,16 @@ pub enum PatchLimit {
 /// Work arrays of the limiter, kept between calls.
 #[derive(Debug, Default)]
 pub struct Mules {
-    psi_maxn: Vec<f64>,
-    psi_minn: Vec<f64>,
+    pub(super) psi_maxn: Vec<f64>,
+    pub(super) psi_minn: Vec<f64>,
     sum_phip: Vec<f64>,
     m_sum_phim: Vec<f64>,
     suml_phip: Vec<f64>,
     m_suml_phim: Vec<f64>,
-    lambda: Vec<f64>,
-    psi_if: Vec<f64>,
+    pub(super) sum_phi_bd: Vec<f64>,
+    pub(super) lambda: Vec<f64>,
+    pub(super) phi_bd: Vec<f64>,
+    pub(super) psi_if: Vec<f64>,
 }
 
 /// Inputs of one limited correction.
@@ -67,8 +70,36 @@ pub struct Correction<'a> {
     pub phi_corr: &'a mut [f64],
 }
 
+/// Net outflow of a face flux from each cell: owner +, neighbour -, boundary faces + (the
+/// accumulation of fvc::surfaceIntegrate before the division by the volume).
+pub(super) fn face_sum(mesh: &Mesh, flux: &[f64], out: &mut [f64]) {
+    out.iter_mut().for_each(|x| *x = 0.0);
+    for f in 0..mesh.n_internal_faces {
+        out[mesh.owner[f] as usize] += flux[f];
+        out[mesh.neighbour[f] as usize] -= flux[f];
+    }
+    for patch in &mesh.patches {
+        for (i, f) in patch.faces().enumerate() {
+            out[patch.face_cells[i] as usize] += flux[f];
+        }
+    }
+}
+
+/// The finite-volume faces in face-indexed order: the internal faces, then each patch's
+/// faces (empty patches have none).
+pub(super) fn fv_face_ranges(mesh: &Mesh) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
+    std::iter::once(0..mesh.n_internal_faces).chain(mesh.patches.iter().map(|p| p.faces()))
+}
+
+/// OpenFOAM's max(min(x, 1), 0) (a NaN gives 1, where f64::clamp would keep it).
+#[allow(clippy::manual_clamp)]
+#[inline]
+fn min1_max0(x: f64) -> f64 {
+    x.min(1.0).max(0.0)
+}
+
 impl Mules {
-    fn resize(&mut self, nc: usize, nf: usize) {
+    pub(super) fn resize(&mut self, nc: usize, nf: usize) {
         for v in [
             &mut self.psi_maxn,
             &mut self.psi_minn,
@@ -76,24 +107,30 @@ impl Mules {
             &mut self.m_sum_phim,
             &mut self.suml_phip,
             &mut self.m_suml_phim,
+            &mut self.sum_phi_bd,
             &mut self.psi_if,
         ] {
             v.resize(nc, 0.0);
         }
         self.lambda.resize(nf, 0.0);
+        self.phi_bd.resize(nf, 0.0);
     }
 
-    /// limitCorr + correct: limit `phi_corr` so that alpha1 stays in [0, 1], then update
-    /// alpha1 = (rho*alpha1/dt - div(phi_corr))/(rho/dt).
-    pub fn limit_and_correct(&mut self, c: Correction<'_>, ctl: &LimiterControls) {
-        let mesh = c.mesh;
-        let (nc, ni) = (mesh.n_cells, mesh.n_internal_faces);
-        self.resize(nc, mesh.n_faces);
-        let rdt = c.r_delta_t;
+    /// The first part of limiter/limiterCorr: lambda = 1, the local extrema of psi over the
+    /// face neighbours and the fixed boundary values (widened by boundaryExtremaCoeff and
+    /// extremaCoeff, smoothed, clipped to [0, 1]) in psi_maxn/psi_minn, and the sums of the
+    /// outgoing (sum_phip) and incoming (m_sum_phim) correction fluxes of each cell.
+    pub(super) fn local_extrema(
+        &mut self,
+        mesh: &Mesh,
+        psi: &[f64],
+        psi_b: &[f64],
+        patch_limits: &[PatchLimit],
+        phi_corr: &[f64],
+        ctl: &LimiterControls,
+    ) {
+        let (own, nei) = (mesh.owner, mesh.neighbour);
         let (psi_max, psi_min) = (1.0_f64, 0.0_f64);
-        let own = mesh.owner;
-        let nei = mesh.neighbour;
-        let v = mesh.cell_volumes;
 
         self.lambda.iter_mut().for_each(|l| *l = 1.0);
         self.psi_maxn.iter_mut().for_each(|x| *x = psi_min);
@@ -101,9 +138,7 @@ impl Mules {
         self.sum_phip.iter_mut().for_each(|x| *x = 0.0);
         self.m_sum_phim.iter_mut().for_each(|x| *x = 0.0);
 
-        let psi: &[f64] = c.psi;
-        let phi_corr: &[f64] = c.phi_corr;
-        for f in 0..ni {
+        for f in 0..mesh.n_internal_faces {
             let (o, n) = (own[f] as usize, nei[f] as usize);
             self.psi_maxn[o] = self.psi_maxn[o].max(psi[n]);
             self.psi_minn[o] = self.psi_minn[o].min(psi[n]);
@@ -119,12 +154,12 @@ impl Mules {
             }
         }
         let bdelta = (ctl.boundary_extrema_coeff - ctl.extrema_coeff).max(0.0);
-        for (patch, limit) in mesh.patches.iter().zip(c.patch_limits) {
+        for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
             for (i, f) in patch.faces().enumerate() {
                 let cell = patch.face_cells[i] as usize;
                 if *limit == PatchLimit::FixesValue {
-                    self.psi_maxn[cell] = self.psi_maxn[cell].max(c.psi_b[f]);
-                    self.psi_minn[cell] = self.psi_minn[cell].min(c.psi_b[f]);
+                    self.psi_maxn[cell] = self.psi_maxn[cell].max(psi_b[f]);
+                    self.psi_minn[cell] = self.psi_minn[cell].min(psi_b[f]);
                 } else if bdelta > 0.0 {
                     let extrema = bdelta * (psi_max - psi_min);
                     self.psi_maxn[cell] += extrema;
@@ -141,20 +176,33 @@ impl Mules {
                 }
             }
         }
-        for i in 0..nc {
+        for (i, p) in psi.iter().enumerate() {
             let mut mx = (self.psi_maxn[i] + ctl.extrema_coeff * (psi_max - psi_min)).min(psi_max);
             let mut mn = (self.psi_minn[i] - ctl.extrema_coeff * (psi_max - psi_min)).max(psi_min);
             if ctl.smooth_limiter > SMALL {
-                mx = (ctl.smooth_limiter * psi[i] + (1.0 - ctl.smooth_limiter) * mx).min(psi_max);
-                mn = (ctl.smooth_limiter * psi[i] + (1.0 - ctl.smooth_limiter) * mn).max(psi_min);
+                mx = (ctl.smooth_limiter * p + (1.0 - ctl.smooth_limiter) * mx).min(psi_max);
+                mn = (ctl.smooth_limiter * p + (1.0 - ctl.smooth_limiter) * mn).max(psi_min);
             }
-            let rho_rdt = c.rho[i] * rdt;
-            let rho_psi_rdt = c.rho[i] * psi[i] * rdt;
-            self.psi_maxn[i] = v[i] * (rho_rdt * mx - rho_psi_rdt);
-            self.psi_minn[i] = v[i] * (-(rho_rdt * mn) + rho_psi_rdt);
+            self.psi_maxn[i] = mx;
+            self.psi_minn[i] = mn;
         }
+    }
 
-        for _ in 0..ctl.n_limiter_iter {
+    /// The limiter iterations: with psi_maxn/psi_minn holding the flux each cell may still
+    /// take in/give out, reduce lambda face by face. Wedge faces get lambda = 0; with
+    /// `outlet_flux` (limiterCorr) the outflow faces of the other patches are limited by
+    /// their cell, without it (limiter) the other boundary faces keep their lambda.
+    pub(super) fn limit_lambda(
+        &mut self,
+        mesh: &Mesh,
+        phi_corr: &[f64],
+        patch_limits: &[PatchLimit],
+        n_limiter_iter: usize,
+        outlet_flux: Option<&[f64]>,
+    ) {
+        let (own, nei) = (mesh.owner, mesh.neighbour);
+        let ni = mesh.n_internal_faces;
+        for _ in 0..n_limiter_iter {
             self.suml_phip.iter_mut().for_each(|x| *x = 0.0);
             self.m_suml_phim.iter_mut().for_each(|x| *x = 0.0);
             for f in 0..ni {
@@ -179,13 +227,13 @@ impl Mules {
                     }
                 }
             }
-            for i in 0..nc {
-                self.suml_phip[i] = ((self.suml_phip[i] + self.psi_maxn[i]) / (self.m_sum_phim[i] + ROOTVSMALL))
-                    .min(1.0)
-                    .max(0.0);
-                self.m_suml_phim[i] = ((self.m_suml_phim[i] + self.psi_minn[i]) / (self.sum_phip[i] + ROOTVSMALL))
-                    .min(1.0)
-                    .max(0.0);
+            for i in 0..mesh.n_cells {
+                self.suml_phip[i] = min1_max0(
+                    (self.suml_phip[i] + self.psi_maxn[i]) / (self.m_sum_phim[i] + ROOTVSMALL),
+                );
+                self.m_suml_phim[i] = min1_max0(
+                    (self.m_suml_phim[i] + self.psi_minn[i]) / (self.sum_phip[i] + ROOTVSMALL),
+                );
             }
             let lambdam = &self.suml_phip;
             let lambdap = &self.m_suml_phim;
@@ -198,48 +246,63 @@ impl Mules {
                 };
                 self.lambda[f] = self.lambda[f].min(bound);
             }
-            for (patch, limit) in mesh.patches.iter().zip(c.patch_limits) {
+            for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
+                if *limit == PatchLimit::Wedge {
+                    self.lambda[patch.faces()].iter_mut().for_each(|l| *l = 0.0);
+                    continue;
+                }
+                let Some(phi) = outlet_flux else { continue };
                 for (i, f) in patch.faces().enumerate() {
-                    let cell = patch.face_cells[i] as usize;
-                    match limit {
-                        PatchLimit::Wedge => self.lambda[f] = 0.0,
-                        // Limit outlet faces only
-                        PatchLimit::FixesValue | PatchLimit::Free => {
-                            if c.phi[f] + phi_corr[f] > SMALL * SMALL {
-                                let bound = if phi_corr[f] > 0.0 { lambdap[cell] } else { lambdam[cell] };
-                                self.lambda[f] = self.lambda[f].min(bound);
-                            }
-                        }
+                    // Limit outlet faces only
+                    if phi[f] + phi_corr[f] > SMALL * SMALL {
+                        let cell = patch.face_cells[i] as usize;
+                        let bound = if phi_corr[f] > 0.0 {
+                            lambdap[cell]
+                        } else {
+                            lambdam[cell]
+                        };
+                        self.lambda[f] = self.lambda[f].min(bound);
                     }
                 }
             }
         }
+    }
+
+    /// limitCorr + correct: limit `phi_corr` so that alpha1 stays in [0, 1], then update
+    /// alpha1 = (rho*alpha1/dt - div(phi_corr))/(rho/dt).
+    pub fn limit_and_correct(&mut self, c: Correction<'_>, ctl: &LimiterControls) {
+        let mesh = c.mesh;
+        self.resize(mesh.n_cells, mesh.n_faces);
+        let rdt = c.r_delta_t;
+        let v = mesh.cell_volumes;
+
+        self.local_extrema(mesh, c.psi, c.psi_b, c.patch_limits, c.phi_corr, ctl);
+        for (i, psi) in c.psi.iter().enumerate() {
+            let rho_rdt = c.rho[i] * rdt;
+            let rho_psi_rdt = c.rho[i] * psi * rdt;
+            self.psi_maxn[i] = v[i] * (rho_rdt * self.psi_maxn[i] - rho_psi_rdt);
+            self.psi_minn[i] = v[i] * (-(rho_rdt * self.psi_minn[i]) + rho_psi_rdt);
+        }
+        self.limit_lambda(
+            mesh,
+            c.phi_corr,
+            c.patch_limits,
+            ctl.n_limiter_iter,
+            Some(c.phi),
+        );
 
         // phiCorr *= lambda
-        for f in 0..ni {
-            c.phi_corr[f] *= self.lambda[f];
-        }
-        for patch in &mesh.patches {
-            for f in patch.faces() {
-                c.phi_corr[f] *= self.lambda[f];
+        for r in fv_face_ranges(mesh) {
+            for (pc, l) in c.phi_corr[r.clone()].iter_mut().zip(&self.lambda[r]) {
+                *pc *= l;
             }
         }
 
         // correct: psi = (rho*psi*rDeltaT - surfaceIntegrate(phiCorr))/(rho*rDeltaT)
-        self.psi_if.iter_mut().for_each(|x| *x = 0.0);
-        for f in 0..ni {
-            let (o, n) = (own[f] as usize, nei[f] as usize);
-            self.psi_if[o] += c.phi_corr[f];
-            self.psi_if[n] -= c.phi_corr[f];
-        }
-        for patch in &mesh.patches {
-            for (i, f) in patch.faces().enumerate() {
-                self.psi_if[patch.face_cells[i] as usize] += c.phi_corr[f];
-            }
-        }
-        for i in 0..nc {
+        face_sum(mesh, c.phi_corr, &mut self.psi_if);
+        for (i, psi) in c.psi.iter_mut().enumerate() {
             let psi_if = self.psi_if[i] / v[i];
-            c.psi[i] = (c.rho[i] * c.psi[i] * rdt - psi_if) / (c.rho[i] * rdt);
+            *psi = (c.rho[i] * *psi * rdt - psi_if) / (c.rho[i] * rdt);
         }
     }
 }
