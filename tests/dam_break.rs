@@ -78,3 +78,114 @@ fn dam_break_matches_interfoam() {
     println!("worst excursion out of [0, 1]: ours {ours_worst:.3e}, interFoam {ref_worst:.3e}");
     assert!((ours_worst - ref_worst).abs() <= 1e-6);
 }
+
+/// Replace `from` by `to` in a case file (the upstream lines are unique).
+fn edit(case: &std::path::Path, file: &str, from: &str, to: &str) {
+    let p = case.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert!(text.contains(from), "{file} contains `{from}`");
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+}
+
+/// The alpha controls of fvSolution and the phirb scheme, each variant against interFoam
+/// with the same settings, to 0.2 s: mean |d alpha| <= 1e-4 at every write time.
+#[test]
+fn dam_break_alpha_controls_match_interfoam() {
+    let variants: &[(&str, &[(&str, &str, &str)])] = &[
+        (
+            "explicit MULES, 2 sub-cycles",
+            &[
+                (
+                    "system/fvSolution",
+                    "MULESCorr       yes;",
+                    "MULESCorr       no;",
+                ),
+                (
+                    "system/fvSolution",
+                    "nAlphaSubCycles 1;",
+                    "nAlphaSubCycles 2;",
+                ),
+            ],
+        ),
+        (
+            "MULESCorr, 3 sub-cycles, 1 corrector, cAlpha 0.5",
+            &[
+                (
+                    "system/fvSolution",
+                    "nAlphaSubCycles 1;",
+                    "nAlphaSubCycles 3;",
+                ),
+                (
+                    "system/fvSolution",
+                    "nAlphaCorr      2;",
+                    "nAlphaCorr      1;",
+                ),
+                (
+                    "system/fvSolution",
+                    "cAlpha          1;",
+                    "cAlpha          0.5;",
+                ),
+            ],
+        ),
+        (
+            "nLimiterIter 3, div(phirb,alpha) Gauss vanLeer",
+            &[
+                (
+                    "system/fvSolution",
+                    "nLimiterIter    5;",
+                    "nLimiterIter    3;",
+                ),
+                (
+                    "system/fvSchemes",
+                    "div(phirb,alpha) Gauss linear;",
+                    "div(phirb,alpha) Gauss vanLeer;",
+                ),
+            ],
+        ),
+        (
+            "fixedValue alpha on the left wall",
+            &[(
+                "0/alpha.water",
+                "type            zeroGradient;",
+                "type            fixedValue; value uniform 1;",
+            )],
+        ),
+    ];
+    let tmp = tempfile::tempdir().unwrap();
+    let base = tmp.path().join("base");
+    upstream_dam_break(&base);
+    set_entry(&base.join("system/controlDict"), "endTime", "0.2");
+    for (i, (name, edits)) in variants.iter().enumerate() {
+        let ours = tmp.path().join(format!("ours{i}"));
+        let reference = tmp.path().join(format!("interFoam{i}"));
+        copy_dir(&base, &ours);
+        for (file, from, to) in edits.iter() {
+            edit(&ours, file, from, to);
+        }
+        copy_dir(&ours, &reference);
+        set_application(&ours, "cfdemSolverVOF");
+        run_ok(&reference, "interFoam", &[]);
+        run_ok(&ours, solver().to_str().unwrap(), &[]);
+        write_cell_geometry(&ours);
+        let case = Case::open(&ours).unwrap();
+        let geometry = case.geometry().unwrap();
+        let cmp = compare_cases(
+            &case,
+            &Case::open(&reference).unwrap(),
+            "alpha.water",
+            &geometry,
+        )
+        .unwrap();
+        assert_eq!(cmp.rows.len(), 5, "{name}: write times 0 ... 0.2");
+        let mean = cmp.check_mean(TolSpec {
+            tol: 1e-4,
+            t_max: None,
+        });
+        let vol = cmp.check_volume(TolSpec {
+            tol: 1e-3,
+            t_max: None,
+        });
+        println!("{name}:\n  {mean}\n  {vol}");
+        assert!(mean.passed() && vol.passed(), "{name}");
+    }
+}
