@@ -197,7 +197,7 @@ fn run_fields(a: &FieldsArgs) -> Result<Vec<Check>> {
     let worst =
         |f: &dyn Fn(&metrics::FieldStats) -> f64| cmp.rows.iter().map(f).fold(0.0, f64::max);
     out!(
-        "INFO {}.excursion_out_of_[0,1] case={:e} reference={:e} (worst over the write times)",
+        "INFO {}.excursion_out_of_[0,1] case={:.6e} reference={:.6e} (worst over the write times)",
         a.field,
         worst(&|r| excursion(r.min_case, r.max_case)),
         worst(&|r| excursion(r.min_ref, r.max_ref))
@@ -339,8 +339,12 @@ fn run_front(a: &FrontArgs) -> Result<Vec<Check>> {
         out!("wrote {}", csv.display());
     }
     if let Some(png) = &a.png {
+        let (front_caption, height_caption) =
+            plot::front_captions(a.horizontal, vertical, lines.transverse());
         let p = plot::FrontPlot {
             title: format!("Dam break: {}", folder_name(&a.case)),
+            front_caption,
+            height_caption,
             series: series
                 .iter()
                 .map(|&(label, samples)| plot::PlotSeries { label, samples })

@@ -167,6 +167,8 @@ pub struct DamBreakLines {
     pub floor: f64,
     rows: Vec<Line>,
     columns: Vec<Line>,
+    /// Number of vertical layers of cells.
+    layers: usize,
 }
 
 impl DamBreakLines {
@@ -233,6 +235,7 @@ impl DamBreakLines {
             floor,
             rows: vert.iter().flat_map(|layer| lines(layer, h)).collect(),
             columns: lines(&horiz[0], v),
+            layers: vert.len(),
         })
     }
 
@@ -259,6 +262,13 @@ impl DamBreakLines {
                 _ => 0.0,
             })
             .reduce(f64::max)
+    }
+
+    /// The third axis (neither horizontal nor vertical) when the mesh has more than one
+    /// row per vertical layer (3D), `None` in 2D.
+    pub fn transverse(&self) -> Option<Axis> {
+        (self.rows.len() > self.layers)
+            .then(|| Axis::from_index(3 - self.horizontal.index() - self.vertical.index()))
     }
 
     /// Number of horizontal rows and wall columns.
@@ -457,6 +467,7 @@ mod tests {
         let lines = DamBreakLines::new(&c, Axis::X, Axis::Y).unwrap();
         // One row per layer in 2D.
         assert_eq!(lines.counts(), (8, 1));
+        assert_eq!(lines.transverse(), None);
         assert!(lines.wall.abs() < 1e-6 && lines.floor.abs() < 1e-6);
         let alpha: Vec<f64> = ij
             .iter()
@@ -602,6 +613,7 @@ mod tests {
         let lines = DamBreakLines::new(&c, Axis::Y, Axis::Z).unwrap();
         // Rows: 3 layers x 2 transverse positions; columns: 2 transverse positions.
         assert_eq!(lines.counts(), (6, 2));
+        assert_eq!(lines.transverse(), Some(Axis::X));
         let alpha: Vec<f64> = c
             .iter()
             .map(|p| if p[1] < 1.0 && p[0] < 1.0 { 1.0 } else { 0.0 })

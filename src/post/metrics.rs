@@ -182,7 +182,7 @@ impl FieldComparison {
     /// The comparison as a text table, one line per write time.
     pub fn table(&self) -> String {
         let mut s = format!(
-            "{:>10} {:>12} {:>12} {:>14} {:>14} {:>12} {:>12} {:>12} {:>12}\n",
+            "{:>10} {:>12} {:>12} {:>14} {:>14} {:>12} {:>12} {:>12} {:>12} {:>12}\n",
             "time",
             "mean|diff|",
             "max|diff|",
@@ -191,12 +191,13 @@ impl FieldComparison {
             "rel.vol.diff",
             "min(case)",
             "max(case)",
-            "min(ref)"
+            "min(ref)",
+            "max(ref)"
         );
         for r in &self.rows {
             let _ = writeln!(
                 s,
-                "{:>10} {:>12.4e} {:>12.4e} {:>14.7e} {:>14.7e} {:>12.4e} {:>12.4e} {:>12.8} {:>12.4e}",
+                "{:>10} {:>12.4e} {:>12.4e} {:>14.7e} {:>14.7e} {:>12.4e} {:>12.4e} {:>12.8} {:>12.4e} {:>12.8}",
                 r.time.name,
                 r.mean_abs_diff,
                 r.max_abs_diff,
@@ -205,7 +206,8 @@ impl FieldComparison {
                 r.volume_rel_diff,
                 r.min_case,
                 r.max_case,
-                r.min_ref
+                r.min_ref,
+                r.max_ref
             );
         }
         s

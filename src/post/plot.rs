@@ -4,7 +4,7 @@
 //! at run time (Debian package `fonts-dejavu-core`, or `--font`).
 
 use super::error::{Error, Result};
-use super::front::{FrontSample, Scaling, XyData};
+use super::front::{Axis, FrontSample, Scaling, XyData};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +47,36 @@ pub fn load_font(path: Option<&Path>) -> Result<PathBuf> {
     Ok(chosen)
 }
 
+/// Captions of the front and height panels stating how they are measured (see
+/// [`super::front`]): rows are lines of cells along `horizontal` at a fixed `vertical`
+/// coordinate, and at a fixed `transverse` coordinate too in 3D.
+pub fn front_captions(
+    horizontal: Axis,
+    vertical: Axis,
+    transverse: Option<Axis>,
+) -> (String, String) {
+    let (h, v) = (horizontal.name(), vertical.name());
+    let fixed = match transverse {
+        Some(t) => format!("{v}, {}", t.name()),
+        None => v.to_string(),
+    };
+    (
+        format!(
+            "Front x_f: last α = 0.5 crossing from the wall along a row of cells \
+             (along {h}, fixed {fixed}), max over all rows"
+        ),
+        match transverse {
+            Some(_) => format!(
+                "Column height η: first α = 0.5 crossing going up a wall column (along {v}), \
+                 max over the columns"
+            ),
+            None => {
+                format!("Column height η: first α = 0.5 crossing going up the wall (along {v})")
+            }
+        },
+    )
+}
+
 /// One solver's results.
 #[derive(Debug, Clone, Copy)]
 pub struct PlotSeries<'a> {
@@ -61,6 +91,10 @@ pub struct PlotSeries<'a> {
 pub struct FrontPlot<'a> {
     /// Title above the plots.
     pub title: String,
+    /// Caption of the front panel: the definition of the front (see [`front_captions`]).
+    pub front_caption: String,
+    /// Caption of the height panel: the definition of the height.
+    pub height_caption: String,
     /// Solvers, drawn in this order.
     pub series: Vec<PlotSeries<'a>>,
     /// Scales of the column; plots are dimensionless when `dimensionless` is set.
@@ -114,9 +148,7 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
             .unwrap_or_else(|| "experiment".to_string())
     };
     let front_panel = Panel {
-        caption:
-            "Water front x_f: last α = 0.5 crossing from the wall, max over all horizontal rows"
-                .into(),
+        caption: plot.front_caption.clone(),
         legend: SeriesLabelPosition::LowerRight,
         x_label: if nd {
             format!("T = n t √(g/a),  n² = h₀/a = {:.3}", s.n2())
@@ -124,9 +156,9 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
             "t [s]".into()
         },
         y_label: if nd {
-            format!("front Z = x_f/a,  a = {:.4} m", s.a)
+            format!("Z = x_f/a (x_f: max over rows),  a = {:.4} m", s.a)
         } else {
-            "front x_f from the wall [m]".into()
+            "front x_f (max over rows) from the wall [m]".into()
         },
         lines: plot
             .series
@@ -150,7 +182,7 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
             .map(|d| (mm_label(d), d.points.clone())),
     };
     let height_panel = Panel {
-        caption: "Liquid column height at the wall".into(),
+        caption: plot.height_caption.clone(),
         legend: SeriesLabelPosition::UpperRight,
         x_label: if nd {
             "τ = t √(g/a)".into()
@@ -217,7 +249,7 @@ fn draw_panel(
     let x_max = if x_max > 0.0 { x_max * 1.05 } else { 1.0 };
     let y_max = if y_max > 0.0 { y_max * 1.1 } else { 1.0 };
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.caption, (FAMILY, 22))
+        .caption(&p.caption, (FAMILY, 19))
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(70)
@@ -232,16 +264,21 @@ fn draw_panel(
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(erase)?;
+    // The first series wide and hollow-marked underneath, the next ones narrower on top,
+    // so that identical results of two solvers both stay visible.
     for (k, (label, pts)) in p.lines.iter().enumerate() {
         let c = COLOURS[k % COLOURS.len()];
+        let width = if k == 0 { 6 } else { 2 };
         chart
-            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(2)))
+            .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(width)))
             .map_err(erase)?
             .label(*label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(width))
+            });
         if k % 2 == 0 {
             chart
-                .draw_series(pts.iter().map(|&q| Circle::new(q, 4, c.filled())))
+                .draw_series(pts.iter().map(|&q| Circle::new(q, 7, c.stroke_width(2))))
                 .map_err(erase)?;
         } else {
             chart
