@@ -19,6 +19,8 @@
 #include "gravityMeshObject.H"
 #include "alphaContactAngleTwoPhaseFvPatchScalarField.H"
 
+#include <map>
+#include <memory>
 #include <string>
 #include <cstring>
 #include <iostream>
@@ -174,6 +176,12 @@ struct FoamCase
 
     fv::options* fvOptions = nullptr;
     uniformDimensionedScalarField* cumulativeContErrIO = nullptr;
+
+    // CFD-DEM momentum exchange (null until coupling is enabled)
+    volScalarField* Ksl = nullptr;
+    volVectorField* Us = nullptr;
+    volVectorField* fExplicit = nullptr;
+    std::map<std::string, std::unique_ptr<IOdictionary>> dicts;
 
     surfaceScalarField* alphaPhi10 = nullptr;
     bool alphaRestart = false;
@@ -778,6 +786,192 @@ int foam_alphaPhi10_restarted(const FoamCase* c)
     return c->alphaRestart ? 1 : 0;
 }
 
+int foam_enable_coupling(FoamCase* c)
+{
+    return guarded([&]()
+    {
+        if (c->Ksl) return;
+        const fvMesh& mesh = *c->mesh;
+        const Time& runTime = *c->runTime;
+        c->Ksl = new volScalarField
+        (
+            IOobject("Ksl", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+            mesh,
+            dimensionedScalar("0", dimDensity/dimTime, 0),
+            zeroGradientFvPatchScalarField::typeName
+        );
+        c->Us = new volVectorField
+        (
+            IOobject("Us", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+            mesh,
+            dimensionedVector("0", dimVelocity, Zero),
+            zeroGradientFvPatchVectorField::typeName
+        );
+        c->fExplicit = new volVectorField
+        (
+            IOobject("fParticles", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
+            mesh,
+            dimensionedVector("0", dimForce/dimVolume, Zero),
+            zeroGradientFvPatchVectorField::typeName
+        );
+        // eps_f is part of the solution now: written at the write times
+        c->voidfraction->writeOpt() = IOobject::AUTO_WRITE;
+    });
+}
+
+double* foam_ksl(FoamCase* c)
+{
+    return c->Ksl ? c->Ksl->primitiveFieldRef().data() : nullptr;
+}
+
+double* foam_us(FoamCase* c)
+{
+    return c->Us ? reinterpret_cast<double*>(c->Us->primitiveFieldRef().data()) : nullptr;
+}
+
+double* foam_f_explicit(FoamCase* c)
+{
+    return c->fExplicit
+        ? reinterpret_cast<double*>(c->fExplicit->primitiveFieldRef().data()) : nullptr;
+}
+
+const double* foam_rho(const FoamCase* c)
+{
+    return c->rho->primitiveField().cdata();
+}
+
+int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p)
+{
+    return guarded([&]()
+    {
+        const volScalarField muf(c->mixture->mu());
+        const volVectorField gradp(fvc::grad(*c->p));
+        forAll(muf, i)
+        {
+            mu[i] = muf[i];
+            grad_p[3*i] = gradp[i].x();
+            grad_p[3*i + 1] = gradp[i].y();
+            grad_p[3*i + 2] = gradp[i].z();
+        }
+    });
+}
+
+int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell)
+{
+    return guarded([&]()
+    {
+        const fvMesh& mesh = *c->mesh;
+        const point p(x[0], x[1], x[2]);
+        if (hint >= 0 && hint < mesh.nCells() && mesh.pointInCell(p, hint))
+        {
+            *cell = hint;
+            return;
+        }
+        *cell = mesh.findCell(p);
+    });
+}
+
+namespace
+{
+// The case file rel_path ("constant/x" or "system/x") as a cached IOdictionary.
+const IOdictionary* caseDict(const FoamCase* c, const std::string& relPath)
+{
+    auto it = c->dicts.find(relPath);
+    return it == c->dicts.end() ? nullptr : it->second.get();
+}
+
+// The dictionary at a '/'-separated path inside d (nullptr if absent or not a dictionary).
+const dictionary* subDictAt(const dictionary& d, const std::string& path)
+{
+    const dictionary* cur = &d;
+    std::string rest = path;
+    while (!rest.empty())
+    {
+        const std::string::size_type slash = rest.find('/');
+        const std::string key = rest.substr(0, slash);
+        rest = slash == std::string::npos ? "" : rest.substr(slash + 1);
+        if (key.empty()) continue;
+        const entry* e = cur->findEntry(word(key), keyType::LITERAL);
+        if (!e || !e->isDict()) return nullptr;
+        cur = &e->dict();
+    }
+    return cur;
+}
+} // namespace
+
+int foam_dict_read(FoamCase* c, const char* rel_path)
+{
+    int missing = 0;
+    int rc = guarded([&]()
+    {
+        const std::string rel(rel_path);
+        if (c->dicts.count(rel)) return;
+        const std::string::size_type slash = rel.rfind('/');
+        const word instance(slash == std::string::npos ? word("constant") : word(rel.substr(0, slash)));
+        const word name(slash == std::string::npos ? rel : rel.substr(slash + 1));
+        IOobject io(name, instance, *c->mesh, IOobject::MUST_READ, IOobject::NO_WRITE, false);
+        if (!io.typeHeaderOk<IOdictionary>(false))
+        {
+            missing = 1;
+            return;
+        }
+        c->dicts[rel].reset(new IOdictionary(io));
+    });
+    return rc ? -1 : missing;
+}
+
+int foam_dict_entry(const FoamCase* c, const char* rel_path, const char* key_path,
+                    char* buf, int buf_len, int* line)
+{
+    int found = 1;
+    *line = -1;
+    int rc = guarded([&]()
+    {
+        const IOdictionary* d = caseDict(c, rel_path);
+        if (!d)
+        {
+            FatalErrorInFunction << rel_path << " has not been read" << exit(FatalError);
+        }
+        const std::string path(key_path);
+        const std::string::size_type slash = path.rfind('/');
+        const dictionary* parent =
+            slash == std::string::npos ? d : subDictAt(*d, path.substr(0, slash));
+        const std::string key = slash == std::string::npos ? path : path.substr(slash + 1);
+        if (!parent) return;
+        const entry* e = parent->findEntry(word(key), keyType::REGEX);
+        if (!e) return;
+        found = 0;
+        *line = e->startLineNumber();
+        copyOut(e->isDict() ? std::string("{dictionary}") : tokensToString(e->stream()), buf, buf_len);
+    });
+    return rc ? -1 : found;
+}
+
+int foam_dict_keys(const FoamCase* c, const char* rel_path, const char* dict_path,
+                   char* buf, int buf_len)
+{
+    return guarded([&]()
+    {
+        const IOdictionary* d = caseDict(c, rel_path);
+        if (!d)
+        {
+            FatalErrorInFunction << rel_path << " has not been read" << exit(FatalError);
+        }
+        const dictionary* sub = subDictAt(*d, dict_path);
+        std::string keys;
+        if (sub)
+        {
+            for (const entry& e : *sub)
+            {
+                if (!keys.empty()) keys += ' ';
+                keys += e.keyword();
+                if (e.isDict()) keys += '/';
+            }
+        }
+        copyOut(keys, buf, buf_len);
+    });
+}
+
 int foam_pimple_loop(FoamCase* c, int* running)
 {
     return guarded([&]() { *running = c->pimple->loop() ? 1 : 0; });
@@ -826,6 +1020,12 @@ int foam_momentum_pressure(FoamCase* c)
          ==
             fvOptions(rhoEps, U)
         );
+        if (c->Ksl)
+        {
+            // Momentum exchange with the particles: -R_pf = Ksl (Us - U) + fExplicit
+            UEqn += fvm::Sp(*c->Ksl, U);
+            UEqn -= (*c->Ksl)*(*c->Us) + *c->fExplicit;
+        }
         UEqn.relax();
         fvOptions.constrain(UEqn);
 

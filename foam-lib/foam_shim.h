@@ -156,6 +156,36 @@ int foam_mixture_correct(FoamCase* c);
 /* interFoam's UEqn and the pressure corrector loop (pEqn) with porosity, then turbulence. */
 int foam_momentum_pressure(FoamCase* c);
 
+/* ---- CFD-DEM coupling ---------------------------------------------------------------
+ * Momentum exchange fields of the locally averaged momentum equation (model eq. 3):
+ * UEqn gains -fvm::Sp(Ksl, U) + Ksl*Us + fExplicit (Ksl in kg/(m3 s), fExplicit in N/m3).
+ * Until foam_enable_coupling is called UEqn is exactly interFoam's. */
+int foam_enable_coupling(FoamCase* c);
+double* foam_ksl(FoamCase* c);                        /* n_cells */
+double* foam_us(FoamCase* c);                         /* 3 * n_cells */
+double* foam_f_explicit(FoamCase* c);                 /* 3 * n_cells */
+/* Mixture density (cells). */
+const double* foam_rho(const FoamCase* c);
+/* Dynamic viscosity mu of the mixture and the gradient of the full pressure p (cells),
+ * into caller buffers of n_cells and 3*n_cells values. */
+int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p);
+/* The cell holding point x (3 values), searched from `hint` (or -1); *cell = -1 outside. */
+int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell);
+
+/* ---- Dictionaries of the case, read with OpenFOAM's parser ----------------------------
+ * rel_path: a file of the case, e.g. "constant/couplingProperties" (read once, cached).
+ * foam_dict_read: 0 read, 1 no such file, -1 error (syntax: see foam_last_error).
+ * key_path: entry names separated by '/', e.g. "porousSphereProps/a".
+ * foam_dict_entry: 0 found (tokens as text; a sub-dictionary gives "{dictionary}"),
+ * 1 not found, -1 error. *line = the entry's line in the file (or -1).
+ * foam_dict_keys: the keys of the dictionary at dict_path ("" = top level), separated by
+ * spaces, sub-dictionaries marked with a trailing '/'. */
+int foam_dict_read(FoamCase* c, const char* rel_path);
+int foam_dict_entry(const FoamCase* c, const char* rel_path, const char* key_path,
+                    char* buf, int buf_len, int* line);
+int foam_dict_keys(const FoamCase* c, const char* rel_path, const char* dict_path,
+                   char* buf, int buf_len);
+
 /* Flush OpenFOAM's Info stream (Rust and C++ share stdout). */
 void foam_flush(void);
 

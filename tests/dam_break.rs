@@ -87,11 +87,14 @@ fn edit(case: &std::path::Path, file: &str, from: &str, to: &str) {
     std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
 }
 
+/// One edit of a case file: (file, upstream text, replacement).
+type Edit = (&'static str, &'static str, &'static str);
+
 /// The alpha controls of fvSolution and the phirb scheme, each variant against interFoam
 /// with the same settings, to 0.2 s: mean |d alpha| <= 1e-4 at every write time.
 #[test]
 fn dam_break_alpha_controls_match_interfoam() {
-    let variants: &[(&str, &[(&str, &str, &str)])] = &[
+    let variants: &[(&str, &[Edit])] = &[
         (
             "explicit MULES, 2 sub-cycles",
             &[

@@ -214,6 +214,16 @@ pub struct FieldPatch<'a> {
     pub contact_angle: bool,
 }
 
+/// The momentum exchange fields of UEqn (see [`Case::coupling_fields_mut`]).
+pub struct CouplingFields<'a> {
+    /// Implicit drag coefficient per unit volume, kg/(m3 s).
+    pub ksl: &'a mut [f64],
+    /// Drag-weighted mean particle velocity.
+    pub us: &'a mut [[f64; 3]],
+    /// Explicit force density on the fluid, N/m3.
+    pub f_explicit: &'a mut [[f64; 3]],
+}
+
 /// Performance of a linear solve.
 #[derive(Debug, Clone, Copy)]
 pub struct SolverPerf {
@@ -522,6 +532,105 @@ impl Case {
     /// A boundary patch of alphaPhi0.
     pub fn alpha_phi10_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
         self.field_patch(ffi::FoamShim::foam_alphaPhi10_patch, patchi)
+    }
+
+    /// Switch on the momentum exchange terms of UEqn (and write eps_f at write times).
+    pub fn enable_coupling(&mut self) -> Result<()> {
+        // SAFETY: valid case.
+        check(unsafe { sh().foam_enable_coupling(self.ptr()) })
+    }
+
+    /// The momentum exchange fields (Ksl per cell, Us and the explicit force density per
+    /// cell), writable; `None` until [`Case::enable_coupling`].
+    pub fn coupling_fields_mut(&mut self) -> Option<CouplingFields<'_>> {
+        let n = self.mesh.n_cells;
+        // SAFETY: fields of n cells (3 components for vectors) owned by the case, borrowed
+        // mutably from self; three distinct fields.
+        unsafe {
+            let ksl = sh().foam_ksl(self.ptr());
+            let us = sh().foam_us(self.ptr());
+            let f = sh().foam_f_explicit(self.ptr());
+            if ksl.is_null() || us.is_null() || f.is_null() {
+                return None;
+            }
+            Some(CouplingFields {
+                ksl: slice_mut(ksl, n),
+                us: slice_mut(us as *mut [f64; 3], n),
+                f_explicit: slice_mut(f as *mut [f64; 3], n),
+            })
+        }
+    }
+
+    /// Mixture density (cells).
+    pub fn rho(&self) -> &[f64] {
+        // SAFETY: n_cells values.
+        unsafe { slice(sh().foam_rho(self.ptr()), self.mesh.n_cells) }
+    }
+
+    /// Mixture dynamic viscosity and the gradient of the full pressure p (cells).
+    pub fn fluid_properties(&mut self, mu: &mut [f64], grad_p: &mut [[f64; 3]]) -> Result<()> {
+        let n = self.mesh.n_cells;
+        assert!(mu.len() == n && grad_p.len() == n, "buffers of n_cells");
+        // SAFETY: buffers of the right sizes.
+        check(unsafe {
+            sh().foam_fluid_properties(self.ptr(), mu.as_mut_ptr(), grad_p.as_mut_ptr() as *mut f64)
+        })
+    }
+
+    /// The cell holding `x`, searched from `hint`; `None` outside the mesh.
+    pub fn find_cell(&self, x: [f64; 3], hint: Option<usize>) -> Result<Option<usize>> {
+        let mut cell: c_int = -1;
+        let h = hint.map_or(-1, |h| h as c_int);
+        // SAFETY: x holds 3 values.
+        check(unsafe { sh().foam_find_cell(self.ptr(), x.as_ptr(), h, &mut cell) })?;
+        Ok(usize::try_from(cell).ok())
+    }
+
+    /// Read a dictionary file of the case (e.g. `constant/couplingProperties`) with
+    /// OpenFOAM's parser; `Ok(false)` if the file does not exist.
+    pub fn read_dict(&mut self, rel_path: &str) -> Result<bool> {
+        let p = CString::new(rel_path).expect("path without NUL");
+        // SAFETY: valid string.
+        match unsafe { sh().foam_dict_read(self.ptr(), p.as_ptr()) } {
+            0 => Ok(true),
+            1 => Ok(false),
+            _ => Err(last_error()),
+        }
+    }
+
+    /// An entry (`a/b/key` path) of a dictionary read by [`Case::read_dict`], as text, and
+    /// its line in the file; a sub-dictionary reads `{dictionary}`.
+    pub fn dict_entry(&self, rel_path: &str, key_path: &str) -> Result<Option<(String, i32)>> {
+        let p = CString::new(rel_path).expect("path without NUL");
+        let k = CString::new(key_path).expect("key without NUL");
+        let mut line: c_int = -1;
+        let text = self.lookup(|b, n| {
+            // SAFETY: valid strings and buffer.
+            unsafe { sh().foam_dict_entry(self.ptr(), p.as_ptr(), k.as_ptr(), b, n, &mut line) }
+        })?;
+        Ok(text.map(|t| (t, line)))
+    }
+
+    /// The keys of the dictionary at `dict_path` ("" = top level) of a read dictionary;
+    /// sub-dictionaries end with '/'.
+    pub fn dict_keys(&self, rel_path: &str, dict_path: &str) -> Result<Vec<String>> {
+        let p = CString::new(rel_path).expect("path without NUL");
+        let d = CString::new(dict_path).expect("path without NUL");
+        let mut buf = vec![0 as c_char; 16384];
+        // SAFETY: valid strings and buffer.
+        check(unsafe {
+            sh().foam_dict_keys(
+                self.ptr(),
+                p.as_ptr(),
+                d.as_ptr(),
+                buf.as_mut_ptr(),
+                buf.len() as c_int,
+            )
+        })?;
+        Ok(cstr(buf.as_ptr())
+            .split_whitespace()
+            .map(str::to_string)
+            .collect())
     }
 
     /// phi on all faces (internal faces, then each patch's faces at their global index).

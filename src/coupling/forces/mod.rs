@@ -1,0 +1,307 @@
+//! Fluid-particle force models (forceModels).
+//!
+//! As in CFDEMcoupling, each model is one type in its own file behind one trait
+//! ([`ForceModel`]) and is selected at run time by its CFDEM name ([`new_model`]). A run uses
+//! exactly one drag model plus any number of other forces; [`ForceSet`] holds such a
+//! selection and checks the drag count. A drag law only implements [`DragLaw`] (its
+//! coefficient `K`); other forces (virtual mass, lift, ...) implement [`ForceModel`] with
+//! `is_drag() == false` and add to `other`. New models also need a name in [`new_model`].
+//!
+//! Units are SI throughout: forces in N on one particle, the drag coefficient `k` in kg/s
+//! (N per m/s of slip velocity). Models are evaluated with the fluid state interpolated (or
+//! taken from the cell) at the particle centre, see [`FluidAtParticle`].
+//!
+//! | name | type | force |
+//! |---|---|---|
+//! | `DiFeliceDrag` | [`DiFeliceDrag`] | Di Felice (1994) drag with the voidage function (model.md eqs 15-18) |
+//! | `SchillerNaumannDrag` | [`SchillerNaumannDrag`] | single-particle Schiller-Naumann drag |
+//! | `gradPForce` | [`GradPForce`] | pressure-gradient force `-Vp grad p` (buoyancy included) |
+//!
+//! [`settling`] holds the single-particle settling reference solutions (terminal velocity and
+//! the velocity history) used by the sedimentation tutorials.
+
+mod di_felice;
+mod grad_p;
+mod schiller_naumann;
+pub mod settling;
+
+pub use di_felice::DiFeliceDrag;
+pub use grad_p::GradPForce;
+pub use schiller_naumann::SchillerNaumannDrag;
+
+/// The fluid state seen by one particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluidAtParticle {
+    /// Fluid velocity at the particle (the cell value), m/s.
+    pub u: [f64; 3],
+    /// Void fraction (porosity) eps_f at the particle, 0 < eps <= 1.
+    pub eps: f64,
+    /// Fluid (mixture) density rho_f, kg/m3.
+    pub rho: f64,
+    /// Fluid (mixture) dynamic viscosity mu_f, Pa s.
+    pub mu: f64,
+    /// Gradient of the full pressure p (not p_rgh) at the particle, Pa/m.
+    pub grad_p: [f64; 3],
+}
+
+/// The state of one (spherical) particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParticleState {
+    /// Particle velocity, m/s.
+    pub v: [f64; 3],
+    /// Particle diameter, m.
+    pub diameter: f64,
+}
+
+impl ParticleState {
+    /// The particle volume Vp = pi d^3 / 6, m3.
+    pub fn volume(&self) -> f64 {
+        std::f64::consts::PI * self.diameter.powi(3) / 6.0
+    }
+}
+
+/// The fluid force on one particle, summed over the selected models.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ParticleForce {
+    /// Drag force, N: `drag = k * (u_f - u_p)`.
+    pub drag: [f64; 3],
+    /// Drag coefficient `k >= 0`, kg/s (for an implicit treatment of the momentum exchange).
+    pub k: f64,
+    /// All non-drag forces (e.g. the pressure gradient), N.
+    pub other: [f64; 3],
+}
+
+impl ParticleForce {
+    /// The total fluid force on the particle, `drag + other`, N.
+    pub fn total(&self) -> [f64; 3] {
+        std::array::from_fn(|i| self.drag[i] + self.other[i])
+    }
+}
+
+/// One fluid-particle force model.
+pub trait ForceModel: std::fmt::Debug + Send + Sync {
+    /// The model's CFDEMcoupling name, as accepted by [`new_model`].
+    fn name(&self) -> &'static str;
+    /// Whether the model is a drag law (adds to `drag` and `k`); a run uses exactly one.
+    fn is_drag(&self) -> bool;
+    /// Adds the model's contribution for `p` in `fluid` to `out`.
+    fn add(&self, fluid: &FluidAtParticle, p: &ParticleState, out: &mut ParticleForce);
+}
+
+/// The variant of the Di Felice voidage correction (CFDEMcoupling's model A and B).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum DiFeliceModel {
+    /// `K ~ eps^(2 - chi)` (model.md eq 15, the paper's form).
+    #[default]
+    A,
+    /// `K ~ eps^(1 - chi)`.
+    B,
+}
+
+/// Typed settings of the force models (the `<model>Props` sub-dictionaries, already parsed).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ForceProps {
+    /// `DiFeliceDragProps`: which voidage exponent to use.
+    pub di_felice_model: DiFeliceModel,
+}
+
+/// The names [`new_model`] accepts.
+pub const MODEL_NAMES: [&str; 3] = ["DiFeliceDrag", "SchillerNaumannDrag", "gradPForce"];
+
+/// A force model name that [`new_model`] does not know.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown force model `{name}`; valid force models: {}", MODEL_NAMES.join(", "))]
+pub struct UnknownModel {
+    /// The name asked for.
+    pub name: String,
+}
+
+/// The force model called `name` (a CFDEMcoupling name, see [`MODEL_NAMES`]).
+pub fn new_model(name: &str, props: &ForceProps) -> Result<Box<dyn ForceModel>, UnknownModel> {
+    match name {
+        "DiFeliceDrag" => Ok(Box::new(DiFeliceDrag {
+            model: props.di_felice_model,
+        })),
+        "SchillerNaumannDrag" => Ok(Box::new(SchillerNaumannDrag)),
+        "gradPForce" => Ok(Box::new(GradPForce)),
+        _ => Err(UnknownModel {
+            name: name.to_string(),
+        }),
+    }
+}
+
+/// Why a selection of force models cannot be used.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ForceSetError {
+    /// A name is not a force model.
+    #[error(transparent)]
+    Unknown(#[from] UnknownModel),
+    /// Not exactly one drag model was selected.
+    #[error(
+        "exactly one drag model must be selected, found {}: [{}] (drag models: DiFeliceDrag, \
+         SchillerNaumannDrag)",
+        .drags.len(),
+        .drags.join(", ")
+    )]
+    DragCount {
+        /// The drag models selected.
+        drags: Vec<&'static str>,
+    },
+}
+
+/// The force models of a run: exactly one drag model plus optional others.
+#[derive(Debug)]
+pub struct ForceSet {
+    models: Vec<Box<dyn ForceModel>>,
+}
+
+impl ForceSet {
+    /// The models called `names`, all built with `props`.
+    pub fn new(names: &[&str], props: &ForceProps) -> Result<Self, ForceSetError> {
+        let models = names
+            .iter()
+            .map(|name| new_model(name, props))
+            .collect::<Result<Vec<_>, _>>()?;
+        Self::from_models(models)
+    }
+
+    /// Checks that `models` hold exactly one drag model.
+    pub fn from_models(models: Vec<Box<dyn ForceModel>>) -> Result<Self, ForceSetError> {
+        let drags: Vec<_> = models
+            .iter()
+            .filter(|m| m.is_drag())
+            .map(|m| m.name())
+            .collect();
+        if drags.len() == 1 {
+            Ok(Self { models })
+        } else {
+            Err(ForceSetError::DragCount { drags })
+        }
+    }
+
+    /// The models, in selection order.
+    pub fn models(&self) -> &[Box<dyn ForceModel>] {
+        &self.models
+    }
+
+    /// The drag model.
+    pub fn drag(&self) -> &dyn ForceModel {
+        self.models
+            .iter()
+            .find(|m| m.is_drag())
+            .expect("a ForceSet holds one drag model")
+            .as_ref()
+    }
+
+    /// The sum of all models' forces on `p` in `fluid`.
+    pub fn evaluate(&self, fluid: &FluidAtParticle, p: &ParticleState) -> ParticleForce {
+        let mut out = ParticleForce::default();
+        for model in &self.models {
+            model.add(fluid, p, &mut out);
+        }
+        out
+    }
+}
+
+/// A drag law, given by its coefficient `K(|u_f - u_p|)`; every drag law is a
+/// [`ForceModel`] adding `K (u_f - u_p)` to `drag` and `K` to `k`.
+pub trait DragLaw: std::fmt::Debug + Send + Sync {
+    /// The model's CFDEMcoupling name.
+    const NAME: &'static str;
+    /// The drag coefficient `K >= 0`, kg/s, for slip speed `mag_du` (m/s) of a particle of
+    /// diameter `d` in `fluid`; finite at `mag_du = 0`.
+    fn k(&self, fluid: &FluidAtParticle, d: f64, mag_du: f64) -> f64;
+}
+
+impl<T: DragLaw> ForceModel for T {
+    fn name(&self) -> &'static str {
+        T::NAME
+    }
+
+    fn is_drag(&self) -> bool {
+        true
+    }
+
+    fn add(&self, fluid: &FluidAtParticle, p: &ParticleState, out: &mut ParticleForce) {
+        let du: [f64; 3] = std::array::from_fn(|i| fluid.u[i] - p.v[i]);
+        let k = self.k(
+            fluid,
+            p.diameter,
+            du.iter().map(|c| c * c).sum::<f64>().sqrt(),
+        );
+        for (f, c) in out.drag.iter_mut().zip(du) {
+            *f += k * c;
+        }
+        out.k += k;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Whether `a` is within `rel` (relative) of `b`.
+    pub(super) fn close(a: f64, b: f64, rel: f64) -> bool {
+        (a - b).abs() <= rel * b.abs()
+    }
+
+    /// Water at rest around a 1 mm particle moving with `v`.
+    pub(super) fn water(v: [f64; 3]) -> (FluidAtParticle, ParticleState) {
+        let fluid = FluidAtParticle {
+            u: [0.0; 3],
+            eps: 1.0,
+            rho: 1000.0,
+            mu: 1e-3,
+            grad_p: [0.0; 3],
+        };
+        (fluid, ParticleState { v, diameter: 1e-3 })
+    }
+
+    #[test]
+    fn names_select_models() {
+        let props = ForceProps::default();
+        for name in MODEL_NAMES {
+            assert_eq!(new_model(name, &props).unwrap().name(), name);
+        }
+        let err = new_model("buoyancy", &props).unwrap_err();
+        let text = err.to_string();
+        assert!(text.contains("`buoyancy`"), "{text}");
+        for name in MODEL_NAMES {
+            assert!(text.contains(name), "{text}");
+        }
+    }
+
+    #[test]
+    fn force_set_needs_exactly_one_drag() {
+        let props = ForceProps::default();
+        let set = ForceSet::new(&["gradPForce", "DiFeliceDrag"], &props).unwrap();
+        assert_eq!(set.drag().name(), "DiFeliceDrag");
+        assert_eq!(set.models().len(), 2);
+        assert_eq!(
+            ForceSet::new(&["gradPForce"], &props).unwrap_err(),
+            ForceSetError::DragCount { drags: vec![] }
+        );
+        let two = ForceSet::new(&["DiFeliceDrag", "SchillerNaumannDrag"], &props).unwrap_err();
+        assert!(two.to_string().contains("found 2"), "{two}");
+        assert!(matches!(
+            ForceSet::new(&["DiFeliceDrag", "virtualMass"], &props),
+            Err(ForceSetError::Unknown(_))
+        ));
+    }
+
+    #[test]
+    fn force_set_sums_drag_and_pressure_gradient() {
+        let set = ForceSet::new(
+            &["SchillerNaumannDrag", "gradPForce"],
+            &ForceProps::default(),
+        )
+        .unwrap();
+        let (mut fluid, p) = water([0.0, 0.0, -0.01]);
+        fluid.grad_p = [0.0, 0.0, -9810.0];
+        let f = set.evaluate(&fluid, &p);
+        assert!(f.k > 0.0);
+        assert_eq!(f.drag, [0.0, 0.0, f.k * 0.01]);
+        assert_eq!(f.other, [0.0, 0.0, p.volume() * 9810.0]);
+        assert_eq!(f.total()[2], f.drag[2] + f.other[2]);
+    }
+}

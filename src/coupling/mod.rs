@@ -1,0 +1,5 @@
+//! CFD-DEM coupling with LIGGGHTS, in CFDEMcoupling's model families, each selected at run
+//! time from constant/couplingProperties with a `<model>Props` sub-dictionary.
+
+pub mod forces;
+pub mod void_fraction;
