@@ -5,6 +5,14 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
+    if args.get(1).map(String::as_str) == Some(cfdem_vof::coupling::dem::PREFLIGHT_FLAG) {
+        // Child process of the LIGGGHTS script check: run the script, exit.
+        let (script, screen) = (
+            args.get(2).cloned().unwrap_or_default(),
+            args.get(3).cloned().unwrap_or_default(),
+        );
+        std::process::exit(cfdem_vof::coupling::dem::run_preflight(&script, &screen));
+    }
     if args
         .iter()
         .skip(1)

@@ -6,6 +6,9 @@ use std::io::IsTerminal;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::coupling::cycle::Coupling;
+use crate::coupling::properties::CouplingProperties;
+use crate::coupling::timers::{Phase, Timers};
 use crate::courant::{
     courant_numbers, print_courant, set_delta_t, set_initial_delta_t, TimeControls,
 };
@@ -44,6 +47,19 @@ pub fn run(args: &[String]) -> Result<()> {
     let mut case = Case::open(args)?;
     let mut vof = AlphaEqn::new(&mut case)?;
     let mut tc = TimeControls::read(&case)?;
+    let mut timers = Timers::default();
+    // A case with constant/couplingProperties is coupled with LIGGGHTS; otherwise pure VOF
+    // (LIGGGHTS is not loaded).
+    let mut coupling = match CouplingProperties::read(&mut case)? {
+        Some(props) => Some(Coupling::new(&mut case, props)?),
+        None => None,
+    };
+    let start_time = case.time_name();
+    let start_time = if start_time.is_empty() {
+        format!("{}", case.time()?.value)
+    } else {
+        start_time
+    };
     let mesh = case.mesh().clone();
     let eps: Vec<f64> = case.voidfraction_mut().to_vec();
 
@@ -73,20 +89,32 @@ pub fn run(args: &[String]) -> Result<()> {
 
         case.increment_time()?;
         println!("Time = {}\n", case.time_name());
+        if let Some(c) = coupling.as_mut() {
+            c.evolve(&mut case, &mut timers)?;
+        }
 
         while case.pimple_loop()? {
-            vof.solve(
-                &mut case,
-                Porosity {
+            let porosity = match &coupling {
+                Some(c) => c.porosity(),
+                None => Porosity {
                     old: &eps,
                     new: &eps,
                 },
-            )?;
-            case.mixture_correct()?;
-            case.momentum_pressure()?;
+            };
+            timers.time(Phase::Vof, || vof.solve(&mut case, porosity))?;
+            timers.time(Phase::Piso, || {
+                case.mixture_correct()?;
+                case.momentum_pressure()
+            })?;
         }
 
-        case.write()?;
+        timers.time(Phase::Output, || -> Result<()> {
+            case.write()?;
+            if let Some(c) = coupling.as_mut() {
+                c.write_track(&case, &start_time)?;
+            }
+            Ok(())
+        })?;
         case.print_execution_time()?;
         if let Some(pb) = &bar {
             let t = case.time()?;
@@ -98,6 +126,13 @@ pub fn run(args: &[String]) -> Result<()> {
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }
+    println!("{}", timers.report());
+    let dir = std::path::PathBuf::from(case.path())
+        .join("postProcessing/timers")
+        .join(&start_time);
+    timers
+        .write(&dir)
+        .map_err(|e| crate::error::Error::Usage(format!("cannot write {}: {e}", dir.display())))?;
     println!("End\n");
     foam::flush();
     Ok(())

@@ -1,5 +1,9 @@
 //! CFD-DEM coupling with LIGGGHTS, in CFDEMcoupling's model families, each selected at run
 //! time from constant/couplingProperties with a `<model>Props` sub-dictionary.
 
+pub mod cycle;
+pub mod dem;
 pub mod forces;
+pub mod properties;
+pub mod timers;
 pub mod void_fraction;

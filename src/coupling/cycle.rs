@@ -1,0 +1,479 @@
+//! The coupling cycle of one CFD step (model.md, paper Fig. 4): LIGGGHTS runs
+//! couplingInterval DEM steps -> particle positions, velocities and radii -> cells ->
+//! porosity eps_f -> fluid state at the particles -> forces -> momentum exchange fields of
+//! the fluid and the particles' dragforce. The VOF and PISO of the step then use eps_f.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use super::dem::{check_script, preflight, Dem, ParticleData};
+use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
+use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
+use super::timers::{Phase, Timers};
+use super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle};
+use crate::error::{Error, Result};
+use crate::foam::{Case, CouplingFields};
+use crate::vof::Porosity;
+
+/// Locates points with OpenFOAM's fvMesh::findCell.
+struct FoamLocator<'a>(&'a Case);
+
+impl CellLocator for FoamLocator<'_> {
+    fn find_cell(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
+        self.0.find_cell(p, hint).ok().flatten()
+    }
+}
+
+/// The coupling state of a run.
+pub struct Coupling {
+    props: CouplingProperties,
+    dem: Dem,
+    topo: MeshTopology,
+    mapping: Mapping,
+    particles: ParticleData,
+    located: Vec<Particle>,
+    last_cell: HashMap<i32, usize>,
+    eps_mapped: Vec<f64>,
+    eps_old: Vec<f64>,
+    eps_new: Vec<f64>,
+    mu: Vec<f64>,
+    grad_p: Vec<[f64; 3]>,
+    forces: Vec<ParticleForce>,
+    total_force: Vec<[f64; 3]>,
+    particle_fluid: Vec<FluidAtParticle>,
+    track: Option<BufWriter<File>>,
+    lost_total: usize,
+}
+
+/// Fill the fluid's momentum exchange fields from the particles' drag. Implicit:
+/// Ksl = sum_i w_ic K_i / V_c and Us = sum_i w_ic K_i u_i / sum_i w_ic K_i, so that
+/// sum_c V_c Ksl_c (U_c - Us_c) = sum_i K_i (u_f,i - u_i) with u_f,i = sum_c w_ic U_c: the
+/// fluid loses exactly the drag the particles gain. Explicit: f_c = -sum_i w_ic F_i / V_c.
+pub fn momentum_exchange(
+    mode: MomCouple,
+    weights: &[Vec<(usize, f64)>],
+    forces: &[ParticleForce],
+    velocities: &[[f64; 3]],
+    volumes: &[f64],
+    cf: CouplingFields<'_>,
+) {
+    cf.ksl.iter_mut().for_each(|x| *x = 0.0);
+    cf.us.iter_mut().for_each(|x| *x = [0.0; 3]);
+    cf.f_explicit.iter_mut().for_each(|x| *x = [0.0; 3]);
+    match mode {
+        MomCouple::Off => {}
+        MomCouple::Implicit => {
+            for ((w, f), vp) in weights.iter().zip(forces).zip(velocities) {
+                for &(c, wc) in w {
+                    let k = wc * f.k;
+                    cf.ksl[c] += k;
+                    for d in 0..3 {
+                        cf.us[c][d] += k * vp[d];
+                    }
+                }
+            }
+            for ((ksl, us), v) in cf.ksl.iter_mut().zip(cf.us.iter_mut()).zip(volumes) {
+                if *ksl > 0.0 {
+                    for u in us.iter_mut() {
+                        *u /= *ksl;
+                    }
+                    *ksl /= v;
+                }
+            }
+        }
+        MomCouple::Explicit => {
+            for (w, f) in weights.iter().zip(forces) {
+                for &(c, wc) in w {
+                    for d in 0..3 {
+                        cf.f_explicit[c][d] -= wc * f.drag[d] / volumes[c];
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Largest particle count for which the per-step particle track is written.
+const TRACK_MAX_PARTICLES: usize = 1000;
+
+fn to_err(file: &Path, e: std::io::Error) -> Error {
+    Error::Usage(format!("cannot write {}: {e}", file.display()))
+}
+
+impl Coupling {
+    /// Set up the coupling of a case with constant/couplingProperties: check the DEM
+    /// script and the time steps, start LIGGGHTS, map the initial particles. Nothing is
+    /// written to the case's time directories.
+    pub fn new(case: &mut Case, props: CouplingProperties) -> Result<Coupling> {
+        let case_dir = PathBuf::from(case.path());
+        let script = case_dir.join(&props.liggghts_script);
+        let info = check_script(&script)?;
+        if let Some(n) = info.couple_every {
+            if n != props.coupling_interval {
+                return Err(Error::input(
+                    &script.display().to_string(),
+                    "couple/cfd couple_every",
+                    format!(
+                        "couple_every {n} differs from couplingInterval {} of {FILE}",
+                        props.coupling_interval
+                    ),
+                    "use the same number in both",
+                ));
+            }
+        }
+        let t = case.time()?;
+        let adjust = case
+            .control_dict_entry("adjustTimeStep")?
+            .and_then(|v| crate::dict::parse_switch(&v));
+        if adjust == Some(true) {
+            return Err(Error::input(
+                "system/controlDict",
+                "adjustTimeStep",
+                "a coupled run needs a fixed CFD time step (couplingInterval DEM steps)",
+                "set `adjustTimeStep no;`",
+            ));
+        }
+        let screen = case_dir.join("log.liggghts");
+        preflight(&script, &screen)?;
+        let dem = Dem::open(&script, &screen)?;
+        let dem_dt = dem.timestep()?;
+        let expect = props.coupling_interval as f64 * dem_dt;
+        if ((t.delta_t - expect) / expect).abs() > 1e-9 {
+            return Err(Error::input(
+                "system/controlDict",
+                "deltaT",
+                format!(
+                    "CFD deltaT {} differs from couplingInterval {} x DEM timestep {} = {}",
+                    t.delta_t, props.coupling_interval, dem_dt, expect
+                ),
+                format!("set `deltaT {expect};` or change couplingInterval in {FILE} or the timestep of the DEM script"),
+            ));
+        }
+        println!(
+            "LIGGGHTS: {} (screen output in {})",
+            dem.version(),
+            screen.display()
+        );
+
+        let mesh = case.mesh();
+        let n = mesh.n_cells;
+        let topo = MeshTopology::new(
+            mesh.cell_centres.to_vec(),
+            mesh.cell_volumes.to_vec(),
+            &mesh.owner[..mesh.n_internal_faces],
+            mesh.neighbour,
+        );
+        let mut c = Coupling {
+            props,
+            dem,
+            topo,
+            mapping: Mapping::new(),
+            particles: ParticleData::default(),
+            located: Vec::new(),
+            last_cell: HashMap::new(),
+            eps_mapped: vec![1.0; n],
+            eps_old: vec![1.0; n],
+            eps_new: vec![1.0; n],
+            mu: vec![0.0; n],
+            grad_p: vec![[0.0; 3]; n],
+            forces: Vec::new(),
+            total_force: Vec::new(),
+            particle_fluid: Vec::new(),
+            track: None,
+            lost_total: 0,
+        };
+        // Initial particles: all must be inside the mesh.
+        c.dem.particles(&mut c.particles)?;
+        c.locate(case)?;
+        if let Some(i) = c.located.iter().position(|p| p.cell.is_none()) {
+            return Err(Error::input(
+                &script.display().to_string(),
+                "create_atoms / insertion",
+                format!(
+                    "particle {} starts at ({}, {}, {}), outside the CFD mesh",
+                    c.particles.id[i],
+                    c.particles.x[i][0],
+                    c.particles.x[i][1],
+                    c.particles.x[i][2]
+                ),
+                "place the particles inside the fluid domain",
+            ));
+        }
+        c.map_porosity(case);
+        c.eps_old.copy_from_slice(&c.eps_new);
+        if c.props.mom_couple != MomCouple::Off {
+            case.voidfraction_mut().copy_from_slice(&c.eps_new);
+            case.mixture_correct()?;
+        }
+        case.enable_coupling()?;
+        println!(
+            "Coupling: {} particles, voidFractionModel {}, forceModels ({}), momCoupleModel {:?}, couplingInterval {}",
+            c.particles.id.len(),
+            c.props.void_fraction_name,
+            c.props.force_names.join(" "),
+            c.props.mom_couple,
+            c.props.coupling_interval
+        );
+        Ok(c)
+    }
+
+    /// eps_f of the fluid at the start and at the end of the step.
+    pub fn porosity(&self) -> Porosity<'_> {
+        Porosity {
+            old: &self.eps_old,
+            new: &self.eps_new,
+        }
+    }
+
+    fn locate(&mut self, case: &Case) -> Result<()> {
+        let p = &self.particles;
+        self.located.clear();
+        for i in 0..p.id.len() {
+            let hint = self.last_cell.get(&p.id[i]).copied();
+            let cell = case.find_cell(p.x[i], hint)?;
+            if let Some(c) = cell {
+                self.last_cell.insert(p.id[i], c);
+            }
+            self.located.push(Particle {
+                position: p.x[i],
+                radius: p.radius[i],
+                cell,
+            });
+        }
+        Ok(())
+    }
+
+    /// Porosity of the located particles into eps_mapped (and eps_new when the fluid sees
+    /// the particles).
+    fn map_porosity(&mut self, case: &Case) {
+        self.props.void_fraction.map(
+            &self.topo,
+            &FoamLocator(case),
+            &self.located,
+            &mut self.mapping,
+        );
+        let clipped = self.mapping.void_fraction(
+            &self.topo.volumes,
+            self.props.alpha_min,
+            &mut self.eps_mapped,
+        );
+        if clipped > 0 {
+            println!(
+                "voidfraction: {clipped} cells clipped at alphaMin {}",
+                self.props.alpha_min
+            );
+        }
+        if self.props.mom_couple != MomCouple::Off {
+            self.eps_new.copy_from_slice(&self.eps_mapped);
+        }
+    }
+
+    /// The coupling part of one CFD step, after the time was incremented.
+    pub fn evolve(&mut self, case: &mut Case, timers: &mut Timers) -> Result<()> {
+        let n_dem = self.props.coupling_interval;
+        let dem = &mut self.dem;
+        timers.time(Phase::Liggghts, || dem.run(n_dem))?;
+        timers.time(Phase::Coupling, || self.couple(case))
+    }
+
+    fn couple(&mut self, case: &mut Case) -> Result<()> {
+        self.dem.particles(&mut self.particles)?;
+        self.locate(case)?;
+        let lost: Vec<i32> = self
+            .located
+            .iter()
+            .zip(&self.particles.id)
+            .filter(|(p, _)| p.cell.is_none())
+            .map(|(_, id)| *id)
+            .collect();
+        if !lost.is_empty() && self.props.lost_particles == LostParticles::Stop {
+            return Err(Error::input(
+                FILE,
+                "lostParticles",
+                format!("{} particles left the mesh (ids {:?})", lost.len(), lost),
+                "set `lostParticles remove;` to delete them and go on",
+            ));
+        }
+        self.eps_old.copy_from_slice(&self.eps_new);
+        self.map_porosity(case);
+
+        // Fluid state (end of the previous step) at the particles, and the forces.
+        case.fluid_properties(&mut self.mu, &mut self.grad_p)?;
+        let u = case.u().to_vec();
+        let rho = case.rho().to_vec();
+        let np = self.located.len();
+        self.forces.clear();
+        self.total_force.clear();
+        self.particle_fluid.clear();
+        for i in 0..np {
+            let w = &self.mapping.weights[i];
+            let mut f = FluidAtParticle {
+                u: [0.0; 3],
+                eps: 0.0,
+                rho: 0.0,
+                mu: 0.0,
+                grad_p: [0.0; 3],
+            };
+            for &(c, wc) in w {
+                for k in 0..3 {
+                    f.u[k] += wc * u[c][k];
+                    f.grad_p[k] += wc * self.grad_p[c][k];
+                }
+                f.eps += wc * self.eps_mapped[c];
+                f.rho += wc * rho[c];
+                f.mu += wc * self.mu[c];
+            }
+            let force = if w.is_empty() {
+                ParticleForce::default()
+            } else {
+                let state = ParticleState {
+                    v: self.particles.v[i],
+                    diameter: 2.0 * self.particles.radius[i],
+                };
+                self.props.forces.evaluate(&f, &state)
+            };
+            self.total_force.push(force.total());
+            self.forces.push(force);
+            self.particle_fluid.push(f);
+        }
+
+        // Momentum exchange with the fluid.
+        if let Some(cf) = case.coupling_fields_mut() {
+            momentum_exchange(
+                self.props.mom_couple,
+                &self.mapping.weights,
+                &self.forces,
+                &self.particles.v,
+                &self.topo.volumes,
+                cf,
+            );
+        }
+        self.dem.set_forces(&self.total_force)?;
+        if !lost.is_empty() {
+            self.lost_total += lost.len();
+            println!(
+                "Particles: {} left the mesh and were removed (ids {:?}; {} in total)",
+                lost.len(),
+                lost,
+                self.lost_total
+            );
+            self.dem.remove(&lost)?;
+            for id in &lost {
+                self.last_cell.remove(id);
+            }
+        }
+        if self.props.mom_couple != MomCouple::Off {
+            case.voidfraction_mut().copy_from_slice(&self.eps_new);
+        }
+        Ok(())
+    }
+
+    /// Append this step's particles to postProcessing/particles/<start>/particleTrack.dat.
+    pub fn write_track(&mut self, case: &Case, start_time: &str) -> Result<()> {
+        if self.particles.id.len() > TRACK_MAX_PARTICLES {
+            return Ok(());
+        }
+        if self.track.is_none() {
+            let dir = PathBuf::from(case.path())
+                .join("postProcessing/particles")
+                .join(start_time);
+            std::fs::create_dir_all(&dir).map_err(|e| to_err(&dir, e))?;
+            let file = dir.join("particleTrack.dat");
+            let f = File::create(&file).map_err(|e| to_err(&file, e))?;
+            let mut w = BufWriter::new(f);
+            writeln!(w, "# time id x y z vx vy vz Fx Fy Fz eps Ufx Ufy Ufz")
+                .map_err(|e| to_err(&file, e))?;
+            self.track = Some(w);
+        }
+        let t = case.time()?.value;
+        let w = self.track.as_mut().expect("track opened above");
+        for i in 0..self.forces.len() {
+            let (x, v, f, pf) = (
+                self.particles.x[i],
+                self.particles.v[i],
+                self.total_force[i],
+                &self.particle_fluid[i],
+            );
+            writeln!(
+                w,
+                "{t:.9e} {} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e}",
+                self.particles.id[i], x[0], x[1], x[2], v[0], v[1], v[2], f[0], f[1], f[2], pf.eps, pf.u[0], pf.u[1], pf.u[2]
+            )
+            .map_err(|e| Error::Usage(format!("cannot write the particle track: {e}")))?;
+        }
+        w.flush()
+            .map_err(|e| Error::Usage(format!("cannot write the particle track: {e}")))?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three particles over four cells (overlapping weights): the fluid-side source equals
+    /// minus the sum of the particles' drag, for the implicit and the explicit coupling.
+    #[test]
+    fn momentum_exchange_is_conservative() {
+        let volumes = [1e-6, 2e-6, 1.5e-6, 0.5e-6];
+        let u = [
+            [0.01, -0.02, 0.03],
+            [0.0, 0.01, -0.01],
+            [0.02, 0.0, 0.0],
+            [-0.01, 0.005, 0.02],
+        ];
+        let weights = vec![
+            vec![(0, 0.5), (1, 0.5)],
+            vec![(1, 0.25), (2, 0.75)],
+            vec![(3, 1.0)],
+        ];
+        let vp = [[0.0, 0.0, -0.03], [0.01, 0.0, -0.02], [0.0, 0.02, 0.0]];
+        let ks = [2e-5, 5e-5, 1e-5];
+        let mut forces = Vec::new();
+        let mut drag_sum = [0.0; 3];
+        for i in 0..3 {
+            let mut uf = [0.0; 3];
+            for &(c, w) in &weights[i] {
+                for d in 0..3 {
+                    uf[d] += w * u[c][d];
+                }
+            }
+            let drag: [f64; 3] = std::array::from_fn(|d| ks[i] * (uf[d] - vp[i][d]));
+            for d in 0..3 {
+                drag_sum[d] += drag[d];
+            }
+            forces.push(ParticleForce {
+                drag,
+                k: ks[i],
+                other: [0.0; 3],
+            });
+        }
+        for mode in [MomCouple::Implicit, MomCouple::Explicit] {
+            let (mut ksl, mut us, mut fe) = ([0.0; 4], [[0.0; 3]; 4], [[0.0; 3]; 4]);
+            momentum_exchange(
+                mode,
+                &weights,
+                &forces,
+                &vp,
+                &volumes,
+                CouplingFields {
+                    ksl: &mut ksl,
+                    us: &mut us,
+                    f_explicit: &mut fe,
+                },
+            );
+            for d in 0..3 {
+                let fluid: f64 = (0..4)
+                    .map(|c| volumes[c] * (ksl[c] * (us[c][d] - u[c][d]) + fe[c][d]))
+                    .sum();
+                assert!(
+                    (fluid + drag_sum[d]).abs() <= 1e-12 * drag_sum[d].abs().max(1e-12),
+                    "{mode:?} component {d}: fluid {fluid:e}, particles {:e}",
+                    drag_sum[d]
+                );
+            }
+        }
+    }
+}

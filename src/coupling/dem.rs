@@ -1,0 +1,242 @@
+//! The DEM side: LIGGGHTS 3.8 driven through liggghts-bridge. The script is checked before
+//! it is handed over (LIGGGHTS ends the whole process on a script error), first as text,
+//! then by running it in a child process whose LIGGGHTS error is reported with the line of
+//! the script that failed.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use liggghts_bridge::Liggghts;
+
+use crate::error::{Error, Result};
+
+/// Hidden command-line flag of the solver binary: run a LIGGGHTS script in this process and
+/// exit (used by [`preflight`]).
+pub const PREFLIGHT_FLAG: &str = "--liggghts-preflight";
+
+/// What the script says about the coupling.
+#[derive(Debug, Clone)]
+pub struct ScriptInfo {
+    /// couple_every of `fix ... couple/cfd`.
+    pub couple_every: Option<usize>,
+    /// Whether `couple/cfd/force` (or its implicit variant) is there.
+    pub has_force_fix: bool,
+}
+
+fn display(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// Text checks of the script: readable, with the coupling fixes.
+pub fn check_script(path: &Path) -> Result<ScriptInfo> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Error::input(
+            &display(path),
+            "liggghtsScript",
+            format!("cannot read the LIGGGHTS script: {e}"),
+            "set `liggghtsScript` in constant/couplingProperties to the DEM input (e.g. \"../DEM/in.liggghts_run\")",
+        )
+    })?;
+    let mut couple_every = None;
+    let mut has_cfd_fix = false;
+    let mut has_force_fix = false;
+    for line in text.lines() {
+        let words: Vec<&str> = line
+            .split('#')
+            .next()
+            .unwrap_or("")
+            .split_whitespace()
+            .collect();
+        if words.first() != Some(&"fix") || words.len() < 4 {
+            continue;
+        }
+        match words[3] {
+            "couple/cfd" => {
+                has_cfd_fix = true;
+                if let Some(i) = words.iter().position(|w| *w == "couple_every") {
+                    couple_every = words.get(i + 1).and_then(|w| w.parse().ok());
+                }
+            }
+            "couple/cfd/force" | "couple/cfd/force/implicit" => has_force_fix = true,
+            _ => {}
+        }
+    }
+    if !has_cfd_fix || !has_force_fix {
+        return Err(Error::input(
+            &display(path),
+            "fix couple/cfd",
+            "the script lacks the coupling fixes",
+            "add `fix cfd all couple/cfd couple_every <couplingInterval> mpi` and `fix cfd2 all couple/cfd/force`",
+        ));
+    }
+    Ok(ScriptInfo {
+        couple_every,
+        has_force_fix,
+    })
+}
+
+/// Run the script in a child process (the solver binary with [`PREFLIGHT_FLAG`]) so that a
+/// LIGGGHTS error cannot take the solver down; on failure report LIGGGHTS' message and the
+/// line of the script it stopped at.
+pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
+    let exe = std::env::current_exe()
+        .map_err(|e| Error::Usage(format!("cannot find the solver binary: {e}")))?;
+    let out = Command::new(exe)
+        .arg(PREFLIGHT_FLAG)
+        .arg(script)
+        .arg(screen)
+        .output()
+        .map_err(|e| Error::Usage(format!("cannot run the LIGGGHTS check: {e}")))?;
+    if out.status.success() {
+        return Ok(());
+    }
+    let log = std::fs::read_to_string(screen).unwrap_or_default();
+    let err_line = log
+        .lines()
+        .find(|l| l.starts_with("ERROR"))
+        .unwrap_or("LIGGGHTS stopped without an ERROR line")
+        .to_string();
+    // With -echo screen LIGGGHTS echoes each command before it runs it: the last echoed
+    // command before ERROR is the one that failed.
+    let script_text = std::fs::read_to_string(script).unwrap_or_default();
+    let before: Vec<&str> = log
+        .lines()
+        .take_while(|l| !l.starts_with("ERROR"))
+        .collect();
+    let failed = before
+        .iter()
+        .rev()
+        .find_map(|l| {
+            script_text
+                .lines()
+                .enumerate()
+                .find(|(_, s)| !s.trim().is_empty() && s.trim() == l.trim())
+        })
+        .map(|(i, s)| format!(" at line {}: `{}`", i + 1, s.trim()))
+        .unwrap_or_default();
+    Err(Error::input(
+        &display(script),
+        "LIGGGHTS",
+        format!("LIGGGHTS stopped{failed}: {err_line}"),
+        format!("correct the script (LIGGGHTS' output: {})", display(screen)),
+    ))
+}
+
+/// Body of the child process of [`preflight`]: returns the exit code.
+pub fn run_preflight(script: &str, screen: &str) -> i32 {
+    let args = ["-screen", screen, "-log", "none", "-echo", "screen"];
+    match Liggghts::open(&args).and_then(|mut l| {
+        l.file(script)?;
+        l.command("run 0")
+    }) {
+        Ok(()) => 0,
+        Err(e) => {
+            eprintln!("{e}");
+            1
+        }
+    }
+}
+
+/// A running LIGGGHTS instance with the coupling fixes.
+pub struct Dem {
+    lmp: Liggghts,
+    /// The script.
+    pub script: PathBuf,
+    /// LIGGGHTS' screen output.
+    pub screen: PathBuf,
+}
+
+/// The particles as LIGGGHTS has them now (copied).
+#[derive(Debug, Default, Clone)]
+pub struct ParticleData {
+    /// Atom ids.
+    pub id: Vec<i32>,
+    /// Positions.
+    pub x: Vec<[f64; 3]>,
+    /// Velocities.
+    pub v: Vec<[f64; 3]>,
+    /// Radii.
+    pub radius: Vec<f64>,
+}
+
+fn dem_error(e: liggghts_bridge::Error) -> Error {
+    Error::Usage(format!("LIGGGHTS: {e}"))
+}
+
+impl Dem {
+    /// Load LIGGGHTS, run the script and `run 0` (sets up the dragforce property).
+    pub fn open(script: &Path, screen: &Path) -> Result<Dem> {
+        let screen_s = display(screen);
+        let mut lmp = Liggghts::open(&["-screen", &screen_s, "-log", "none"]).map_err(dem_error)?;
+        lmp.file(script).map_err(dem_error)?;
+        lmp.command("run 0").map_err(dem_error)?;
+        Ok(Dem {
+            lmp,
+            script: script.to_path_buf(),
+            screen: screen.to_path_buf(),
+        })
+    }
+
+    /// LIGGGHTS' version string and library.
+    pub fn version(&self) -> String {
+        let v = self.lmp.version();
+        format!(
+            "{} ({})",
+            v.liggghts.unwrap_or_else(|| "version unknown".into()),
+            v.library.display()
+        )
+    }
+
+    /// The DEM time step.
+    pub fn timestep(&self) -> Result<f64> {
+        self.lmp.timestep().map_err(dem_error)
+    }
+
+    /// Run n DEM steps with the current fluid forces.
+    pub fn run(&mut self, n: usize) -> Result<()> {
+        self.lmp
+            .command(&format!("run {n} post no"))
+            .map_err(dem_error)
+    }
+
+    /// Copy the particle data into `out`.
+    pub fn particles(&self, out: &mut ParticleData) -> Result<()> {
+        out.id.clear();
+        out.id.extend_from_slice(self.lmp.id().map_err(dem_error)?);
+        out.x.clear();
+        out.x.extend_from_slice(self.lmp.x().map_err(dem_error)?);
+        out.v.clear();
+        out.v.extend_from_slice(self.lmp.v().map_err(dem_error)?);
+        out.radius.clear();
+        out.radius
+            .extend_from_slice(self.lmp.radius().map_err(dem_error)?);
+        Ok(())
+    }
+
+    /// Set the fluid force on every particle (same order as [`Dem::particles`]).
+    pub fn set_forces(&mut self, forces: &[[f64; 3]]) -> Result<()> {
+        let drag = self.lmp.dragforce_mut().map_err(dem_error)?;
+        if drag.len() != forces.len() {
+            return Err(Error::Usage(format!(
+                "LIGGGHTS has {} particles, the coupling computed {} forces",
+                drag.len(),
+                forces.len()
+            )));
+        }
+        drag.copy_from_slice(forces);
+        Ok(())
+    }
+
+    /// Delete particles by id.
+    pub fn remove(&mut self, ids: &[i32]) -> Result<()> {
+        if ids.is_empty() {
+            return Ok(());
+        }
+        let list: Vec<String> = ids.iter().map(|i| i.to_string()).collect();
+        self.lmp
+            .command(&format!("group cfdemLost id {}", list.join(" ")))
+            .and_then(|_| self.lmp.command("delete_atoms group cfdemLost"))
+            .and_then(|_| self.lmp.command("group cfdemLost delete"))
+            .map_err(dem_error)
+    }
+}
