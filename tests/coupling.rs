@@ -1,0 +1,291 @@
+//! Coupled runs with LIGGGHTS on a small settling case (tests/cases/settlingSmall: a
+//! 0.01 x 0.01 x 0.06 m water column, 2 mm cells, one 0.5 mm grain of 1500 kg/m3, SR = 4,
+//! Di Felice drag A + pressure gradient, centre porosity): terminal velocity against the
+//! drag law, liquid volume while the grain crosses the free surface, and bad input.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use cfdem_vof::coupling::forces::settling::{terminal_velocity, SettlingCase};
+use cfdem_vof::coupling::forces::{new_model, ForceProps};
+use cfdem_vof::post::case::Case;
+use cfdem_vof::post::foamfile::read_field;
+use common::*;
+
+/// Copy the case, apply text edits (file relative to the case root, from, to), mesh it.
+fn prepare(dir: &Path, edits: &[(&str, &str, &str)]) -> PathBuf {
+    copy_dir(&repo("tests/cases/settlingSmall"), dir);
+    for (file, from, to) in edits {
+        let p = dir.join(file);
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert!(text.contains(from), "{file} contains `{from}`");
+        std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+    }
+    let cfd = dir.join("CFD");
+    mesh_and_set_fields(&cfd);
+    cfd
+}
+
+/// Columns of the particle track by header name.
+fn track(cfd: &Path) -> Vec<std::collections::HashMap<String, f64>> {
+    let text =
+        std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
+    let mut lines = text.lines();
+    let names: Vec<String> = lines
+        .next()
+        .unwrap()
+        .trim_start_matches('#')
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    lines
+        .map(|l| {
+            names
+                .iter()
+                .cloned()
+                .zip(l.split_whitespace().map(|v| v.parse::<f64>().unwrap()))
+                .collect()
+        })
+        .collect()
+}
+
+/// Mean of vz, eps and Ufz over the last `frac` of the track.
+fn terminal(rows: &[std::collections::HashMap<String, f64>], frac: f64) -> (f64, f64, f64) {
+    let n0 = ((1.0 - frac) * rows.len() as f64) as usize;
+    let w = &rows[n0..];
+    let mean = |k: &str| w.iter().map(|r| r[k]).sum::<f64>() / w.len() as f64;
+    (-mean("vz"), mean("eps"), mean("Ufz"))
+}
+
+fn di_felice_terminal(eps: f64) -> f64 {
+    let drag = new_model("DiFeliceDrag", &ForceProps::default()).unwrap();
+    // transportProperties of the case: water rho 1000, nu 1e-6
+    let case = SettlingCase {
+        rho_p: 1500.0,
+        rho_f: 1000.0,
+        mu_f: 1e-3,
+        d: 0.0005,
+        g: 9.81,
+        eps,
+    };
+    terminal_velocity(drag.as_ref(), &case)
+}
+
+/// One-way coupling (momCoupleModel off): the fluid stays at rest, so the grain must reach
+/// the terminal velocity of the Di Felice law at its local eps_f within 1 % (the run of
+/// 0.05 s is 5 relaxation times v_t/g'; the DEM integrates the same law exactly).
+#[test]
+fn settling_one_way_matches_drag_law() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(
+        tmp.path(),
+        &[(
+            "CFD/constant/couplingProperties",
+            "momCoupleModel      implicit;",
+            "momCoupleModel      off;",
+        )],
+    );
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let (v, eps, uf) = terminal(&track(&cfd), 0.2);
+    let reference = di_felice_terminal(eps);
+    println!("one-way: v_t = {v:.6} m/s, drag law at eps {eps:.5}: {reference:.6} m/s, fluid {uf:.2e} m/s");
+    assert!(((v - reference) / reference).abs() <= 0.01);
+}
+
+/// Two-way coupling: the grain drags fluid along, which raises its settling velocity; within
+/// 5 % of the drag law at eps_f (u_f = 0).
+#[test]
+fn settling_two_way_within_five_percent() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(tmp.path(), &[]);
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let (v, eps, uf) = terminal(&track(&cfd), 0.2);
+    let reference = di_felice_terminal(eps);
+    println!(
+        "two-way: v_t = {v:.6} m/s, drag law at eps {eps:.5}: {reference:.6} m/s ({:+.2} %), fluid at the grain {uf:.3e} m/s",
+        100.0 * (v - reference) / reference
+    );
+    assert!(((v - reference) / reference).abs() <= 0.05);
+}
+
+/// The grain falls from air through the free surface of a closed box: the liquid volume
+/// sum(eps_f alpha V) stays constant to 1e-8 relative and 0 <= alpha <= 1 (within 1e-6).
+#[test]
+fn liquid_volume_constant_while_grain_crosses_surface() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(
+        tmp.path(),
+        &[
+            ("CFD/system/setFieldsDict", "(1 1 1)", "(1 1 0.04)"),
+            (
+                "CFD/system/controlDict",
+                "writeInterval   0.01;",
+                "writeInterval   0.0025;",
+            ),
+            (
+                "CFD/system/controlDict",
+                "endTime         0.05;",
+                "endTime         0.06;",
+            ),
+        ],
+    );
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    write_cell_geometry(&cfd);
+    let case = Case::open(&cfd).unwrap();
+    let g = case.geometry().unwrap();
+    let n = g.len();
+    let rows = track(&cfd);
+    let z_min = rows.iter().map(|r| r["z"]).fold(f64::INFINITY, f64::min);
+    assert!(
+        z_min < 0.039,
+        "the grain went below the surface at 0.04 m by two diameters (lowest z {z_min})"
+    );
+    let mut v0 = None;
+    let mut worst: f64 = 0.0;
+    let mut bounds: f64 = 0.0;
+    for t in case.times().unwrap() {
+        let alpha = case.scalar_field(&t, "alpha.water", n).unwrap();
+        let eps = if case.field_path(&t, "voidfraction").exists() {
+            read_field(&case.field_path(&t, "voidfraction"))
+                .unwrap()
+                .into_scalars(n)
+                .unwrap()
+        } else {
+            vec![1.0; n]
+        };
+        let vol: f64 = (0..n).map(|i| eps[i] * alpha[i] * g.volumes[i]).sum();
+        let v0 = *v0.get_or_insert(vol);
+        worst = worst.max(((vol - v0) / v0).abs());
+        for a in alpha {
+            bounds = bounds.max(-a).max(a - 1.0);
+        }
+    }
+    println!("liquid volume: worst relative change {worst:.3e}; alpha excursion out of [0, 1] {bounds:.3e}");
+    assert!(worst <= 1e-8);
+    assert!(bounds <= 1e-6);
+}
+
+/// Bad coupled input: one clear error before any time step, non-zero exit, nothing written.
+fn check_bad(edit: impl FnOnce(&Path), expect: &[&str]) {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(tmp.path(), &[]);
+    edit(tmp.path());
+    let out = run_in(&cfd, &solver(), &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert_eq!(out.status.code(), Some(1), "exit status");
+    assert!(!stderr.contains("panicked"));
+    assert!(stderr.contains("fix:"), "gives a fix");
+    for e in expect {
+        assert!(stderr.contains(e), "names `{e}`");
+    }
+    let times: Vec<String> = std::fs::read_dir(&cfd)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.parse::<f64>().is_ok() && n != "0")
+        .collect();
+    assert!(times.is_empty(), "no time directory written: {times:?}");
+}
+
+fn replace(dir: &Path, file: &str, from: &str, to: &str) {
+    let p = dir.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert!(text.contains(from));
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+}
+
+#[test]
+fn missing_liggghts_script() {
+    check_bad(
+        |d| std::fs::remove_file(d.join("DEM/in.liggghts_run")).unwrap(),
+        &["in.liggghts_run", "liggghtsScript"],
+    );
+}
+
+#[test]
+fn script_without_coupling_fixes() {
+    check_bad(
+        |d| {
+            replace(
+                d,
+                "DEM/in.liggghts_run",
+                "fix cfd2 all couple/cfd/force",
+                "",
+            )
+        },
+        &["in.liggghts_run", "couple/cfd/force"],
+    );
+}
+
+#[test]
+fn inconsistent_time_steps() {
+    check_bad(
+        |d| {
+            replace(
+                d,
+                "DEM/in.liggghts_run",
+                "timestep        2e-6",
+                "timestep        1e-6",
+            )
+        },
+        &["system/controlDict", "deltaT", "couplingInterval"],
+    );
+}
+
+#[test]
+fn particle_starting_outside_the_mesh() {
+    check_bad(
+        |d| {
+            // the DEM box reaches above the CFD mesh (0.06 m); the grain starts there
+            replace(
+                d,
+                "DEM/in.liggghts_run",
+                "0 0.01 0 0.01 0 0.06",
+                "0 0.01 0 0.01 0 0.08",
+            );
+            replace(
+                d,
+                "DEM/in.liggghts_run",
+                "single 0.005 0.005 0.045",
+                "single 0.005 0.005 0.07",
+            )
+        },
+        &["outside the CFD mesh"],
+    );
+}
+
+#[test]
+fn unknown_model() {
+    check_bad(
+        |d| {
+            replace(
+                d,
+                "CFD/constant/couplingProperties",
+                "voidFractionModel   centre;",
+                "voidFractionModel   middle;",
+            )
+        },
+        &[
+            "couplingProperties",
+            "voidFractionModel",
+            "middle",
+            "porousSphere",
+        ],
+    );
+}
+
+#[test]
+fn liggghts_script_error_names_the_line() {
+    check_bad(
+        |d| {
+            replace(
+                d,
+                "DEM/in.liggghts_run",
+                "fix integr all nve/sphere",
+                "fix integr all nve/spheer",
+            )
+        },
+        &["in.liggghts_run", "line", "nve/spheer"],
+    );
+}
