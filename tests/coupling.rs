@@ -289,3 +289,54 @@ fn liggghts_script_error_names_the_line() {
         &["in.liggghts_run", "line", "nve/spheer"],
     );
 }
+
+/// A grain that leaves the CFD mesh (the DEM box reaches below the CFD floor) is counted,
+/// reported and removed from LIGGGHTS, and the run goes on; with `lostParticles stop` the
+/// run stops with an error instead.
+#[test]
+fn lost_particles_are_removed_or_stop_the_run() {
+    let edits: &[(&str, &str, &str)] = &[
+        (
+            "DEM/in.liggghts_run",
+            "0 0.01 0 0.01 0 0.06 units box",
+            "0 0.01 0 0.01 -0.02 0.06 units box",
+        ),
+        ("DEM/in.liggghts_run", "zplane 0.0", "zplane -0.02"),
+        (
+            "DEM/in.liggghts_run",
+            "single 0.005 0.005 0.045",
+            "single 0.005 0.005 0.0015",
+        ),
+        (
+            "CFD/system/controlDict",
+            "endTime         0.05;",
+            "endTime         0.1;",
+        ),
+    ];
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(&tmp.path().join("remove"), edits);
+    let out = run_in(&cfd, &solver(), &[]);
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        log.contains("Particles: 1 left the mesh and were removed"),
+        "reported"
+    );
+    assert!(log.contains("End"), "the run went on to its end time");
+
+    let cfd = prepare(&tmp.path().join("stop"), edits);
+    let props = cfd.join("constant/couplingProperties");
+    let text = std::fs::read_to_string(&props).unwrap();
+    std::fs::write(&props, text + "lostParticles stop;\n").unwrap();
+    let out = run_in(&cfd, &solver(), &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr.contains("left the mesh") && stderr.contains("lostParticles"),
+        "{stderr}"
+    );
+}

@@ -45,6 +45,11 @@ pub struct Coupling {
     particle_fluid: Vec<FluidAtParticle>,
     track: Option<BufWriter<File>>,
     lost_total: usize,
+    /// The script can insert particles during the run.
+    has_insertion: bool,
+    /// DEM steps are skipped: no particles and none to come (LIGGGHTS stops on a run
+    /// without particles).
+    dem_idle: bool,
 }
 
 /// Fill the fluid's momentum exchange fields from the particles' drag. Implicit:
@@ -183,6 +188,8 @@ impl Coupling {
             particle_fluid: Vec::new(),
             track: None,
             lost_total: 0,
+            has_insertion: info.has_insertion,
+            dem_idle: false,
         };
         // Initial particles: all must be inside the mesh.
         c.dem.particles(&mut c.particles)?;
@@ -272,9 +279,16 @@ impl Coupling {
 
     /// The coupling part of one CFD step, after the time was incremented.
     pub fn evolve(&mut self, case: &mut Case, timers: &mut Timers) -> Result<()> {
-        let n_dem = self.props.coupling_interval;
-        let dem = &mut self.dem;
-        timers.time(Phase::Liggghts, || dem.run(n_dem))?;
+        if self.dem.natoms() == 0 && !self.has_insertion {
+            if !self.dem_idle {
+                println!("LIGGGHTS: no particles, and the script inserts none: DEM steps skipped from now on");
+                self.dem_idle = true;
+            }
+        } else {
+            let n_dem = self.props.coupling_interval;
+            let dem = &mut self.dem;
+            timers.time(Phase::Liggghts, || dem.run(n_dem))?;
+        }
         timers.time(Phase::Coupling, || self.couple(case))
     }
 

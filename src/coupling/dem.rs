@@ -21,6 +21,8 @@ pub struct ScriptInfo {
     pub couple_every: Option<usize>,
     /// Whether `couple/cfd/force` (or its implicit variant) is there.
     pub has_force_fix: bool,
+    /// Whether an insertion fix (`insert/...`) may add particles during the run.
+    pub has_insertion: bool,
 }
 
 fn display(p: &Path) -> String {
@@ -40,6 +42,7 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
     let mut couple_every = None;
     let mut has_cfd_fix = false;
     let mut has_force_fix = false;
+    let mut has_insertion = false;
     for line in text.lines() {
         let words: Vec<&str> = line
             .split('#')
@@ -58,6 +61,7 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
                 }
             }
             "couple/cfd/force" | "couple/cfd/force/implicit" => has_force_fix = true,
+            style if style.starts_with("insert/") => has_insertion = true,
             _ => {}
         }
     }
@@ -72,6 +76,7 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
     Ok(ScriptInfo {
         couple_every,
         has_force_fix,
+        has_insertion,
     })
 }
 
@@ -185,6 +190,11 @@ impl Dem {
             v.liggghts.unwrap_or_else(|| "version unknown".into()),
             v.library.display()
         )
+    }
+
+    /// Number of particles in LIGGGHTS.
+    pub fn natoms(&self) -> u64 {
+        self.lmp.natoms()
     }
 
     /// The DEM time step.

@@ -18,7 +18,7 @@ pub const FONT_CANDIDATES: &[&str] = &[
 ];
 
 /// Name the font is registered under.
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 /// Loads a TrueType font for the plot text: `path`, else the environment variable
 /// `FOAMCOMPARE_FONT`, else the first of [`FONT_CANDIDATES`] that exists.
@@ -107,7 +107,7 @@ pub struct FrontPlot<'a> {
     pub mm_height: Option<&'a XyData>,
 }
 
-const COLOURS: [RGBColor; 4] = [
+pub(crate) const COLOURS: [RGBColor; 4] = [
     RGBColor(0, 90, 200),
     RGBColor(220, 50, 30),
     RGBColor(0, 150, 60),
@@ -123,7 +123,7 @@ struct Panel<'a> {
     points: Option<(String, Vec<(f64, f64)>)>,
 }
 
-fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
+pub(crate) fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Plot {
         path: path.to_path_buf(),
         msg: e.to_string(),
@@ -308,6 +308,6 @@ fn draw_panel(
 }
 
 /// A drawing error as text.
-fn erase(e: impl std::fmt::Display) -> String {
+pub(crate) fn erase(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
