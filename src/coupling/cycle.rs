@@ -314,13 +314,15 @@ impl Coupling {
         self.map_porosity(case);
 
         // Fluid state (end of the previous step) at the particles, and the forces.
-        case.fluid_properties(&mut self.mu, &mut self.grad_p)?;
-        let u = case.u().to_vec();
-        let rho = case.rho().to_vec();
         let np = self.located.len();
         self.forces.clear();
         self.total_force.clear();
         self.particle_fluid.clear();
+        if np > 0 {
+            case.fluid_properties(&mut self.mu, &mut self.grad_p)?;
+        }
+        let u = if np > 0 { case.u().to_vec() } else { Vec::new() };
+        let rho = if np > 0 { case.rho().to_vec() } else { Vec::new() };
         for i in 0..np {
             let w = &self.mapping.weights[i];
             let mut f = FluidAtParticle {

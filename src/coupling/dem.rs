@@ -127,13 +127,21 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
     ))
 }
 
+/// Run the script and set up the coupling fixes with `run 0`, unless the script leaves no
+/// particles and inserts none (LIGGGHTS stops on a run without particles).
+fn load(lmp: &mut Liggghts, script: &Path) -> liggghts_bridge::Result<()> {
+    lmp.file(script)?;
+    let inserts = check_script(script).map(|i| i.has_insertion).unwrap_or(false);
+    if lmp.natoms() > 0 || inserts {
+        lmp.command("run 0")?;
+    }
+    Ok(())
+}
+
 /// Body of the child process of [`preflight`]: returns the exit code.
 pub fn run_preflight(script: &str, screen: &str) -> i32 {
     let args = ["-screen", screen, "-log", "none", "-echo", "screen"];
-    match Liggghts::open(&args).and_then(|mut l| {
-        l.file(script)?;
-        l.command("run 0")
-    }) {
+    match Liggghts::open(&args).and_then(|mut l| load(&mut l, Path::new(script))) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("{e}");
@@ -173,8 +181,7 @@ impl Dem {
     pub fn open(script: &Path, screen: &Path) -> Result<Dem> {
         let screen_s = display(screen);
         let mut lmp = Liggghts::open(&["-screen", &screen_s, "-log", "none"]).map_err(dem_error)?;
-        lmp.file(script).map_err(dem_error)?;
-        lmp.command("run 0").map_err(dem_error)?;
+        load(&mut lmp, script).map_err(dem_error)?;
         Ok(Dem {
             lmp,
             script: script.to_path_buf(),
