@@ -181,6 +181,7 @@ struct FoamCase
     volScalarField* Ksl = nullptr;
     volVectorField* Us = nullptr;
     volVectorField* fExplicit = nullptr;
+    bool couplingActive = true;
     std::map<std::string, std::unique_ptr<IOdictionary>> dicts;
 
     surfaceScalarField* alphaPhi10 = nullptr;
@@ -819,6 +820,11 @@ int foam_enable_coupling(FoamCase* c)
     });
 }
 
+void foam_set_coupling_active(FoamCase* c, int active)
+{
+    c->couplingActive = active != 0;
+}
+
 double* foam_ksl(FoamCase* c)
 {
     return c->Ksl ? c->Ksl->primitiveFieldRef().data() : nullptr;
@@ -1020,7 +1026,7 @@ int foam_momentum_pressure(FoamCase* c)
          ==
             fvOptions(rhoEps, U)
         );
-        if (c->Ksl)
+        if (c->Ksl && c->couplingActive)
         {
             // Momentum exchange with the particles: -R_pf = Ksl (Us - U) + fExplicit
             UEqn += fvm::Sp(*c->Ksl, U);

@@ -161,6 +161,9 @@ int foam_momentum_pressure(FoamCase* c);
  * UEqn gains -fvm::Sp(Ksl, U) + Ksl*Us + fExplicit (Ksl in kg/(m3 s), fExplicit in N/m3).
  * Until foam_enable_coupling is called UEqn is exactly interFoam's. */
 int foam_enable_coupling(FoamCase* c);
+/* Whether this step's momentum exchange terms are added to UEqn (0 when there are no
+ * particles: the terms are zero and cost a matrix update). */
+void foam_set_coupling_active(FoamCase* c, int active);
 double* foam_ksl(FoamCase* c);                        /* n_cells */
 double* foam_us(FoamCase* c);                         /* 3 * n_cells */
 double* foam_f_explicit(FoamCase* c);                 /* 3 * n_cells */

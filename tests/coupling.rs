@@ -13,6 +13,13 @@ use cfdem_vof::post::case::Case;
 use cfdem_vof::post::foamfile::read_field;
 use common::*;
 
+/// Coupled runs start LIGGGHTS and OpenMPI; they are run one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn serial() -> std::sync::MutexGuard<'static, ()> {
+    SERIAL.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// Copy the case, apply text edits (file relative to the case root, from, to), mesh it.
 fn prepare(dir: &Path, edits: &[(&str, &str, &str)]) -> PathBuf {
     copy_dir(&repo("tests/cases/settlingSmall"), dir);
@@ -77,6 +84,7 @@ fn di_felice_terminal(eps: f64) -> f64 {
 /// 0.05 s is 5 relaxation times v_t/g'; the DEM integrates the same law exactly).
 #[test]
 fn settling_one_way_matches_drag_law() {
+    let _serial = serial();
     let tmp = tempfile::tempdir().unwrap();
     let cfd = prepare(
         tmp.path(),
@@ -97,6 +105,7 @@ fn settling_one_way_matches_drag_law() {
 /// 5 % of the drag law at eps_f (u_f = 0).
 #[test]
 fn settling_two_way_within_five_percent() {
+    let _serial = serial();
     let tmp = tempfile::tempdir().unwrap();
     let cfd = prepare(tmp.path(), &[]);
     run_ok(&cfd, solver().to_str().unwrap(), &[]);
@@ -113,6 +122,7 @@ fn settling_two_way_within_five_percent() {
 /// sum(eps_f alpha V) stays constant to 1e-8 relative and 0 <= alpha <= 1 (within 1e-6).
 #[test]
 fn liquid_volume_constant_while_grain_crosses_surface() {
+    let _serial = serial();
     let tmp = tempfile::tempdir().unwrap();
     let cfd = prepare(
         tmp.path(),
@@ -197,6 +207,7 @@ fn replace(dir: &Path, file: &str, from: &str, to: &str) {
 
 #[test]
 fn missing_liggghts_script() {
+    let _serial = serial();
     check_bad(
         |d| std::fs::remove_file(d.join("DEM/in.liggghts_run")).unwrap(),
         &["in.liggghts_run", "liggghtsScript"],
@@ -205,6 +216,7 @@ fn missing_liggghts_script() {
 
 #[test]
 fn script_without_coupling_fixes() {
+    let _serial = serial();
     check_bad(
         |d| {
             replace(
@@ -220,6 +232,7 @@ fn script_without_coupling_fixes() {
 
 #[test]
 fn inconsistent_time_steps() {
+    let _serial = serial();
     check_bad(
         |d| {
             replace(
@@ -235,6 +248,7 @@ fn inconsistent_time_steps() {
 
 #[test]
 fn particle_starting_outside_the_mesh() {
+    let _serial = serial();
     check_bad(
         |d| {
             // the DEM box reaches above the CFD mesh (0.06 m); the grain starts there
@@ -257,6 +271,7 @@ fn particle_starting_outside_the_mesh() {
 
 #[test]
 fn unknown_model() {
+    let _serial = serial();
     check_bad(
         |d| {
             replace(
@@ -277,6 +292,7 @@ fn unknown_model() {
 
 #[test]
 fn liggghts_script_error_names_the_line() {
+    let _serial = serial();
     check_bad(
         |d| {
             replace(
@@ -295,6 +311,7 @@ fn liggghts_script_error_names_the_line() {
 /// run stops with an error instead.
 #[test]
 fn lost_particles_are_removed_or_stop_the_run() {
+    let _serial = serial();
     let edits: &[(&str, &str, &str)] = &[
         (
             "DEM/in.liggghts_run",

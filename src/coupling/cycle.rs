@@ -321,8 +321,16 @@ impl Coupling {
         if np > 0 {
             case.fluid_properties(&mut self.mu, &mut self.grad_p)?;
         }
-        let u = if np > 0 { case.u().to_vec() } else { Vec::new() };
-        let rho = if np > 0 { case.rho().to_vec() } else { Vec::new() };
+        let u = if np > 0 {
+            case.u().to_vec()
+        } else {
+            Vec::new()
+        };
+        let rho = if np > 0 {
+            case.rho().to_vec()
+        } else {
+            Vec::new()
+        };
         for i in 0..np {
             let w = &self.mapping.weights[i];
             let mut f = FluidAtParticle {
@@ -356,6 +364,7 @@ impl Coupling {
         }
 
         // Momentum exchange with the fluid.
+        case.set_coupling_active(np > 0 && self.props.mom_couple != MomCouple::Off);
         if let Some(cf) = case.coupling_fields_mut() {
             momentum_exchange(
                 self.props.mom_couple,

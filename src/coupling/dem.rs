@@ -131,7 +131,9 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
 /// particles and inserts none (LIGGGHTS stops on a run without particles).
 fn load(lmp: &mut Liggghts, script: &Path) -> liggghts_bridge::Result<()> {
     lmp.file(script)?;
-    let inserts = check_script(script).map(|i| i.has_insertion).unwrap_or(false);
+    let inserts = check_script(script)
+        .map(|i| i.has_insertion)
+        .unwrap_or(false);
     if lmp.natoms() > 0 || inserts {
         lmp.command("run 0")?;
     }

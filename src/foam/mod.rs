@@ -540,6 +540,13 @@ impl Case {
         check(unsafe { sh().foam_enable_coupling(self.ptr()) })
     }
 
+    /// Whether this step's momentum exchange terms enter UEqn (they are zero without
+    /// particles).
+    pub fn set_coupling_active(&mut self, active: bool) {
+        // SAFETY: valid case.
+        unsafe { sh().foam_set_coupling_active(self.ptr(), c_int::from(active)) }
+    }
+
     /// The momentum exchange fields (Ksl per cell, Us and the explicit force density per
     /// cell), writable; `None` until [`Case::enable_coupling`].
     pub fn coupling_fields_mut(&mut self) -> Option<CouplingFields<'_>> {
