@@ -13,5 +13,6 @@ pub mod foamfile;
 pub mod front;
 pub mod metrics;
 pub mod plot;
+pub mod settling;
 
 pub use error::{Error, Result};
