@@ -5,13 +5,19 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
-    if args.get(1).map(String::as_str) == Some(cfdem_vof::coupling::dem::PREFLIGHT_FLAG) {
-        // Child process of the LIGGGHTS script check: run the script, exit.
+    let flag = args.get(1).map(String::as_str);
+    let (pre, init) = (
+        cfdem_vof::coupling::dem::PREFLIGHT_FLAG,
+        cfdem_vof::coupling::dem::INIT_FLAG,
+    );
+    if flag == Some(pre) || flag == Some(init) {
+        // Child process of the LIGGGHTS script check or init run: run the script, exit.
         let (script, screen) = (
             args.get(2).cloned().unwrap_or_default(),
             args.get(3).cloned().unwrap_or_default(),
         );
-        std::process::exit(cfdem_vof::coupling::dem::run_preflight(&script, &screen));
+        let code = cfdem_vof::coupling::dem::run_child_body(&script, &screen, flag == Some(init));
+        std::process::exit(code);
     }
     if args
         .iter()

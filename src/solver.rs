@@ -19,7 +19,7 @@ use crate::vof::{AlphaEqn, Porosity};
 /// Versions printed at start-up.
 pub fn banner() -> String {
     format!(
-        "cfdemSolverVOF {} (Rust three-phase VOF)\n  OpenFOAM: {} (Debian package openfoam {})\n  LIGGGHTS: built against Debian libliggghts-dev {}; loaded only for cases with a DEM/ folder",
+        "cfdemSolverVOF {} (Rust three-phase VOF)\n  OpenFOAM: {} (Debian package openfoam {})\n  LIGGGHTS: built against Debian libliggghts-dev {}; loaded for coupled cases (constant/couplingProperties)",
         env!("CARGO_PKG_VERSION"),
         foam::version().unwrap_or_else(|e| format!("not loadable: {e}")),
         env!("CFDEM_OPENFOAM_DEB"),

@@ -357,3 +357,60 @@ fn lost_particles_are_removed_or_stop_the_run() {
         "{stderr}"
     );
 }
+
+/// The optional init script (CFDEM's in.liggghts_init) runs to its end before the coupled
+/// run: here it lets the grain fall for 1000 DEM steps and writes a restart file that the
+/// run script reads.
+#[test]
+fn init_script_runs_before_the_coupled_run() {
+    let _serial = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(tmp.path(), &[]);
+    let dem = tmp.path().join("DEM");
+    let run = std::fs::read_to_string(dem.join("in.liggghts_run")).unwrap();
+    let init = run
+        .replace("fix cfd all couple/cfd couple_every 100 mpi\n", "")
+        .replace("fix cfd2 all couple/cfd/force\n", "")
+        + "run 1000\nwrite_restart ../DEM/restart.liggghts\n";
+    std::fs::write(dem.join("in.liggghts_init"), init).unwrap();
+    let setup = [
+        "region",
+        "create_box",
+        "create_atoms",
+        "set ",
+        "atom_style",
+        "atom_modify",
+        "boundary",
+        "units",
+        "newton",
+        "communicate",
+    ];
+    let body: Vec<&str> = run
+        .lines()
+        .filter(|l| !setup.iter().any(|s| l.starts_with(s)))
+        .collect();
+    let restart =
+        "units si\natom_style granular\natom_modify map array\nboundary f f f\nnewton off\n\
+                   communicate single vel yes\nread_restart ../DEM/restart.liggghts\n";
+    std::fs::write(
+        dem.join("in.liggghts_run"),
+        format!("{restart}{}\n", body.join("\n")),
+    )
+    .unwrap();
+    let props = cfd.join("constant/couplingProperties");
+    let text = std::fs::read_to_string(&props).unwrap();
+    std::fs::write(
+        &props,
+        text + "liggghtsInitScript \"../DEM/in.liggghts_init\";\n",
+    )
+    .unwrap();
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let rows = track(&cfd);
+    // free fall for 1000 x 2e-6 s before the coupled run: z0 - g t^2/2 = 0.045 - 1.96e-5 m
+    let z0 = rows[0]["z"];
+    println!("first coupled step: z = {z0}");
+    assert!(
+        z0 < 0.045 - 1.5e-5 && z0 > 0.045 - 3e-5,
+        "the init run moved the grain: z = {z0}"
+    );
+}

@@ -9,8 +9,28 @@ mod common;
 
 use cfdem_vof::post::case::Case;
 use cfdem_vof::post::check::TolSpec;
-use cfdem_vof::post::metrics::compare_cases;
+use cfdem_vof::post::metrics::{compare_cases, FieldComparison};
 use common::*;
+use std::path::Path;
+
+/// Copies the prepared case `ours` to `reference`, runs it with interFoam and `ours` with
+/// cfdemSolverVOF, and compares their alpha.water at every write time.
+fn run_against_interfoam(ours: &Path, reference: &Path) -> FieldComparison {
+    copy_dir(ours, reference);
+    set_application(ours, "cfdemSolverVOF");
+    run_ok(reference, "interFoam", &[]);
+    run_ok(ours, solver().to_str().unwrap(), &[]);
+    write_cell_geometry(ours);
+    let case = Case::open(ours).unwrap();
+    let geometry = case.geometry().unwrap();
+    compare_cases(
+        &case,
+        &Case::open(reference).unwrap(),
+        "alpha.water",
+        &geometry,
+    )
+    .unwrap()
+}
 
 #[test]
 fn dam_break_matches_interfoam() {
@@ -18,22 +38,7 @@ fn dam_break_matches_interfoam() {
     let ours = tmp.path().join("ours");
     let reference = tmp.path().join("interFoam");
     upstream_dam_break(&ours);
-    copy_dir(&ours, &reference);
-    set_application(&ours, "cfdemSolverVOF");
-
-    run_ok(&reference, "interFoam", &[]);
-    run_ok(&ours, solver().to_str().unwrap(), &[]);
-    write_cell_geometry(&ours);
-
-    let case = Case::open(&ours).unwrap();
-    let geometry = case.geometry().unwrap();
-    let cmp = compare_cases(
-        &case,
-        &Case::open(&reference).unwrap(),
-        "alpha.water",
-        &geometry,
-    )
-    .unwrap();
+    let cmp = run_against_interfoam(&ours, &reference);
     println!("{}", cmp.table());
     assert_eq!(cmp.rows.len(), 21, "write times 0, 0.05, ..., 1");
     assert!(
@@ -80,7 +85,7 @@ fn dam_break_matches_interfoam() {
 }
 
 /// Replace `from` by `to` in a case file (the upstream lines are unique).
-fn edit(case: &std::path::Path, file: &str, from: &str, to: &str) {
+fn edit(case: &Path, file: &str, from: &str, to: &str) {
     let p = case.join(file);
     let text = std::fs::read_to_string(&p).unwrap();
     assert!(text.contains(from), "{file} contains `{from}`");
@@ -165,20 +170,7 @@ fn dam_break_alpha_controls_match_interfoam() {
         for (file, from, to) in edits.iter() {
             edit(&ours, file, from, to);
         }
-        copy_dir(&ours, &reference);
-        set_application(&ours, "cfdemSolverVOF");
-        run_ok(&reference, "interFoam", &[]);
-        run_ok(&ours, solver().to_str().unwrap(), &[]);
-        write_cell_geometry(&ours);
-        let case = Case::open(&ours).unwrap();
-        let geometry = case.geometry().unwrap();
-        let cmp = compare_cases(
-            &case,
-            &Case::open(&reference).unwrap(),
-            "alpha.water",
-            &geometry,
-        )
-        .unwrap();
+        let cmp = run_against_interfoam(&ours, &reference);
         assert_eq!(cmp.rows.len(), 5, "{name}: write times 0 ... 0.2");
         let mean = cmp.check_mean(TolSpec {
             tol: 1e-4,

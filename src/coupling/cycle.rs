@@ -8,7 +8,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use super::dem::{check_script, preflight, Dem, ParticleData};
+use super::dem::{check_script, preflight, run_init, Dem, ParticleData};
 use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::timers::{Phase, Timers};
@@ -141,6 +141,11 @@ impl Coupling {
             ));
         }
         let screen = case_dir.join("log.liggghts");
+        if let Some(init) = &props.liggghts_init_script {
+            let init = case_dir.join(init);
+            println!("LIGGGHTS: running the init script {}", init.display());
+            run_init(&init, &case_dir.join("log.liggghts_init"))?;
+        }
         preflight(&script, &screen)?;
         let dem = Dem::open(&script, &screen)?;
         let dem_dt = dem.timestep()?;

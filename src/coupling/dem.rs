@@ -14,6 +14,10 @@ use crate::error::{Error, Result};
 /// exit (used by [`preflight`]).
 pub const PREFLIGHT_FLAG: &str = "--liggghts-preflight";
 
+/// Hidden flag: run a whole stand-alone LIGGGHTS script (the init script, with its own
+/// `run` and `write_restart`) in this process and exit (used by [`run_init`]).
+pub const INIT_FLAG: &str = "--liggghts-init";
+
 /// What the script says about the coupling.
 #[derive(Debug, Clone)]
 pub struct ScriptInfo {
@@ -84,10 +88,29 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
 /// LIGGGHTS error cannot take the solver down; on failure report LIGGGHTS' message and the
 /// line of the script it stopped at.
 pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
+    run_child(PREFLIGHT_FLAG, script, screen)
+}
+
+/// Run the optional init script (packing, insertion, `write_restart` before the coupled
+/// run, as CFDEMcoupling's in.liggghts_init) to its end in a child process; its LIGGGHTS
+/// errors are reported like [`preflight`]'s.
+pub fn run_init(script: &Path, screen: &Path) -> Result<()> {
+    std::fs::metadata(script).map_err(|e| {
+        Error::input(
+            &display(script),
+            "liggghtsInitScript",
+            format!("cannot read the LIGGGHTS init script: {e}"),
+            "correct `liggghtsInitScript` in constant/couplingProperties or remove it",
+        )
+    })?;
+    run_child(INIT_FLAG, script, screen)
+}
+
+fn run_child(flag: &str, script: &Path, screen: &Path) -> Result<()> {
     let exe = std::env::current_exe()
         .map_err(|e| Error::Usage(format!("cannot find the solver binary: {e}")))?;
     let out = Command::new(exe)
-        .arg(PREFLIGHT_FLAG)
+        .arg(flag)
         .arg(script)
         .arg(screen)
         .output()
@@ -140,10 +163,17 @@ fn load(lmp: &mut Liggghts, script: &Path) -> liggghts_bridge::Result<()> {
     Ok(())
 }
 
-/// Body of the child process of [`preflight`]: returns the exit code.
-pub fn run_preflight(script: &str, screen: &str) -> i32 {
+/// Body of the child processes of [`preflight`] (`init == false`: the script plus
+/// `run 0`) and [`run_init`] (`init == true`: the script as it is); returns the exit code.
+pub fn run_child_body(script: &str, screen: &str, init: bool) -> i32 {
     let args = ["-screen", screen, "-log", "none", "-echo", "screen"];
-    match Liggghts::open(&args).and_then(|mut l| load(&mut l, Path::new(script))) {
+    match Liggghts::open(&args).and_then(|mut l| {
+        if init {
+            l.file(script)
+        } else {
+            load(&mut l, Path::new(script))
+        }
+    }) {
         Ok(()) => 0,
         Err(e) => {
             eprintln!("{e}");

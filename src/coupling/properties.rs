@@ -51,6 +51,9 @@ pub struct CouplingProperties {
     pub mom_couple: MomCouple,
     /// The LIGGGHTS script of the coupled run, relative to the CFD case.
     pub liggghts_script: PathBuf,
+    /// Optional LIGGGHTS script run to its end before the coupled run (packing, insertion,
+    /// write_restart), relative to the CFD case.
+    pub liggghts_init_script: Option<PathBuf>,
     /// Lost-particle policy.
     pub lost_particles: LostParticles,
 }
@@ -66,6 +69,7 @@ fn valid_keys() -> Vec<String> {
         "forceModels",
         "momCoupleModel",
         "liggghtsScript",
+        "liggghtsInitScript",
         "lostParticles",
     ]
     .iter()
@@ -273,6 +277,9 @@ impl CouplingProperties {
             Some(e) => e,
             None => ("\"../DEM/in.liggghts_run\"".to_string(), -1),
         };
+        let liggghts_init_script = r
+            .entry("liggghtsInitScript")?
+            .map(|(t, _)| PathBuf::from(t.trim().trim_matches('"')));
         let lost_particles = match r
             .word("lostParticles", &["remove", "stop"], Some("remove"))?
             .as_str()
@@ -289,6 +296,7 @@ impl CouplingProperties {
             force_names,
             mom_couple,
             liggghts_script: PathBuf::from(script.trim().trim_matches('"')),
+            liggghts_init_script,
             lost_particles,
         }))
     }

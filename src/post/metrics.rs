@@ -181,61 +181,101 @@ impl FieldComparison {
 
     /// The comparison as a text table, one line per write time.
     pub fn table(&self) -> String {
-        let mut s = format!(
-            "{:>10} {:>12} {:>12} {:>14} {:>14} {:>12} {:>12} {:>12} {:>12} {:>12}\n",
-            "time",
-            "mean|diff|",
-            "max|diff|",
-            "volume(case)",
-            "volume(ref)",
-            "rel.vol.diff",
-            "min(case)",
-            "max(case)",
-            "min(ref)",
-            "max(ref)"
-        );
+        let mut s = format!("{:>10}", "time");
+        for c in &COLUMNS {
+            let _ = write!(s, " {:>w$}", c.header, w = c.width);
+        }
+        s.push('\n');
         for r in &self.rows {
-            let _ = writeln!(
-                s,
-                "{:>10} {:>12.4e} {:>12.4e} {:>14.7e} {:>14.7e} {:>12.4e} {:>12.4e} {:>12.8} {:>12.4e} {:>12.8}",
-                r.time.name,
-                r.mean_abs_diff,
-                r.max_abs_diff,
-                r.volume_case,
-                r.volume_ref,
-                r.volume_rel_diff,
-                r.min_case,
-                r.max_case,
-                r.min_ref,
-                r.max_ref
-            );
+            let _ = write!(s, "{:>10}", r.time.name);
+            for (c, v) in COLUMNS.iter().zip(r.values()) {
+                let (w, p) = (c.width, c.precision);
+                let _ = if c.exp {
+                    write!(s, " {v:>w$.p$e}")
+                } else {
+                    write!(s, " {v:>w$.p$}")
+                };
+            }
+            s.push('\n');
         }
         s
     }
 
     /// Writes the comparison as CSV, one row per write time.
     pub fn write_csv(&self, path: &Path) -> Result<()> {
-        let mut s = String::from(
-            "time,mean_abs_diff,max_abs_diff,volume_case,volume_ref,volume_rel_diff,\
-             min_case,max_case,min_ref,max_ref\n",
-        );
+        let mut s = String::from("time");
+        for c in &COLUMNS {
+            let _ = write!(s, ",{}", c.name);
+        }
+        s.push('\n');
         for r in &self.rows {
-            let _ = writeln!(
-                s,
-                "{},{},{},{},{},{},{},{},{},{}",
-                r.time.name,
-                r.mean_abs_diff,
-                r.max_abs_diff,
-                r.volume_case,
-                r.volume_ref,
-                r.volume_rel_diff,
-                r.min_case,
-                r.max_case,
-                r.min_ref,
-                r.max_ref
-            );
+            s.push_str(&r.time.name);
+            for v in r.values() {
+                let _ = write!(s, ",{v}");
+            }
+            s.push('\n');
         }
         std::fs::write(path, s).map_err(|e| Error::io(path, e))
+    }
+}
+
+/// A column of [`FieldComparison::table`] and [`FieldComparison::write_csv`] after the time.
+struct Column {
+    /// CSV header: the name of the [`FieldStats`] field.
+    name: &'static str,
+    /// Table header.
+    header: &'static str,
+    /// Table width.
+    width: usize,
+    /// Table digits: after the point, of the mantissa when `exp`.
+    precision: usize,
+    /// Table in exponent notation.
+    exp: bool,
+}
+
+const fn column(
+    name: &'static str,
+    header: &'static str,
+    width: usize,
+    precision: usize,
+    exp: bool,
+) -> Column {
+    Column {
+        name,
+        header,
+        width,
+        precision,
+        exp,
+    }
+}
+
+/// The columns, in the order of [`FieldStats::values`].
+const COLUMNS: [Column; 9] = [
+    column("mean_abs_diff", "mean|diff|", 12, 4, true),
+    column("max_abs_diff", "max|diff|", 12, 4, true),
+    column("volume_case", "volume(case)", 14, 7, true),
+    column("volume_ref", "volume(ref)", 14, 7, true),
+    column("volume_rel_diff", "rel.vol.diff", 12, 4, true),
+    column("min_case", "min(case)", 12, 4, true),
+    column("max_case", "max(case)", 12, 8, false),
+    column("min_ref", "min(ref)", 12, 4, true),
+    column("max_ref", "max(ref)", 12, 8, false),
+];
+
+impl FieldStats {
+    /// The values of [`COLUMNS`].
+    fn values(&self) -> [f64; 9] {
+        [
+            self.mean_abs_diff,
+            self.max_abs_diff,
+            self.volume_case,
+            self.volume_ref,
+            self.volume_rel_diff,
+            self.min_case,
+            self.max_case,
+            self.min_ref,
+            self.max_ref,
+        ]
     }
 }
 

@@ -147,21 +147,19 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
             .filter(|c| !c.is_empty())
             .unwrap_or_else(|| "experiment".to_string())
     };
-    let front_panel = Panel {
-        caption: plot.front_caption.clone(),
-        legend: SeriesLabelPosition::LowerRight,
-        x_label: if nd {
-            format!("T = n t √(g/a),  n² = h₀/a = {:.3}", s.n2())
+    // The axes label of the dimensionless plot or of the plot in metres and seconds.
+    let desc = |dimensionless: String, dimensional: &str| {
+        if nd {
+            dimensionless
         } else {
-            "t [s]".into()
-        },
-        y_label: if nd {
-            format!("Z = x_f/a (x_f: max over rows),  a = {:.4} m", s.a)
-        } else {
-            "front x_f (max over rows) from the wall [m]".into()
-        },
-        lines: plot
-            .series
+            dimensional.to_string()
+        }
+    };
+    // One line per solver: `value` of each sample against time, scaled by `scale` when
+    // dimensionless.
+    let lines = |value: fn(&FrontSample) -> Option<f64>,
+                 scale: fn(&Scaling, f64, f64) -> (f64, f64)| {
+        plot.series
             .iter()
             .map(|ser| {
                 let pts = ser
@@ -169,51 +167,36 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
                     .iter()
                     .filter_map(|p| {
                         let t = p.time.value;
-                        p.front
-                            .map(|x| if nd { (s.big_t(t), s.z(x)) } else { (t, x) })
+                        value(p).map(|x| if nd { scale(&s, t, x) } else { (t, x) })
                     })
                     .collect();
                 (ser.label, pts)
             })
-            .collect(),
-        points: plot
-            .mm_front
-            .filter(|_| nd)
-            .map(|d| (mm_label(d), d.points.clone())),
+            .collect()
+    };
+    // The experiment's points, drawn when dimensionless.
+    let points = |d: Option<&XyData>| d.filter(|_| nd).map(|d| (mm_label(d), d.points.clone()));
+    let front_panel = Panel {
+        caption: plot.front_caption.clone(),
+        legend: SeriesLabelPosition::LowerRight,
+        x_label: desc(
+            format!("T = n t √(g/a),  n² = h₀/a = {:.3}", s.n2()),
+            "t [s]",
+        ),
+        y_label: desc(
+            format!("Z = x_f/a (x_f: max over rows),  a = {:.4} m", s.a),
+            "front x_f (max over rows) from the wall [m]",
+        ),
+        lines: lines(|p| p.front, |s, t, x| (s.big_t(t), s.z(x))),
+        points: points(plot.mm_front),
     };
     let height_panel = Panel {
         caption: plot.height_caption.clone(),
         legend: SeriesLabelPosition::UpperRight,
-        x_label: if nd {
-            "τ = t √(g/a)".into()
-        } else {
-            "t [s]".into()
-        },
-        y_label: if nd {
-            format!("H = η/h₀,  h₀ = {:.4} m", s.h0)
-        } else {
-            "height η [m]".into()
-        },
-        lines: plot
-            .series
-            .iter()
-            .map(|ser| {
-                let pts = ser
-                    .samples
-                    .iter()
-                    .filter_map(|p| {
-                        let t = p.time.value;
-                        p.height
-                            .map(|h| if nd { (s.tau(t), s.big_h(h)) } else { (t, h) })
-                    })
-                    .collect();
-                (ser.label, pts)
-            })
-            .collect(),
-        points: plot
-            .mm_height
-            .filter(|_| nd)
-            .map(|d| (mm_label(d), d.points.clone())),
+        x_label: desc("τ = t √(g/a)".into(), "t [s]"),
+        y_label: desc(format!("H = η/h₀,  h₀ = {:.4} m", s.h0), "height η [m]"),
+        lines: lines(|p| p.height, |s, t, h| (s.tau(t), s.big_h(h))),
+        points: points(plot.mm_height),
     };
 
     let root = BitMapBackend::new(path, (1000, 1200)).into_drawing_area();

@@ -43,6 +43,7 @@ use super::foamfile::{self, Value};
 use super::plot::{self, COLOURS, FAMILY};
 use crate::coupling::forces::settling::{settling_history, terminal_velocity, SettlingCase};
 use crate::coupling::forces::{new_model, DiFeliceModel, ForceModel, ForceProps};
+use plotters::chart::SeriesAnno;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -157,6 +158,28 @@ fn parse_error(path: &Path, line: usize, msg: impl Into<String>) -> Error {
     }
 }
 
+/// Skips a block opened by the two bytes at `*i` (`/*`, `#{`) up to and including `close`,
+/// counting the lines it spans into `*line`; `None` (with `*i` and `*line` unchanged) when
+/// the block is not closed.
+fn skip_block(b: &[u8], i: &mut usize, line: &mut usize, close: &[u8; 2]) -> Option<()> {
+    let mut j = *i + 2;
+    let mut lines = 0;
+    loop {
+        if j + 1 >= b.len() {
+            return None;
+        }
+        if b[j] == close[0] && b[j + 1] == close[1] {
+            *i = j + 2;
+            *line += lines;
+            return Some(());
+        }
+        if b[j] == b'\n' {
+            lines += 1;
+        }
+        j += 1;
+    }
+}
+
 fn tokenize(text: &str, path: &Path) -> Result<Vec<(Tok, usize)>> {
     let b = text.as_bytes();
     let (mut i, mut line) = (0usize, 1usize);
@@ -176,38 +199,12 @@ fn tokenize(text: &str, path: &Path) -> Result<Vec<(Tok, usize)>> {
                 }
             }
             b'/' if b.get(i + 1) == Some(&b'*') => {
-                let start = line;
-                i += 2;
-                loop {
-                    if i + 1 >= b.len() {
-                        return Err(parse_error(path, start, "unterminated /* comment"));
-                    }
-                    if b[i] == b'*' && b[i + 1] == b'/' {
-                        i += 2;
-                        break;
-                    }
-                    if b[i] == b'\n' {
-                        line += 1;
-                    }
-                    i += 1;
-                }
+                skip_block(b, &mut i, &mut line, b"*/")
+                    .ok_or_else(|| parse_error(path, line, "unterminated /* comment"))?;
             }
             b'#' if b.get(i + 1) == Some(&b'{') => {
-                let start = line;
-                i += 2;
-                loop {
-                    if i + 1 >= b.len() {
-                        return Err(parse_error(path, start, "unterminated #{ block"));
-                    }
-                    if b[i] == b'#' && b[i + 1] == b'}' {
-                        i += 2;
-                        break;
-                    }
-                    if b[i] == b'\n' {
-                        line += 1;
-                    }
-                    i += 1;
-                }
+                skip_block(b, &mut i, &mut line, b"#}")
+                    .ok_or_else(|| parse_error(path, line, "unterminated #{ block"))?;
             }
             // #include, #sinclude, #inputMode ...: a directive to the end of the line.
             b'#' => {
@@ -1373,6 +1370,82 @@ type Chart<'a, 'b> = ChartContext<
     Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
 >;
 
+/// A panel: `caption` above, the time `t` along x and `y_desc` along y, with its grid.
+fn panel<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    t: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    y_desc: &str,
+) -> std::result::Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FAMILY, 19))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(t, y)
+        .map_err(plot::erase)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_desc)
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(plot::erase)?;
+    Ok(chart)
+}
+
+/// How a line is drawn: colour, width and, for a dashed line, (dash, gap) lengths in pixels.
+#[derive(Clone, Copy)]
+struct Pen {
+    colour: RGBColor,
+    width: u32,
+    dash: Option<(i32, i32)>,
+}
+
+impl Pen {
+    fn solid(colour: RGBColor, width: u32) -> Pen {
+        Pen {
+            colour,
+            width,
+            dash: None,
+        }
+    }
+
+    fn dashed(colour: RGBColor, width: u32, dash: i32, gap: i32) -> Pen {
+        Pen {
+            colour,
+            width,
+            dash: Some((dash, gap)),
+        }
+    }
+}
+
+/// A legend key: a short line of `colour`, `width` pixels wide.
+fn key(colour: RGBColor, width: u32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(width))
+}
+
+/// Draws the line through `pts` with `pen`; label it and give it a [`key`] with the result.
+fn draw_line<'c, 'a, 'b, I>(
+    chart: &'c mut Chart<'a, 'b>,
+    pts: I,
+    pen: Pen,
+) -> std::result::Result<&'c mut SeriesAnno<'a, BitMapBackend<'b>>, String>
+where
+    I: IntoIterator<Item = (f64, f64)>,
+    I::IntoIter: Clone,
+{
+    let style = pen.colour.stroke_width(pen.width);
+    match pen.dash {
+        None => chart.draw_series(LineSeries::new(pts, style)),
+        Some((dash, gap)) => chart.draw_series(DashedLineSeries::new(pts, dash, gap, style)),
+    }
+    .map_err(plot::erase)
+}
+
 fn legend_box<'a, 'b: 'a>(
     chart: &mut Chart<'a, 'b>,
     pos: SeriesLabelPosition,
@@ -1407,43 +1480,23 @@ fn draw_speed(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Resul
         }
     }
     let pad = 0.08 * (hi - lo).max(1e-12);
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            "Settling speed −v_z of the particle and the references for the fluid at rest",
-            (FAMILY, 19),
-        )
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(75)
-        .build_cartesian_2d(
-            0.0..t_max,
-            (lo - if lo < 0.0 { pad } else { 0.0 })..(hi + pad),
-        )
-        .map_err(plot::erase)?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc("−v_z [m/s]")
-        .label_style((FAMILY, 15))
-        .axis_desc_style((FAMILY, 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(plot::erase)?;
+    let y0 = lo - if lo < 0.0 { pad } else { 0.0 };
+    let y1 = hi + pad;
+    let mut chart = panel(
+        area,
+        "Settling speed −v_z of the particle and the references for the fluid at rest",
+        0.0..t_max,
+        y0..y1,
+        "−v_z [m/s]",
+    )?;
     let (c_run, c_ref, c_sn) = (COLOURS[0], COLOURS[1], COLOURS[2]);
-    chart
-        .draw_series(LineSeries::new(
-            thin(&a.speeds, 20000),
-            c_run.stroke_width(1),
-        ))
-        .map_err(plot::erase)?
+    draw_line(&mut chart, thin(&a.speeds, 20000), Pen::solid(c_run, 1))?
         .label(p.label.to_string())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c_run.stroke_width(2)));
+        .legend(key(c_run, 2));
     if let Some(sl) = a.slips.as_ref().filter(|_| has_flow(a)) {
-        chart
-            .draw_series(LineSeries::new(thin(sl, 20000), SLIP.stroke_width(1)))
-            .map_err(plot::erase)?
+        draw_line(&mut chart, thin(sl, 20000), Pen::solid(SLIP, 1))?
             .label("slip Uf_z − v_z")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], SLIP.stroke_width(2)));
+            .legend(key(SLIP, 2));
     }
     let ref_label = format!(
         "{}, eps = {:.4} (v_t = {:.5} m/s)",
@@ -1459,62 +1512,32 @@ fn draw_speed(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Resul
             sn_label,
         ),
     ] {
-        chart
-            .draw_series(DashedLineSeries::new(
-                thin(h, 4000),
-                8,
-                5,
-                c.stroke_width(2),
-            ))
-            .map_err(plot::erase)?
+        let pen = Pen::dashed(c, 2, 8, 5);
+        draw_line(&mut chart, thin(h, 4000), pen)?
             .label(label)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(key(c, 2));
         if let Some(g) = gas_h {
-            chart
-                .draw_series(DashedLineSeries::new(
-                    thin(g, 2000),
-                    8,
-                    5,
-                    c.stroke_width(2),
-                ))
-                .map_err(plot::erase)?;
+            draw_line(&mut chart, thin(g, 2000), pen)?;
         }
     }
-    let y0 = lo - if lo < 0.0 { pad } else { 0.0 };
-    let y1 = hi + pad;
     let grey = RGBColor(120, 120, 120);
     for t in [a.window.t0, a.window.t1] {
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(t, y0), (t, y1)],
-                4,
-                4,
-                grey.stroke_width(1),
-            ))
-            .map_err(plot::erase)?;
+        draw_line(&mut chart, [(t, y0), (t, y1)], Pen::dashed(grey, 1, 4, 4))?;
     }
-    chart
-        .draw_series(std::iter::once(PathElement::new(
-            vec![(a.window.t0, y1 - 0.3 * pad), (a.window.t1, y1 - 0.3 * pad)],
-            grey.stroke_width(3),
-        )))
-        .map_err(plot::erase)?
-        .label("steady window")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(3)));
+    let bar = y1 - 0.3 * pad;
+    draw_line(
+        &mut chart,
+        [(a.window.t0, bar), (a.window.t1, bar)],
+        Pen::solid(grey, 3),
+    )?
+    .label("steady window")
+    .legend(key(grey, 3));
     if let Some(e) = gas {
         let c = COLOURS[3];
-        chart
-            .draw_series(DashedLineSeries::new(
-                [(e.t, y0), (e.t, y1)],
-                2,
-                3,
-                c.stroke_width(2),
-            ))
-            .map_err(plot::erase)?
+        draw_line(&mut chart, [(e.t, y0), (e.t, y1)], Pen::dashed(c, 2, 2, 3))?
             .label(format!("surface entry (t = {:.4} s)", e.t))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(key(c, 2));
     }
-    let _ = p;
     legend_box(&mut chart, SeriesLabelPosition::MiddleRight)
 }
 
@@ -1528,31 +1551,14 @@ fn draw_zoom(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Result
     let half = (2.0 * p.tol * a.v_ref.abs()).max(1.15 * dev).max(1e-12);
     let (y0, y1) = (a.v_ref - half, a.v_ref + half);
     let (t0, t1) = (w.t0, if w.t1 > w.t0 { w.t1 } else { w.t0 + 1.0 });
-    let mut chart = ChartBuilder::on(area)
-        .caption(
-            format!(
-                "Steady window: mean −v_z = {:.5} m/s vs {:.5} m/s ({:+.2} %), band ±{} %",
-                a.v_measured,
-                a.v_ref,
-                100.0 * (a.v_measured - a.v_ref) / a.v_ref,
-                100.0 * p.tol
-            ),
-            (FAMILY, 19),
-        )
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(75)
-        .build_cartesian_2d(t0..t1, y0..y1)
-        .map_err(plot::erase)?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc("−v_z [m/s]")
-        .label_style((FAMILY, 15))
-        .axis_desc_style((FAMILY, 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(plot::erase)?;
+    let caption = format!(
+        "Steady window: mean −v_z = {:.5} m/s vs {:.5} m/s ({:+.2} %), band ±{} %",
+        a.v_measured,
+        a.v_ref,
+        100.0 * (a.v_measured - a.v_ref) / a.v_ref,
+        100.0 * p.tol
+    );
+    let mut chart = panel(area, &caption, t0..t1, y0..y1, "−v_z [m/s]")?;
     let (c_run, c_ref, c_sn) = (COLOURS[0], COLOURS[1], COLOURS[2]);
     let band = p.tol * a.v_ref.abs();
     chart
@@ -1565,53 +1571,29 @@ fn draw_zoom(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Result
         .legend(move |(x, y)| {
             Rectangle::new([(x, y - 5), (x + 20, y + 5)], c_ref.mix(0.2).filled())
         });
-    chart
-        .draw_series(LineSeries::new(
-            thin(&in_window, 20000),
-            c_run.stroke_width(1),
-        ))
-        .map_err(plot::erase)?
+    draw_line(&mut chart, thin(&in_window, 20000), Pen::solid(c_run, 1))?
         .label(p.label.to_string())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c_run.stroke_width(2)));
+        .legend(key(c_run, 2));
     if let Some(sl) = a.slips.as_ref().filter(|_| has_flow(a)) {
-        chart
-            .draw_series(LineSeries::new(
-                thin(&sl[w.first..=w.last], 20000),
-                SLIP.stroke_width(1),
-            ))
-            .map_err(plot::erase)?
-            .label("slip Uf_z − v_z")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], SLIP.stroke_width(2)));
+        draw_line(
+            &mut chart,
+            thin(&sl[w.first..=w.last], 20000),
+            Pen::solid(SLIP, 1),
+        )?
+        .label("slip Uf_z − v_z")
+        .legend(key(SLIP, 2));
     }
-    chart
-        .draw_series(DashedLineSeries::new(
-            [(t0, a.v_measured), (t1, a.v_measured)],
-            8,
-            5,
-            c_run.stroke_width(2),
-        ))
-        .map_err(plot::erase)?
+    let level = |v: f64| [(t0, v), (t1, v)];
+    draw_line(&mut chart, level(a.v_measured), Pen::dashed(c_run, 2, 8, 5))?
         .label("measured mean")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c_run.stroke_width(2)));
-    chart
-        .draw_series(LineSeries::new(
-            [(t0, a.v_ref), (t1, a.v_ref)],
-            c_ref.stroke_width(2),
-        ))
-        .map_err(plot::erase)?
+        .legend(key(c_run, 2));
+    draw_line(&mut chart, level(a.v_ref), Pen::solid(c_ref, 2))?
         .label(format!("{} v_t at eps = {:.4}", a.drag_label, a.eps_mean))
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c_ref.stroke_width(2)));
+        .legend(key(c_ref, 2));
     if a.v_sn > y0 && a.v_sn < y1 {
-        chart
-            .draw_series(LineSeries::new(
-                [(t0, a.v_sn), (t1, a.v_sn)],
-                c_sn.stroke_width(2),
-            ))
-            .map_err(plot::erase)?
+        draw_line(&mut chart, level(a.v_sn), Pen::solid(c_sn, 2))?
             .label("SchillerNaumannDrag v_t")
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], c_sn.stroke_width(2))
-            });
+            .legend(key(c_sn, 2));
     }
     legend_box(&mut chart, SeriesLabelPosition::LowerRight)
 }
@@ -1624,50 +1606,31 @@ fn draw_height(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Resu
     }
     let z_lo = p.floor;
     let pad = 0.05 * (z_hi - z_lo).max(1e-12);
-    let mut chart = ChartBuilder::on(area)
-        .caption("Height z of the particle centre", (FAMILY, 19))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(75)
-        .build_cartesian_2d(0.0..t_max, z_lo..(z_hi + pad))
-        .map_err(plot::erase)?;
-    chart
-        .configure_mesh()
-        .x_desc("t [s]")
-        .y_desc("z [m]")
-        .label_style((FAMILY, 15))
-        .axis_desc_style((FAMILY, 17))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(plot::erase)?;
+    let mut chart = panel(
+        area,
+        "Height z of the particle centre",
+        0.0..t_max,
+        z_lo..(z_hi + pad),
+        "z [m]",
+    )?;
     let c_run = COLOURS[0];
-    chart
-        .draw_series(LineSeries::new(
-            thin(&a.heights, 20000),
-            c_run.stroke_width(1),
-        ))
-        .map_err(plot::erase)?
+    draw_line(&mut chart, thin(&a.heights, 20000), Pen::solid(c_run, 1))?
         .label(p.label.to_string())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c_run.stroke_width(2)));
+        .legend(key(c_run, 2));
     let grey = RGBColor(120, 120, 120);
     let clear = p.floor + p.floor_clearance;
-    chart
-        .draw_series(DashedLineSeries::new(
-            [(0.0, clear), (t_max, clear)],
-            4,
-            4,
-            grey.stroke_width(1),
-        ))
-        .map_err(plot::erase)?
-        .label("floor clearance of the window")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1)));
+    draw_line(
+        &mut chart,
+        [(0.0, clear), (t_max, clear)],
+        Pen::dashed(grey, 1, 4, 4),
+    )?
+    .label("floor clearance of the window")
+    .legend(key(grey, 1));
     if let Some(zs) = p.surface {
         let c = COLOURS[3];
-        chart
-            .draw_series(LineSeries::new([(0.0, zs), (t_max, zs)], c.stroke_width(2)))
-            .map_err(plot::erase)?
+        draw_line(&mut chart, [(0.0, zs), (t_max, zs)], Pen::solid(c, 2))?
             .label("initial free surface")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+            .legend(key(c, 2));
     }
     legend_box(&mut chart, SeriesLabelPosition::UpperRight)
 }
