@@ -1,0 +1,45 @@
+//! interFoam/RAS/damBreak (k-epsilon), copied unchanged from openfoam-examples, to 0.2 s:
+//! the momentum/pressure step with a turbulence model goes through the shim exactly as in
+//! interFoam, so alpha.water must match interFoam's (mean |d alpha| <= 1e-4).
+
+mod common;
+
+use std::path::Path;
+
+use cfdem_vof::post::case::Case;
+use cfdem_vof::post::check::TolSpec;
+use cfdem_vof::post::metrics::compare_cases;
+use common::*;
+
+const UPSTREAM: &str =
+    "/usr/share/doc/openfoam-examples/examples/multiphase/interFoam/RAS/damBreak/damBreak";
+
+#[test]
+fn ras_dam_break_matches_interfoam() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ours = tmp.path().join("ours");
+    let reference = tmp.path().join("interFoam");
+    copy_dir(Path::new(UPSTREAM), &ours);
+    mesh_and_set_fields(&ours);
+    set_entry(&ours.join("system/controlDict"), "endTime", "0.2");
+    copy_dir(&ours, &reference);
+    set_application(&ours, "cfdemSolverVOF");
+    run_ok(&reference, "interFoam", &[]);
+    run_ok(&ours, solver().to_str().unwrap(), &[]);
+    write_cell_geometry(&ours);
+    let case = Case::open(&ours).unwrap();
+    let geometry = case.geometry().unwrap();
+    let cmp = compare_cases(
+        &case,
+        &Case::open(&reference).unwrap(),
+        "alpha.water",
+        &geometry,
+    )
+    .unwrap();
+    let mean = cmp.check_mean(TolSpec {
+        tol: 1e-4,
+        t_max: None,
+    });
+    println!("{}\n{mean}", cmp.table());
+    assert!(cmp.rows.len() >= 4 && mean.passed());
+}
