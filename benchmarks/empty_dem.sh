@@ -5,22 +5,12 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeats="${1:-3}"; end="${2:-1}"
-export WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
-cargo build --release --bin cfdemSolverVOF >/dev/null
-ours="$PWD/target/release/cfdemSolverVOF"
-upstream=/usr/share/doc/openfoam-examples/examples/multiphase/interFoam/laminar/damBreak/damBreak
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
+. benchmarks/common.sh
 
 mkdir -p "$work/pure" "$work/coupled"
 for c in pure coupled; do
-    cp -r "$upstream" "$work/$c/CFD"; chmod -R u+w "$work/$c/CFD"
-    (
-        cd "$work/$c/CFD"
-        sed -i -e 's/^adjustTimeStep .*/adjustTimeStep  no;/' -e "s/^endTime .*/endTime $end;/" system/controlDict
-        cp 0/alpha.water.orig 0/alpha.water
-        blockMesh >/dev/null 2>&1 && setFields >/dev/null 2>&1
-    )
+    prepare_dam_break "$work/$c/CFD" coarse \
+        -e 's/^adjustTimeStep .*/adjustTimeStep  no;/' -e "s/^endTime .*/endTime $end;/"
 done
 mkdir -p "$work/coupled/DEM"
 cat > "$work/coupled/CFD/constant/couplingProperties" <<'DICT'
@@ -56,13 +46,8 @@ fix cfd2 all couple/cfd/force
 DEM
 
 run_once() { # case -> seconds
-    local d="$work/run"
-    rm -rf "$d"; cp -r "$work/$1" "$d"
-    local t0 t1
-    t0=$(date +%s.%N)
-    (cd "$d/CFD" && "$ours" >/dev/null 2>&1) || { echo "run failed: $1" >&2; exit 1; }
-    t1=$(date +%s.%N)
-    awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.4f", b - a }'
+    fresh_copy "$work/$1"
+    seconds "$work/run/CFD" "$ours" || { echo "run failed: $1" >&2; exit 1; }
 }
 
 printf '%-6s %12s %12s %8s\n' run pure_s emptyDEM_s ratio

@@ -5,43 +5,20 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repeats="${1:-3}"
-export WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
-cargo build --release --bin cfdemSolverVOF >/dev/null
-ours="$PWD/target/release/cfdemSolverVOF"
-upstream=/usr/share/doc/openfoam-examples/examples/multiphase/interFoam/laminar/damBreak/damBreak
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
+. benchmarks/common.sh
 
-prepare() { # name fine?
-    local d="$work/$1"
-    cp -r "$upstream" "$d"; chmod -R u+w "$d"
-    (
-        cd "$d"
-        if [ "$2" = fine ]; then
-            sed -i -e s/"23 8"/"46 10"/g -e s/"19 8"/"40 10"/g \
-                -e s/"23 42\(.*\) 1 1)"/"46 76\1 2 1)"/g -e s/"4 42\(.*\) 1 1)"/"4 76\1 2 1)"/g \
-                -e s/"19 42\(.*\) 1 1)"/"40 76\1 2 1)"/g system/blockMeshDict
-            sed -i -e s/"\(deltaT[ \t]*\) 0.001;"/"\1 5e-04;"/g -e s/"\(endTime[ \t]*\) 1;"/"\1 0.4;"/g \
-                system/controlDict
-        fi
-        cp 0/alpha.water.orig 0/alpha.water
-        blockMesh >/dev/null 2>&1 && setFields >/dev/null 2>&1
-    )
-}
-
-run_once() { # case solver -> seconds
-    local d="$work/run"
-    rm -rf "$d"; cp -r "$work/$1" "$d"
-    local t0 t1
-    t0=$(date +%s.%N)
-    (cd "$d" && "$2" >/dev/null 2>&1)
-    t1=$(date +%s.%N)
-    awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.4f", b - a }'
+run_once() { # case solver -> seconds (a failed run is timed too)
+    fresh_copy "$work/$1"
+    seconds "$work/run" "$2" || true
 }
 
 printf '%-14s %-6s %12s %12s %8s\n' case run interFoam_s ours_s ratio
 for c in damBreak damBreakFine; do
-    prepare "$c" "$([ $c = damBreakFine ] && echo fine || echo coarse)"
+    if [ "$c" = damBreakFine ]; then
+        prepare_dam_break "$work/$c" fine -e s/"\(endTime[ \t]*\) 1;"/"\1 0.4;"/g
+    else
+        prepare_dam_break "$work/$c" coarse
+    fi
     sum_ref=0; sum_ours=0
     for i in $(seq 1 "$repeats"); do
         r=$(run_once "$c" interFoam)

@@ -10,6 +10,7 @@ pub mod dict;
 pub mod error;
 pub mod foam;
 pub mod post;
+pub mod probes;
 pub mod solver;
 // Face and cell loops index several parallel arrays at once, as OpenFOAM's forAll does.
 #[allow(clippy::needless_range_loop)]

@@ -14,6 +14,7 @@ use crate::courant::{
 };
 use crate::error::Result;
 use crate::foam::{self, Case};
+use crate::probes::SurfaceElevation;
 use crate::vof::{AlphaEqn, Porosity};
 
 /// Versions printed at start-up.
@@ -54,6 +55,8 @@ pub fn run(args: &[String]) -> Result<()> {
         Some(props) => Some(Coupling::new(&mut case, props)?),
         None => None,
     };
+    // system/surfaceElevation: free-surface elevation probes and volumes, every step.
+    let mut elevation = SurfaceElevation::new(&mut case)?;
     let start_time = case.time_name();
     let start_time = if start_time.is_empty() {
         format!("{}", case.time()?.value)
@@ -112,6 +115,15 @@ pub fn run(args: &[String]) -> Result<()> {
             case.write()?;
             if let Some(c) = coupling.as_mut() {
                 c.write_track(&case, &start_time)?;
+                if case.time()?.write_time {
+                    c.write_vtk(&case)?;
+                }
+            }
+            if let Some(probe) = elevation.as_mut() {
+                match &coupling {
+                    Some(c) => probe.sample(&mut case, c.porosity().new, c.n_particles())?,
+                    None => probe.sample(&mut case, &eps, 0)?,
+                }
             }
             Ok(())
         })?;

@@ -9,6 +9,7 @@ use std::path::{Path, PathBuf};
 
 use cfdem_vof::coupling::forces::settling::{terminal_velocity, SettlingCase};
 use cfdem_vof::coupling::forces::{new_model, ForceProps};
+use cfdem_vof::coupling::vtk::{read_vtp, PvdIndex};
 use cfdem_vof::post::case::Case;
 use cfdem_vof::post::foamfile::read_field;
 use common::*;
@@ -116,6 +117,105 @@ fn settling_two_way_within_five_percent() {
         100.0 * (v - reference) / reference
     );
     assert!(((v - reference) / reference).abs() <= 0.05);
+}
+
+/// Particle output for ParaView: VTK/particles.pvd lists the write times 0.01 ... 0.05,
+/// each VTK/particles/particles_<timeIndex>.vtp holds the one grain at its tracked position
+/// with all the point data; a run restarted from 0.03 keeps the entries up to 0.03 and
+/// replaces the later ones.
+#[test]
+fn vtk_particle_series_at_write_times() {
+    let _serial = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(tmp.path(), &[]);
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let rows = track(&cfd);
+    let index = PvdIndex::open(cfd.join("VTK/particles.pvd")).unwrap();
+    let times: Vec<&str> = index
+        .entries()
+        .iter()
+        .map(|e| e.timestep.as_str())
+        .collect();
+    assert_eq!(times, ["0.01", "0.02", "0.03", "0.04", "0.05"]);
+    for (k, e) in index.entries().iter().enumerate() {
+        // deltaT 0.0002: write time k*0.01 is time index 50 k
+        assert_eq!(e.file, format!("particles/particles_{}.vtp", 50 * (k + 1)));
+        let d = read_vtp(&cfd.join("VTK").join(&e.file)).unwrap();
+        assert_eq!(d.number_of_points, 1, "{}", e.file);
+        let row = rows
+            .iter()
+            .find(|r| (r["time"] - e.time).abs() < 1e-7)
+            .unwrap_or_else(|| panic!("track row at {}", e.timestep));
+        for (c, key) in ["x", "y", "z"].iter().enumerate() {
+            assert!(
+                (d.points.values[c] - row[*key]).abs() <= 1e-10,
+                "{}: {key} {} vs track {}",
+                e.timestep,
+                d.points.values[c],
+                row[*key]
+            );
+        }
+        for (name, comps, keys) in [
+            ("id", 1, &["id"][..]),
+            ("velocity", 3, &["vx", "vy", "vz"][..]),
+            ("fluidForce", 3, &["Fx", "Fy", "Fz"][..]),
+            ("voidfraction", 1, &["eps"][..]),
+        ] {
+            let a = &d.point_data[name];
+            assert_eq!(a.components, comps, "{name}");
+            for (c, key) in keys.iter().enumerate() {
+                let (got, want) = (a.values[c], row[*key]);
+                assert!(
+                    (got - want).abs() <= 1e-8 * want.abs().max(1e-12),
+                    "{}: {name} {got} vs track {key} {want}",
+                    e.timestep
+                );
+            }
+        }
+        assert_eq!(d.point_data["radius"].values, [0.00025]);
+    }
+    println!(
+        "VTK: {} frames, last at z = {}",
+        index.entries().len(),
+        read_vtp(&cfd.join("VTK/particles/particles_250.vtp"))
+            .unwrap()
+            .points
+            .values[2]
+    );
+
+    // Restart from 0.03 to 0.04.
+    let control = cfd.join("system/controlDict");
+    let text = std::fs::read_to_string(&control).unwrap();
+    let text = text
+        .replacen("startTime       0;", "startTime       0.03;", 1)
+        .replacen("endTime         0.05;", "endTime         0.04;", 1);
+    std::fs::write(&control, text).unwrap();
+    let before = std::fs::read(cfd.join("VTK/particles/particles_100.vtp")).unwrap();
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let index = PvdIndex::open(cfd.join("VTK/particles.pvd")).unwrap();
+    let times: Vec<&str> = index
+        .entries()
+        .iter()
+        .map(|e| e.timestep.as_str())
+        .collect();
+    assert_eq!(times, ["0.01", "0.02", "0.03", "0.04"], "restart from 0.03");
+    let files: Vec<&str> = index.entries().iter().map(|e| e.file.as_str()).collect();
+    assert_eq!(
+        files[3], "particles/particles_200.vtp",
+        "time index continued"
+    );
+    assert_eq!(
+        std::fs::read(cfd.join("VTK/particles/particles_100.vtp")).unwrap(),
+        before,
+        "earlier frames untouched"
+    );
+    let leftovers: Vec<String> = std::fs::read_dir(cfd.join("VTK/particles"))
+        .unwrap()
+        .chain(std::fs::read_dir(cfd.join("VTK")).unwrap())
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
 }
 
 /// The grain falls from air through the free surface of a closed box: the liquid volume

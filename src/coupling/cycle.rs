@@ -13,6 +13,7 @@ use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::timers::{Phase, Timers};
 use super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle};
+use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
 use crate::error::{Error, Result};
 use crate::foam::{Case, CouplingFields};
 use crate::vof::Porosity;
@@ -50,6 +51,10 @@ pub struct Coupling {
     /// DEM steps are skipped: no particles and none to come (LIGGGHTS stops on a run
     /// without particles).
     dem_idle: bool,
+    /// Start time of the run (a restart keeps the VTK index entries up to it).
+    start_time: f64,
+    /// VTK/particles.pvd, opened at the first write.
+    vtk_index: Option<PvdIndex>,
 }
 
 /// Fill the fluid's momentum exchange fields from the particles' drag. Implicit:
@@ -195,6 +200,8 @@ impl Coupling {
             lost_total: 0,
             has_insertion: info.has_insertion,
             dem_idle: false,
+            start_time: t.value,
+            vtk_index: None,
         };
         // Initial particles: all must be inside the mesh.
         c.dem.particles(&mut c.particles)?;
@@ -237,6 +244,11 @@ impl Coupling {
             old: &self.eps_old,
             new: &self.eps_new,
         }
+    }
+
+    /// Number of particles inside the CFD mesh this step (those that shape eps_f).
+    pub fn n_particles(&self) -> usize {
+        self.located.iter().filter(|p| p.cell.is_some()).count()
     }
 
     fn locate(&mut self, case: &Case) -> Result<()> {
@@ -435,6 +447,60 @@ impl Coupling {
         }
         w.flush()
             .map_err(|e| Error::Usage(format!("cannot write the particle track: {e}")))?;
+        Ok(())
+    }
+}
+
+impl Coupling {
+    /// Write this step's particles (those inside the mesh) as
+    /// VTK/particles/particles_<timeIndex>.vtp and add them to the index VTK/particles.pvd
+    /// (see [`super::vtk`]); called at the write times. The first call of a run reads an
+    /// existing index and keeps its entries up to the start time.
+    pub fn write_vtk(&mut self, case: &Case) -> Result<()> {
+        let t = case.time()?;
+        let vtk_dir = PathBuf::from(case.path()).join("VTK");
+        let dir = vtk_dir.join("particles");
+        std::fs::create_dir_all(&dir).map_err(|e| to_err(&dir, e))?;
+        let tol = 0.5 * t.delta_t;
+        if self.vtk_index.is_none() {
+            let path = vtk_dir.join("particles.pvd");
+            let mut index = PvdIndex::open(&path).unwrap_or_else(|e| {
+                println!("VTK: {e}; starting a new index");
+                PvdIndex::new(&path)
+            });
+            index.keep_until(self.start_time, tol);
+            self.vtk_index = Some(index);
+        }
+        let n = self.particle_fluid.len().min(self.particles.id.len());
+        let keep: Vec<usize> = (0..n)
+            .filter(|&i| self.located.get(i).is_some_and(|p| p.cell.is_some()))
+            .collect();
+        let p = &self.particles;
+        let id: Vec<i32> = keep.iter().map(|&i| p.id[i]).collect();
+        let x: Vec<[f64; 3]> = keep.iter().map(|&i| p.x[i]).collect();
+        let r: Vec<f64> = keep.iter().map(|&i| p.radius[i]).collect();
+        let v: Vec<[f64; 3]> = keep.iter().map(|&i| p.v[i]).collect();
+        let f: Vec<[f64; 3]> = keep.iter().map(|&i| self.total_force[i]).collect();
+        let eps: Vec<f64> = keep.iter().map(|&i| self.particle_fluid[i].eps).collect();
+        let frame = ParticleFrame {
+            id: &id,
+            position: &x,
+            radius: &r,
+            velocity: &v,
+            fluid_force: &f,
+            voidfraction: &eps,
+        };
+        let name = format!("particles_{}.vtp", t.time_index);
+        let file = dir.join(&name);
+        write_vtp(&file, &frame).map_err(|e| to_err(&file, e))?;
+        let index = self.vtk_index.as_mut().expect("index opened above");
+        index.insert(
+            t.value,
+            &case.time_name(),
+            &format!("particles/{name}"),
+            tol,
+        );
+        index.write().map_err(|e| to_err(index.path(), e))?;
         Ok(())
     }
 }

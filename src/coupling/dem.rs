@@ -118,12 +118,24 @@ fn run_child(flag: &str, script: &Path, screen: &Path) -> Result<()> {
     if out.status.success() {
         return Ok(());
     }
-    let log = std::fs::read_to_string(screen).unwrap_or_default();
+    // LIGGGHTS may leave stray bytes after its last line when it exits on an error: read
+    // the screen file leniently.
+    let log = std::fs::read(screen)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+        .unwrap_or_default();
     let err_line = log
         .lines()
         .find(|l| l.starts_with("ERROR"))
-        .unwrap_or("LIGGGHTS stopped without an ERROR line")
-        .to_string();
+        .map(str::to_string)
+        .unwrap_or_else(|| {
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            let tail: Vec<&str> = stderr.lines().rev().take(5).collect();
+            format!(
+                "no ERROR line in its output (exit status {}; {})",
+                out.status,
+                tail.into_iter().rev().collect::<Vec<_>>().join(" | ")
+            )
+        });
     // With -echo screen LIGGGHTS echoes each command before it runs it: the last echoed
     // command before ERROR is the one that failed.
     let script_text = std::fs::read_to_string(script).unwrap_or_default();

@@ -7,3 +7,4 @@ pub mod forces;
 pub mod properties;
 pub mod timers;
 pub mod void_fraction;
+pub mod vtk;

@@ -169,6 +169,15 @@ impl CouplingProperties {
     /// Read constant/couplingProperties; `Ok(None)` if the case has none (pure VOF).
     pub fn read(case: &mut Case) -> Result<Option<CouplingProperties>> {
         if !case.read_dict(FILE)? {
+            // OpenFOAM treats a dictionary without a FoamFile header as absent.
+            if std::path::Path::new(&case.path()).join(FILE).exists() {
+                return Err(Error::input(
+                    FILE,
+                    "FoamFile",
+                    "the file has no FoamFile header, so OpenFOAM does not read it",
+                    "start it with `FoamFile { version 2.0; format ascii; class dictionary; object couplingProperties; }`",
+                ));
+            }
             return Ok(None);
         }
         let r = Reader { case };

@@ -5,6 +5,7 @@
 
 use super::error::{Error, Result};
 use super::front::{Axis, FrontSample, Scaling, XyData};
+use plotters::chart::SeriesAnno;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -293,4 +294,125 @@ fn draw_panel(
 /// A drawing error as text.
 pub(crate) fn erase(e: impl std::fmt::Display) -> String {
     e.to_string()
+}
+
+// ---------------------------------------------------------------------------------------
+// Time-series panels (settling, pouring)
+// ---------------------------------------------------------------------------------------
+
+/// At most `n` evenly picked points of `v` (plots of long series).
+pub fn thin(v: &[(f64, f64)], n: usize) -> Vec<(f64, f64)> {
+    if v.len() <= n || n < 2 {
+        return v.to_vec();
+    }
+    let step = (v.len() - 1) as f64 / (n - 1) as f64;
+    (0..n)
+        .map(|k| v[((k as f64 * step).round() as usize).min(v.len() - 1)])
+        .collect()
+}
+
+/// A drawing area of a PNG plot.
+pub type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// A chart of f64 against f64 on a PNG plot.
+pub type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// A panel: `caption` above, the time `t` along x and `y_desc` along y, with its grid.
+pub fn panel<'a, 'b>(
+    area: &'a Area<'b>,
+    caption: &str,
+    t: std::ops::Range<f64>,
+    y: std::ops::Range<f64>,
+    y_desc: &str,
+) -> std::result::Result<Chart<'a, 'b>, String> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, (FAMILY, 19))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(t, y)
+        .map_err(erase)?;
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(y_desc)
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(erase)?;
+    Ok(chart)
+}
+
+/// How a line is drawn: colour, width and, for a dashed line, (dash, gap) lengths in pixels.
+#[derive(Debug, Clone, Copy)]
+pub struct Pen {
+    /// Line colour.
+    pub colour: RGBColor,
+    /// Line width, pixels.
+    pub width: u32,
+    /// (dash, gap) lengths in pixels of a dashed line.
+    pub dash: Option<(i32, i32)>,
+}
+
+impl Pen {
+    /// A solid line.
+    pub fn solid(colour: RGBColor, width: u32) -> Pen {
+        Pen {
+            colour,
+            width,
+            dash: None,
+        }
+    }
+
+    /// A dashed line.
+    pub fn dashed(colour: RGBColor, width: u32, dash: i32, gap: i32) -> Pen {
+        Pen {
+            colour,
+            width,
+            dash: Some((dash, gap)),
+        }
+    }
+}
+
+/// A legend key: a short line of `colour`, `width` pixels wide.
+pub fn key(colour: RGBColor, width: u32) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(width))
+}
+
+/// Draws the line through `pts` with `pen`; label it and give it a [`key`] with the result.
+pub fn draw_line<'c, 'a, 'b, I>(
+    chart: &'c mut Chart<'a, 'b>,
+    pts: I,
+    pen: Pen,
+) -> std::result::Result<&'c mut SeriesAnno<'a, BitMapBackend<'b>>, String>
+where
+    I: IntoIterator<Item = (f64, f64)>,
+    I::IntoIter: Clone,
+{
+    let style = pen.colour.stroke_width(pen.width);
+    match pen.dash {
+        None => chart.draw_series(LineSeries::new(pts, style)),
+        Some((dash, gap)) => chart.draw_series(DashedLineSeries::new(pts, dash, gap, style)),
+    }
+    .map_err(erase)
+}
+
+/// Draws the legend of the labelled series at `pos`.
+pub fn legend_box<'a, 'b: 'a>(
+    chart: &mut Chart<'a, 'b>,
+    pos: SeriesLabelPosition,
+) -> std::result::Result<(), String> {
+    chart
+        .configure_series_labels()
+        .position(pos)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((FAMILY, 15))
+        .draw()
+        .map_err(erase)
 }

@@ -1,0 +1,568 @@
+//! The free-surface elevation probe (system/surfaceElevation): the height where the liquid
+//! fraction crosses 0.5 along vertical lines, and the liquid volume sum(eps_f*alpha1*V), the
+//! solid volume sum((1 - eps_f)*V) and the number of particles, every CFD step, in
+//! `postProcessing/surfaceElevation/<startTime>/surfaceElevation.dat`.
+//!
+//! ```text
+//! probes
+//! {
+//!     centre { point (0.05 0.05 0); }
+//!     corner { point (0.01 0.01 0); }
+//! }
+//! field alpha.water;      // optional: the liquid's phase fraction (default: phase 1)
+//! ```
+//!
+//! The file needs OpenFOAM's `FoamFile` header (without it OpenFOAM does not read it, and
+//! the run stops with an error rather than running without the probes).
+//!
+//! Method. "Vertical" is -g (constant/g); heights are coordinates along -g (y for
+//! g = (0 -9.81 0)). The line through each point is sampled once, at start-up (the mesh is
+//! static), with OpenFOAM's findCell at points spaced by 1/8 of the local cell height (the
+//! cell's extent along -g, from its face centres), from the bottom to the top of the mesh;
+//! the cells met, ordered by the height of their centres, are the probe's column. On a 2D
+//! mesh (one cell layer) the point's coordinate across the layer is replaced by the layer's
+//! centre, so `z = 0` on an x-y mesh is fine. Each step the liquid fraction of the column is
+//! read bottom-up and the elevation is the first crossing from liquid (>= 0.5) to gas
+//! (< 0.5) above the bottom cell, interpolated linearly between the two cell centres: the
+//! top of the connected liquid column standing on the bottom, so drops and splashes above
+//! it are ignored. Limits: an air bubble on the line cuts the column (the elevation is then
+//! the bubble's lower edge); if the bottom cell is gas the elevation is `nan`; if the whole
+//! column is liquid it is the top of the top cell. A line through an obstacle skips the
+//! cells outside the mesh (the column continues above the obstacle). A cell that the line
+//! only clips over less than 1/8 of its height can be missed.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+
+use crate::dict::fmt_g;
+use crate::error::{Error, Result};
+use crate::foam::{Case, Mesh};
+
+/// The file, relative to the case.
+pub const FILE: &str = "system/surfaceElevation";
+
+/// The gravity file.
+const G_FILE: &str = "constant/g";
+
+/// Samples per cell height along the line.
+const SAMPLES_PER_CELL: f64 = 8.0;
+
+/// One vertical line.
+struct Probe {
+    name: String,
+    /// The point as given.
+    point: [f64; 3],
+    /// Cells of the line, ordered by the height of their centres.
+    cells: Vec<usize>,
+    /// Heights of the cell centres.
+    heights: Vec<f64>,
+    /// Height of the top of the top cell.
+    top: f64,
+}
+
+/// The surface elevation probes of a case and their output file.
+pub struct SurfaceElevation {
+    probes: Vec<Probe>,
+    /// The liquid is phase 1 (else phase 2: liquid fraction 1 - alpha1).
+    liquid_is_alpha1: bool,
+    file: PathBuf,
+    out: Option<BufWriter<File>>,
+    liquid: Vec<f64>,
+}
+
+/// The height where the liquid fraction crosses 0.5: `heights` increasing (cell centres),
+/// `alpha` the liquid fraction at them, `top` the top of the column. The first crossing
+/// from liquid (>= 0.5) to gas (< 0.5) going up from the bottom, linear between the two
+/// centres; `top` if all is liquid; NaN if the bottom value is gas or there are no values.
+pub fn surface_height(heights: &[f64], alpha: &[f64], top: f64) -> f64 {
+    match alpha.first() {
+        Some(&a0) if a0 >= 0.5 => {}
+        _ => return f64::NAN,
+    }
+    for i in 1..alpha.len().min(heights.len()) {
+        let (a0, a1) = (alpha[i - 1], alpha[i]);
+        if a1 < 0.5 {
+            let f = (a0 - 0.5) / (a0 - a1);
+            return heights[i - 1] + f * (heights[i] - heights[i - 1]);
+        }
+    }
+    top
+}
+
+/// Parse an OpenFOAM vector `(x y z)` (tokens as the shim prints them).
+pub fn parse_vector(text: &str) -> Option<[f64; 3]> {
+    let t = text.trim();
+    let inner = t.strip_prefix('(')?.strip_suffix(')')?;
+    let v: Vec<f64> = inner
+        .split_whitespace()
+        .map(|s| s.parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<_>>()?;
+    <[f64; 3]>::try_from(v).ok()
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn at_line(file: &str, line: i32) -> String {
+    if line >= 0 {
+        format!("{file} (line {line})")
+    } else {
+        file.to_string()
+    }
+}
+
+/// The upward unit vector -g/|g| from constant/g (read as a file: OpenFOAM's dictionary
+/// reader refuses its class uniformDimensionedVectorField).
+fn up_direction(case: &Case) -> Result<[f64; 3]> {
+    let path = PathBuf::from(case.path()).join(G_FILE);
+    let g = match crate::post::foamfile::read_entry(&path, "value") {
+        Ok(Some(crate::post::foamfile::Value::Vector(g))) => g,
+        Ok(_) => {
+            return Err(Error::input(
+                G_FILE,
+                "value",
+                "expected a vector entry `value (gx gy gz);`: the surface elevation is measured along -g",
+                "write e.g. `value (0 0 -9.81);`",
+            ))
+        }
+        Err(e) => {
+            return Err(Error::input(
+                G_FILE,
+                "value",
+                format!("cannot read the gravity: {e}"),
+                "give constant/g a `value (gx gy gz);` entry",
+            ))
+        }
+    };
+    let mag = dot(g, g).sqrt();
+    if mag == 0.0 {
+        return Err(Error::input(
+            G_FILE,
+            "value",
+            "zero gravity: the surface elevation probes of system/surfaceElevation measure along -g",
+            "set a non-zero gravity, or remove system/surfaceElevation",
+        ));
+    }
+    // + 0.0: no -0 components in the log.
+    Ok([-g[0] / mag + 0.0, -g[1] / mag + 0.0, -g[2] / mag + 0.0])
+}
+
+/// Lowest and highest face-centre height of each cell (its extent along `up`).
+fn cell_extents(mesh: &Mesh, up: [f64; 3]) -> Vec<(f64, f64)> {
+    let mut ext = vec![(f64::INFINITY, f64::NEG_INFINITY); mesh.n_cells];
+    let mut add = |c: usize, f: usize| {
+        let h = dot(mesh.face_centres[f], up);
+        let e = &mut ext[c];
+        e.0 = e.0.min(h);
+        e.1 = e.1.max(h);
+    };
+    for f in 0..mesh.n_internal_faces {
+        add(mesh.owner[f] as usize, f);
+        add(mesh.neighbour[f] as usize, f);
+    }
+    for p in &mesh.patches {
+        for (i, &c) in p.face_cells.iter().enumerate() {
+            add(c as usize, p.start + i);
+        }
+    }
+    // A cell without faces seen (not expected): its centre.
+    for (c, e) in ext.iter_mut().enumerate() {
+        if e.0 > e.1 {
+            let h = dot(mesh.cell_centres[c], up);
+            *e = (h, h);
+        }
+    }
+    ext
+}
+
+/// The point with its coordinate across a one-cell layer (2D mesh) moved to the layer's
+/// centre.
+fn into_layer(mesh: &Mesh, mut p: [f64; 3]) -> [f64; 3] {
+    let Some(first) = mesh.cell_centres.first() else {
+        return p;
+    };
+    let mut lo = *first;
+    let mut hi = *first;
+    for c in mesh.cell_centres {
+        for k in 0..3 {
+            lo[k] = lo[k].min(c[k]);
+            hi[k] = hi[k].max(c[k]);
+        }
+    }
+    let size = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
+    for k in 0..3 {
+        if hi[k] - lo[k] <= 1e-9 * size {
+            p[k] = first[k];
+        }
+    }
+    p
+}
+
+/// The cells of the vertical line through `point`, ordered by height, and the top of the
+/// top cell.
+fn line_cells(
+    case: &Case,
+    ext: &[(f64, f64)],
+    up: [f64; 3],
+    point: [f64; 3],
+) -> Result<(Vec<usize>, f64)> {
+    let mesh = case.mesh();
+    let p = into_layer(mesh, point);
+    let hp = dot(p, up);
+    let base = [p[0] - hp * up[0], p[1] - hp * up[1], p[2] - hp * up[2]];
+    let (lo, hi) = ext
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
+            (lo.min(e.0), hi.max(e.1))
+        });
+    let min_height = ext
+        .iter()
+        .map(|e| e.1 - e.0)
+        .filter(|h| *h > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let mut cells = Vec::new();
+    if hi <= lo || !min_height.is_finite() {
+        return Ok((cells, hi));
+    }
+    let tiny = 1e-9 * (hi - lo);
+    let mut seen = vec![false; mesh.n_cells];
+    let mut hint = None;
+    let mut s = lo + tiny;
+    loop {
+        let x = [
+            base[0] + s * up[0],
+            base[1] + s * up[1],
+            base[2] + s * up[2],
+        ];
+        let step = match case.find_cell(x, hint)? {
+            Some(c) => {
+                if !seen[c] {
+                    seen[c] = true;
+                    cells.push(c);
+                }
+                hint = Some(c);
+                ((ext[c].1 - ext[c].0) / SAMPLES_PER_CELL).max(tiny)
+            }
+            None => 0.5 * min_height,
+        };
+        if s >= hi - tiny {
+            break;
+        }
+        s = (s + step).min(hi - tiny);
+    }
+    let height = |c: &usize| dot(mesh.cell_centres[*c], up);
+    cells.sort_by(|a, b| height(a).total_cmp(&height(b)));
+    let top = cells
+        .iter()
+        .map(|&c| ext[c].1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    Ok((cells, top))
+}
+
+/// A number of the output: 12 significant digits, shortest form.
+fn num(x: f64) -> String {
+    if !x.is_finite() {
+        return "nan".into();
+    }
+    let r: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    if r == 0.0 || (1e-4..1e6).contains(&r.abs()) {
+        format!("{r}")
+    } else {
+        format!("{r:e}")
+    }
+}
+
+fn io_err(file: &std::path::Path, e: std::io::Error) -> Error {
+    Error::Usage(format!("cannot write {}: {e}", file.display()))
+}
+
+impl SurfaceElevation {
+    /// Read system/surfaceElevation and find the cells of each probe's line; `Ok(None)` if
+    /// the case has no such file.
+    pub fn new(case: &mut Case) -> Result<Option<SurfaceElevation>> {
+        if !case.read_dict(FILE)? {
+            if PathBuf::from(case.path()).join(FILE).exists() {
+                return Err(Error::input(
+                    FILE,
+                    "FoamFile",
+                    "the file has no FoamFile header, so OpenFOAM does not read it",
+                    "start it with `FoamFile { version 2.0; format ascii; class dictionary; object surfaceElevation; }`",
+                ));
+            }
+            return Ok(None);
+        }
+        const VALID: &[&str] = &["probes", "field"];
+        for k in case.dict_keys(FILE, "")? {
+            let k = k.trim_end_matches('/');
+            if k != "FoamFile" && !VALID.contains(&k) {
+                return Err(Error::input(
+                    FILE,
+                    k,
+                    format!("unknown key `{k}`"),
+                    format!("valid keys: {}", VALID.join(", ")),
+                ));
+            }
+        }
+        let (a1, a2) = (case.alpha1_name(), case.alpha2_name());
+        let liquid_is_alpha1 = match case.dict_entry(FILE, "field")? {
+            None => true,
+            Some((text, line)) => {
+                let w = text.trim().trim_matches('"');
+                if w == a1 {
+                    true
+                } else if w == a2 {
+                    false
+                } else {
+                    return Err(Error::input(
+                        &at_line(FILE, line),
+                        "field",
+                        format!("unknown field `{w}` (the liquid's phase fraction)"),
+                        format!("use one of: {a1} (phase 1, the default), {a2} (phase 2)"),
+                    ));
+                }
+            }
+        };
+
+        let mut points = Vec::new();
+        match case.dict_entry(FILE, "probes")? {
+            None => {}
+            Some((t, line)) if t != "{dictionary}" => {
+                return Err(Error::input(
+                    &at_line(FILE, line),
+                    "probes",
+                    "expected a dictionary of probes",
+                    "write `probes { centre { point (0.05 0.05 0); } }`",
+                ))
+            }
+            Some(_) => {
+                for k in case.dict_keys(FILE, "probes")? {
+                    let Some(name) = k.strip_suffix('/') else {
+                        return Err(Error::input(
+                            FILE,
+                            &format!("probes/{k}"),
+                            "expected a probe dictionary",
+                            format!("write `{k} {{ point (x y z); }}`"),
+                        ));
+                    };
+                    let dict = format!("probes/{name}");
+                    for key in case.dict_keys(FILE, &dict)? {
+                        let key = key.trim_end_matches('/');
+                        if key != "point" {
+                            return Err(Error::input(
+                                FILE,
+                                &format!("{dict}/{key}"),
+                                format!("unknown key `{key}`"),
+                                format!("valid keys of {dict}: point"),
+                            ));
+                        }
+                    }
+                    let key = format!("{dict}/point");
+                    let (text, line) = case.dict_entry(FILE, &key)?.ok_or_else(|| {
+                        Error::input(
+                            FILE,
+                            &key,
+                            "required entry is missing",
+                            format!("add `point (x y z);` to the `{dict}` dictionary"),
+                        )
+                    })?;
+                    let p = parse_vector(&text).ok_or_else(|| {
+                        Error::input(
+                            &at_line(FILE, line),
+                            &key,
+                            format!("expected a point `(x y z)`, found `{}`", text.trim()),
+                            "write e.g. `point (0.05 0.05 0);`",
+                        )
+                    })?;
+                    points.push((name.to_string(), p));
+                }
+            }
+        }
+
+        let up = up_direction(case)?;
+        let ext = cell_extents(case.mesh(), up);
+        let mut probes = Vec::new();
+        for (name, point) in points {
+            let (cells, top) = line_cells(case, &ext, up, point)?;
+            if cells.is_empty() {
+                return Err(Error::input(
+                    FILE,
+                    &format!("probes/{name}/point"),
+                    format!(
+                        "the vertical line through ({} {} {}) (along -g) does not cross the mesh",
+                        point[0], point[1], point[2]
+                    ),
+                    "place the point within the horizontal extent of the mesh",
+                ));
+            }
+            let heights = cells
+                .iter()
+                .map(|&c| dot(case.mesh().cell_centres[c], up))
+                .collect();
+            probes.push(Probe {
+                name,
+                point,
+                cells,
+                heights,
+                top,
+            });
+        }
+
+        let start = case.time_name();
+        let start = if start.is_empty() {
+            format!("{}", case.time()?.value)
+        } else {
+            start
+        };
+        let file = PathBuf::from(case.path())
+            .join("postProcessing/surfaceElevation")
+            .join(&start)
+            .join("surfaceElevation.dat");
+        println!(
+            "surfaceElevation: field {}, vertical ({} {} {}), writing {}",
+            if liquid_is_alpha1 { &a1 } else { &a2 },
+            fmt_g(up[0]),
+            fmt_g(up[1]),
+            fmt_g(up[2]),
+            file.display()
+        );
+        for p in &probes {
+            println!(
+                "    {}: point ({} {} {}), {} cells from {} to {}",
+                p.name,
+                fmt_g(p.point[0]),
+                fmt_g(p.point[1]),
+                fmt_g(p.point[2]),
+                p.cells.len(),
+                fmt_g(p.heights[0]),
+                fmt_g(*p.heights.last().expect("non-empty line"))
+            );
+        }
+        Ok(Some(SurfaceElevation {
+            probes,
+            liquid_is_alpha1,
+            file,
+            out: None,
+            liquid: Vec::new(),
+        }))
+    }
+
+    /// The probe names, in the order of the columns.
+    pub fn names(&self) -> Vec<&str> {
+        self.probes.iter().map(|p| p.name.as_str()).collect()
+    }
+
+    /// The output file.
+    pub fn file(&self) -> &std::path::Path {
+        &self.file
+    }
+
+    /// Append the current time's line: the elevations, sum(eps*alpha*V), sum((1-eps)*V)
+    /// and `n_particles`; `eps` is eps_f per cell. Flushed at once.
+    pub fn sample(&mut self, case: &mut Case, eps: &[f64], n_particles: usize) -> Result<()> {
+        let n = case.mesh().n_cells;
+        if eps.len() != n {
+            return Err(Error::Usage(format!(
+                "surfaceElevation: eps_f has {} values for {n} cells",
+                eps.len()
+            )));
+        }
+        if self.out.is_none() {
+            let dir = self.file.parent().expect("file in a folder").to_path_buf();
+            std::fs::create_dir_all(&dir).map_err(|e| io_err(&dir, e))?;
+            let f = File::create(&self.file).map_err(|e| io_err(&self.file, e))?;
+            let mut w = BufWriter::new(f);
+            let mut header = String::from("# Time");
+            for p in &self.probes {
+                header.push(' ');
+                header.push_str(&p.name);
+            }
+            header.push_str(" liquidVolume solidVolume nParticles");
+            writeln!(w, "{header}").map_err(|e| io_err(&self.file, e))?;
+            self.out = Some(w);
+        }
+        let t = case.time()?.value;
+        let volumes = case.mesh().cell_volumes;
+        let alpha1 = case.alpha1_mut();
+        self.liquid.clear();
+        if self.liquid_is_alpha1 {
+            self.liquid.extend_from_slice(alpha1);
+        } else {
+            self.liquid.extend(alpha1.iter().map(|a| 1.0 - a));
+        }
+        let mut line = num(t);
+        let mut column = Vec::new();
+        for p in &self.probes {
+            column.clear();
+            column.extend(p.cells.iter().map(|&c| self.liquid[c]));
+            line.push(' ');
+            line.push_str(&num(surface_height(&p.heights, &column, p.top)));
+        }
+        let (mut liquid, mut solid) = (0.0, 0.0);
+        for ((a, e), v) in self.liquid.iter().zip(eps).zip(volumes) {
+            liquid += e * a * v;
+            solid += (1.0 - e) * v;
+        }
+        line.push_str(&format!(" {} {} {n_particles}", num(liquid), num(solid)));
+        let w = self.out.as_mut().expect("opened above");
+        writeln!(w, "{line}")
+            .and_then(|_| w.flush())
+            .map_err(|e| io_err(&self.file, e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_is_interpolated_between_cell_centres() {
+        let h = [0.0125, 0.0375, 0.0625, 0.0875];
+        // Sharp surface on the face at 0.05.
+        assert!((surface_height(&h, &[1.0, 1.0, 0.0, 0.0], 0.1) - 0.05).abs() < 1e-15);
+        // alpha 0.8 -> 0.2: 0.5 is half-way.
+        assert!((surface_height(&h, &[1.0, 0.8, 0.2, 0.0], 0.1) - 0.05).abs() < 1e-15);
+        // 1 -> 0.75 is no crossing; 0.75 -> 0.25 crosses half-way between 0.0625 and 0.0875.
+        assert!((surface_height(&h, &[1.0, 1.0, 0.75, 0.25], 0.1) - 0.075).abs() < 1e-15);
+        // 0.9 -> 0.1 between the first two: 0.0125 + 0.5 * 0.025.
+        assert!((surface_height(&h, &[0.9, 0.1, 0.0, 0.0], 0.1) - 0.025).abs() < 1e-15);
+        // exactly 0.5 in a cell counts as liquid: the crossing starts there.
+        assert!((surface_height(&h, &[1.0, 0.5, 0.0, 0.0], 0.1) - 0.0375).abs() < 1e-15);
+        // Unequal spacing.
+        let hu = [0.1, 0.2, 0.5];
+        assert!((surface_height(&hu, &[1.0, 0.6, 0.4], 1.0) - 0.35).abs() < 1e-15);
+    }
+
+    #[test]
+    fn splashes_above_the_column_are_ignored() {
+        let h = [0.5, 1.5, 2.5, 3.5, 4.5, 5.5];
+        // Liquid column to the face at 2, a drop at 4.5.
+        assert_eq!(
+            surface_height(&h, &[1.0, 1.0, 0.0, 0.0, 1.0, 0.0], 6.0),
+            2.0
+        );
+    }
+
+    #[test]
+    fn dry_and_full_columns() {
+        let h = [0.5, 1.5, 2.5];
+        assert!(surface_height(&h, &[0.0, 0.0, 0.0], 3.0).is_nan());
+        assert!(surface_height(&h, &[0.4, 1.0, 0.0], 3.0).is_nan());
+        assert!(surface_height(&[], &[], 3.0).is_nan());
+        assert_eq!(surface_height(&h, &[1.0, 1.0, 0.9], 3.0), 3.0);
+    }
+
+    #[test]
+    fn vectors_and_numbers() {
+        assert_eq!(parse_vector("( 0 -9.81 0 )"), Some([0.0, -9.81, 0.0]));
+        assert_eq!(parse_vector("(0.05 0.05 0)"), Some([0.05, 0.05, 0.0]));
+        assert_eq!(parse_vector("(1 2)"), None);
+        assert_eq!(parse_vector("1 2 3"), None);
+        assert_eq!(num(0.30000000000000004), "0.3");
+        assert_eq!(num(0.2), "0.2");
+        assert_eq!(num(0.0), "0");
+        assert_eq!(num(6.544984694978735e-8), "6.54498469498e-8");
+        assert_eq!(num(f64::NAN), "nan");
+    }
+}
