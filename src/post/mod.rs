@@ -1,6 +1,6 @@
 //! Post-processing and validation of OpenFOAM cases: compare the fields written by two
 //! solvers on the same mesh, and measure the water front and column height of a dam break
-//! against Martin & Moyce (1952).
+//! against Martin & Moyce (1952); settling and pouring validations of coupled runs.
 //!
 //! Used by the `foamCompare` binary. All readers take OpenFOAM ascii files as written with
 //! `writeFormat ascii;` (see [`foamfile`]); cell volumes and centres come from
@@ -13,6 +13,7 @@ pub mod foamfile;
 pub mod front;
 pub mod metrics;
 pub mod plot;
+pub mod pouring;
 pub mod settling;
 
 pub use error::{Error, Result};

@@ -491,13 +491,25 @@ pub struct DemParticle {
     pub position: Option<[f64; 3]>,
 }
 
+/// The words of each command of a LIGGGHTS script: its lines without comments (`#` to the
+/// end of the line), empty ones left out.
+pub fn script_commands(text: &str) -> impl Iterator<Item = Vec<&str>> {
+    text.lines()
+        .map(|l| {
+            l.split('#')
+                .next()
+                .unwrap_or("")
+                .split_whitespace()
+                .collect::<Vec<_>>()
+        })
+        .filter(|w| !w.is_empty())
+}
+
 /// Parses a LIGGGHTS script for the particle's diameter, density and position. Values
 /// that are not plain numbers (e.g. `${d}`) are left out.
 pub fn parse_dem_script(text: &str) -> DemParticle {
     let mut p = DemParticle::default();
-    for line in text.lines() {
-        let line = line.split('#').next().unwrap_or("");
-        let w: Vec<&str> = line.split_whitespace().collect();
+    for w in script_commands(text) {
         let num = |i: usize| w.get(i).and_then(|s| s.parse::<f64>().ok());
         match w.first() {
             Some(&"set") => {
