@@ -71,23 +71,59 @@ pub struct SurfaceElevation {
     liquid: Vec<f64>,
 }
 
-/// The height where the liquid fraction crosses 0.5: `heights` increasing (cell centres),
-/// `alpha` the liquid fraction at them, `top` the top of the column. The first crossing
-/// from liquid (>= 0.5) to gas (< 0.5) going up from the bottom, linear between the two
-/// centres; `top` if all is liquid; NaN if the bottom value is gas or there are no values.
+/// Limits of "full" and "empty" cells of the interface band.
+const BAND: f64 = 1e-3;
+
+/// Height of the free surface on a column of cells (centres `heights`, ascending, with
+/// liquid fractions `alpha`; `top` = top of the column).
+///
+/// Going up from the bottom cell, the first pair where alpha drops from >= 0.5 to < 0.5
+/// marks the surface. Its height is then found from the liquid in the interface band
+/// around that crossing (the cells between the last full cell below, alpha >= 1 - 1e-3,
+/// and the first empty cell above, alpha <= 1e-3): the face below the band plus the sum of
+/// alpha times the cell heights of the band, i.e. the level of a horizontal surface holding
+/// the same liquid. On a sharp surface on a cell face this is the face; in a partly filled
+/// cell it is the filled height, exact for the VOF's cell-average alpha (a linear
+/// interpolation between cell centres is off by up to 0.09 cell heights there). Cell faces
+/// are taken half-way between the centres. Liquid above the first empty cell (drops,
+/// splashes) is not counted. NaN if the bottom cell is gas; `top` if the column is full.
 pub fn surface_height(heights: &[f64], alpha: &[f64], top: f64) -> f64 {
-    match alpha.first() {
-        Some(&a0) if a0 >= 0.5 => {}
-        _ => return f64::NAN,
+    let n = alpha.len().min(heights.len());
+    if n == 0 || alpha[0] < 0.5 {
+        return f64::NAN;
     }
-    for i in 1..alpha.len().min(heights.len()) {
-        let (a0, a1) = (alpha[i - 1], alpha[i]);
-        if a1 < 0.5 {
-            let f = (a0 - 0.5) / (a0 - a1);
-            return heights[i - 1] + f * (heights[i] - heights[i - 1]);
+    let Some(i) = (1..n).find(|&i| alpha[i] < 0.5) else {
+        return top;
+    };
+    // faces of cell m: half-way to the neighbouring centres (the end cells mirror theirs)
+    let face_below = |m: usize| {
+        if m == 0 {
+            let h = if n > 1 { heights[1] - heights[0] } else { 0.0 };
+            heights[0] - 0.5 * h
+        } else {
+            0.5 * (heights[m - 1] + heights[m])
         }
+    };
+    let face_above = |m: usize| {
+        if m + 1 < n {
+            0.5 * (heights[m] + heights[m + 1])
+        } else {
+            top
+        }
+    };
+    let mut lo = i;
+    while lo > 0 && alpha[lo - 1] < 1.0 - BAND {
+        lo -= 1;
     }
-    top
+    let mut hi = i;
+    while hi < n && alpha[hi] > BAND {
+        hi += 1;
+    }
+    let mut level = face_below(lo);
+    for m in lo..hi {
+        level += alpha[m].clamp(0.0, 1.0) * (face_above(m) - face_below(m));
+    }
+    level
 }
 
 /// Parse an OpenFOAM vector `(x y z)` (tokens as the shim prints them).
@@ -517,21 +553,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn crossing_is_interpolated_between_cell_centres() {
+    fn surface_from_the_liquid_of_the_interface_band() {
         let h = [0.0125, 0.0375, 0.0625, 0.0875];
         // Sharp surface on the face at 0.05.
         assert!((surface_height(&h, &[1.0, 1.0, 0.0, 0.0], 0.1) - 0.05).abs() < 1e-15);
-        // alpha 0.8 -> 0.2: 0.5 is half-way.
+        // A partly filled cell: the face at 0.025 plus 0.2 of the 0.025 cell.
+        assert!((surface_height(&h, &[1.0, 0.2, 0.0, 0.0], 0.1) - 0.03).abs() < 1e-15);
+        // A smeared band 0.8, 0.2 holds one cell of liquid: surface on the face at 0.05.
         assert!((surface_height(&h, &[1.0, 0.8, 0.2, 0.0], 0.1) - 0.05).abs() < 1e-15);
-        // 1 -> 0.75 is no crossing; 0.75 -> 0.25 crosses half-way between 0.0625 and 0.0875.
+        // 0.75, 0.25 at the top: face 0.05 + 1.0 cell of 0.025.
         assert!((surface_height(&h, &[1.0, 1.0, 0.75, 0.25], 0.1) - 0.075).abs() < 1e-15);
-        // 0.9 -> 0.1 between the first two: 0.0125 + 0.5 * 0.025.
+        // 0.9 -> 0.1 from the bottom: (0.9 + 0.1) cells from the bottom face 0.
         assert!((surface_height(&h, &[0.9, 0.1, 0.0, 0.0], 0.1) - 0.025).abs() < 1e-15);
-        // exactly 0.5 in a cell counts as liquid: the crossing starts there.
-        assert!((surface_height(&h, &[1.0, 0.5, 0.0, 0.0], 0.1) - 0.0375).abs() < 1e-15);
-        // Unequal spacing.
+        // Unequal spacing: faces at 0.15 and 0.35; 0.6 of [0.15, 0.35] + 0.4 of [0.35, 1].
         let hu = [0.1, 0.2, 0.5];
-        assert!((surface_height(&hu, &[1.0, 0.6, 0.4], 1.0) - 0.35).abs() < 1e-15);
+        assert!(
+            (surface_height(&hu, &[1.0, 0.6, 0.4], 1.0) - (0.15 + 0.6 * 0.2 + 0.4 * 0.65)).abs()
+                < 1e-15
+        );
     }
 
     #[test]

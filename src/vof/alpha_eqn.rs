@@ -353,6 +353,14 @@ impl AlphaEqn {
                     self.alpha_phi10[f] = ic * self.alpha[p.face_cells[j] as usize] - bc;
                 }
             }
+            if eps.old != eps.new {
+                // With a changing eps_f the linear solver's tolerance would show up as a
+                // liquid volume drift: take alpha1 from the discrete balance of the
+                // predictor's own fluxes, eps_new a V/dt = eps_old a_old V/dt - sum(flux),
+                // so that sum(eps_f alpha1 V) changes only by the boundary fluxes. (With
+                // eps_f = 1 this step is skipped: interFoam's alpha is kept as solved.)
+                self.conservative_predictor(case, mesh, rdt, alpha_old, eps)?;
+            }
         } else {
             // Explicit MULES starts from alpha1 as the previous solve left it
             self.load_alpha(case)?;
@@ -437,6 +445,36 @@ impl AlphaEqn {
             &self.controls.limiter,
         );
         println!("MULES: Solving for {}", self.alpha1_name);
+        case.alpha1_mut().copy_from_slice(&self.alpha);
+        case.alpha1_correct_boundary_conditions()?;
+        self.load_alpha(case)
+    }
+
+    /// alpha1 from the predictor's flux balance (see the call in `step`), written back to
+    /// OpenFOAM with its boundary conditions evaluated.
+    fn conservative_predictor(
+        &mut self,
+        case: &mut Case,
+        mesh: &Mesh,
+        rdt: f64,
+        alpha_old: &[f64],
+        eps: Porosity<'_>,
+    ) -> Result<()> {
+        let div = &mut self.diag;
+        div.iter_mut().for_each(|x| *x = 0.0);
+        for f in 0..mesh.n_internal_faces {
+            div[mesh.owner[f] as usize] += self.alpha_phi10[f];
+            div[mesh.neighbour[f] as usize] -= self.alpha_phi10[f];
+        }
+        for p in &mesh.patches {
+            for (j, f) in p.faces().enumerate() {
+                div[p.face_cells[j] as usize] += self.alpha_phi10[f];
+            }
+        }
+        for c in 0..mesh.n_cells {
+            let v = mesh.cell_volumes[c];
+            self.alpha[c] = (rdt * eps.old[c] * alpha_old[c] * v - div[c]) / (rdt * eps.new[c] * v);
+        }
         case.alpha1_mut().copy_from_slice(&self.alpha);
         case.alpha1_correct_boundary_conditions()?;
         self.load_alpha(case)
