@@ -120,8 +120,8 @@ pub fn surface_height(heights: &[f64], alpha: &[f64], top: f64) -> f64 {
         hi += 1;
     }
     let mut level = face_below(lo);
-    for m in lo..hi {
-        level += alpha[m].clamp(0.0, 1.0) * (face_above(m) - face_below(m));
+    for (m, a) in alpha.iter().enumerate().take(hi).skip(lo) {
+        level += a.clamp(0.0, 1.0) * (face_above(m) - face_below(m));
     }
     level
 }
