@@ -112,6 +112,7 @@ fn analyse(cfd: &Path) -> (pouring::Series, Analysis) {
             start: 0.0,
         }),
         settle_band: 0.25 * tol_final(),
+        solid_volume_theory: false,
     };
     let a = pouring::analyse(&series, &st).unwrap();
     (series, a)

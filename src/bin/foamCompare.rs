@@ -11,7 +11,7 @@
 //! foamCompare pouring --series surfaceElevation.dat --area A [--case CFD] [--probe NAME]
 //!     [--initial-level Z0] [--particle-diameter D] [--pour-end T] [--final-window S]
 //!     [--delay S] [--tol-during M] [--tol-final M] [--final-reference Z] [--tol-volume REL]
-//!     [--png out.png] [--csv out.csv]
+//!     [--solid-volume-column] [--png out.png] [--csv out.csv]
 //! ```
 //!
 //! Checks print one line each, `CHECK <name> measured=<x> reference=<y> tol=<t> PASS|FAIL`.
@@ -288,6 +288,11 @@ struct PouringArgs {
     /// Check the worst relative change |V - V0| / V0 of the liquid volume against this.
     #[arg(long, value_name = "REL", default_value_t = 1e-6)]
     tol_volume: f64,
+    /// Theory from the solidVolume column of the series, z0 + V_s(t - delay) / A, instead
+    /// of N(t - delay) Vp / A (grains of several sizes; the nominal line then uses the mean
+    /// grain volume of the last sample).
+    #[arg(long)]
+    solid_volume_column: bool,
     /// Half width of the band around the final mean for the time the level settles [m]
     /// [default: --tol-final / 4, else 2.5e-4].
     #[arg(long, value_name = "M")]
@@ -1059,6 +1064,7 @@ fn run_pouring(a: &PouringArgs) -> Result<Vec<Check>> {
             .settle_band
             .or(a.tol_final.map(|t| 0.25 * t))
             .unwrap_or(2.5e-4),
+        solid_volume_theory: a.solid_volume_column,
     };
     let an = pouring::analyse(&series, &st)?;
     let s = &series.samples;
@@ -1086,6 +1092,16 @@ fn run_pouring(a: &PouringArgs) -> Result<Vec<Check>> {
         an.rise_per_grain
     );
     let rise_end = an.rise_per_grain * an.n_end.0;
+    if a.solid_volume_column {
+        out!(
+            "INFO theory from the solidVolume column: z0 + V_s(t - delay)/A, V_s,end={:.6e} m3 \
+             over N_end={} grains (mean grain volume {:.6e} m3, rise per grain {:.6e} m)",
+            last.solid,
+            an.n_end.0,
+            an.rise_per_grain * a.area,
+            an.rise_per_grain
+        );
+    }
     out!(
         "INFO theory z0={:.6} m ({}) N_end={} N_max={} rise=N_end*Vp/A={:.6e} m final={:.6} m \
          delay={} s",

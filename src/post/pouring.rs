@@ -332,6 +332,10 @@ pub struct Settings {
     pub nominal: Option<Nominal>,
     /// Half width of the band around the final mean for the settling time, m.
     pub settle_band: f64,
+    /// Theory from the solidVolume column, `z0 + V_s(t - delay) / A` (grains of several
+    /// sizes), instead of `z0 + N(t - delay) Vp / A`; the rise per grain (of the nominal
+    /// line) is then the mean grain volume of the last sample, `V_s,end / (N_end A)`.
+    pub solid_volume_theory: bool,
 }
 
 /// A (time, value) sample.
@@ -348,6 +352,9 @@ pub struct Analysis {
     pub z0_from_series: bool,
     /// Grain volume over the cross-section `Vp / A`: the rise per grain, m.
     pub rise_per_grain: f64,
+    /// The theory is `z0 + V_s(t - delay) / A` of the solidVolume column
+    /// ([`Settings::solid_volume_theory`]).
+    pub solid_volume_theory: bool,
     /// Theoretical level `z0 + N(t - delay) Vp / A` at the sample times.
     pub theory: Vec<Point>,
     /// Nominal level of the insertion settings at the sample times.
@@ -453,12 +460,34 @@ pub fn analyse(series: &Series, st: &Settings) -> Result<Analysis> {
             first.t
         )));
     }
-    let k = st.particle_volume / st.area;
-    let counts: Vec<Point> = s.iter().map(|p| (p.t, p.n)).collect();
-    let theory: Vec<Point> = s
-        .iter()
-        .map(|p| (p.t, z0 + k * step_value(&counts, p.t - st.delay)))
-        .collect();
+    let (k, theory): (f64, Vec<Point>) = if st.solid_volume_theory {
+        if let Some(p) = s.iter().find(|p| !p.solid.is_finite()) {
+            return Err(Error::Invalid(format!(
+                "{}: no solidVolume at t = {} (needed by the solid-volume theory)",
+                series.path.display(),
+                p.t
+            )));
+        }
+        let solids: Vec<Point> = s.iter().map(|p| (p.t, p.solid)).collect();
+        let k = if last.n > 0.0 {
+            last.solid / (last.n * st.area)
+        } else {
+            st.particle_volume / st.area
+        };
+        let th = s
+            .iter()
+            .map(|p| (p.t, z0 + step_value(&solids, p.t - st.delay) / st.area))
+            .collect();
+        (k, th)
+    } else {
+        let k = st.particle_volume / st.area;
+        let counts: Vec<Point> = s.iter().map(|p| (p.t, p.n)).collect();
+        let th = s
+            .iter()
+            .map(|p| (p.t, z0 + k * step_value(&counts, p.t - st.delay)))
+            .collect();
+        (k, th)
+    };
     let nominal = st.nominal.map(|nm| {
         s.iter()
             .map(|p| (p.t, z0 + k * nm.count(p.t - st.delay)))
@@ -556,7 +585,7 @@ pub fn analyse(series: &Series, st: &Settings) -> Result<Analysis> {
             (first.t, 0.0f64),
             |w: Point, p| if p.1.abs() > w.1.abs() { p } else { w },
         );
-    let solid_rel = last.solid.is_finite().then(|| {
+    let solid_rel = (last.solid.is_finite() && !st.solid_volume_theory).then(|| {
         let v = last.n * st.particle_volume;
         if v > 0.0 {
             (last.solid - v) / v
@@ -565,6 +594,7 @@ pub fn analyse(series: &Series, st: &Settings) -> Result<Analysis> {
         }
     });
     Ok(Analysis {
+        solid_volume_theory: st.solid_volume_theory,
         samples: s.clone(),
         z0,
         z0_from_series: st.initial_level.is_none(),
@@ -580,7 +610,11 @@ pub fn analyse(series: &Series, st: &Settings) -> Result<Analysis> {
         mean_during,
         rise_rate,
         n_end: (last.n, n_max),
-        theory_final: z0 + k * last.n,
+        theory_final: if st.solid_volume_theory {
+            z0 + last.solid / st.area
+        } else {
+            z0 + k * last.n
+        },
         final_window,
         final_stats,
         final_unmeasured,
@@ -768,7 +802,11 @@ fn draw_level(area: &Area, a: &Analysis, p: &PouringPlot) -> std::result::Result
         thin(&a.theory, 20000),
         Pen::dashed(c_th, 2, 8, 5),
     )?
-    .label("z0 + N(t) Vp / A (N: grains inserted, from the series)")
+    .label(if a.solid_volume_theory {
+        "z0 + V_s(t) / A (V_s: solid volume, from the series)"
+    } else {
+        "z0 + N(t) Vp / A (N: grains inserted, from the series)"
+    })
     .legend(key(c_th, 2));
     pour_end_line(
         &mut chart,
@@ -870,6 +908,7 @@ mod tests {
                 start: 0.0,
             }),
             settle_band: 2.5e-4,
+            solid_volume_theory: false,
         }
     }
 
