@@ -85,33 +85,31 @@ fn di_felice_terminal(eps: f64) -> f64 {
 /// 0.05 s is 5 relaxation times v_t/g'; the DEM integrates the same law exactly).
 #[test]
 fn settling_one_way_matches_drag_law() {
-    let _serial = serial();
-    let tmp = tempfile::tempdir().unwrap();
-    let cfd = prepare(
-        tmp.path(),
-        &[(
-            "CFD/constant/couplingProperties",
-            "momCoupleModel      implicit;",
-            "momCoupleModel      off;",
-        )],
-    );
-    run_ok(&cfd, solver().to_str().unwrap(), &[]);
-    let (v, eps, uf) = terminal(&track(&cfd), 0.2);
-    let reference = di_felice_terminal(eps);
+    let (v, eps, uf, reference) = settle(&[(
+        "CFD/constant/couplingProperties",
+        "momCoupleModel      implicit;",
+        "momCoupleModel      off;",
+    )]);
     println!("one-way: v_t = {v:.6} m/s, drag law at eps {eps:.5}: {reference:.6} m/s, fluid {uf:.2e} m/s");
     assert!(((v - reference) / reference).abs() <= 0.01);
+}
+
+/// Run the settling case with `edits`: (terminal velocity, mean eps_f, mean fluid velocity at
+/// the grain over the last 20 % of the track, drag-law terminal velocity at that eps_f).
+fn settle(edits: &[(&str, &str, &str)]) -> (f64, f64, f64, f64) {
+    let _serial = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare(tmp.path(), edits);
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let (v, eps, uf) = terminal(&track(&cfd), 0.2);
+    (v, eps, uf, di_felice_terminal(eps))
 }
 
 /// Two-way coupling: the grain drags fluid along, which raises its settling velocity; within
 /// 5 % of the drag law at eps_f (u_f = 0).
 #[test]
 fn settling_two_way_within_five_percent() {
-    let _serial = serial();
-    let tmp = tempfile::tempdir().unwrap();
-    let cfd = prepare(tmp.path(), &[]);
-    run_ok(&cfd, solver().to_str().unwrap(), &[]);
-    let (v, eps, uf) = terminal(&track(&cfd), 0.2);
-    let reference = di_felice_terminal(eps);
+    let (v, eps, uf, reference) = settle(&[]);
     println!(
         "two-way: v_t = {v:.6} m/s, drag law at eps {eps:.5}: {reference:.6} m/s ({:+.2} %), fluid at the grain {uf:.3e} m/s",
         100.0 * (v - reference) / reference

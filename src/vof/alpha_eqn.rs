@@ -182,6 +182,12 @@ impl AlphaEqn {
         &self.controls
     }
 
+    /// Hand alpha1 to OpenFOAM and evaluate its boundary conditions.
+    fn store_alpha(&self, case: &mut Case) -> Result<()> {
+        case.alpha1_mut().copy_from_slice(&self.alpha);
+        Ok(case.alpha1_correct_boundary_conditions()?)
+    }
+
     fn load_alpha(&mut self, case: &mut Case) -> Result<()> {
         Ok(case.alpha1_all(&mut self.alpha, &mut self.alpha_b)?)
     }
@@ -392,8 +398,7 @@ impl AlphaEqn {
                 &self.controls.limiter,
             );
             println!("MULES: Correcting {}", self.alpha1_name);
-            case.alpha1_mut().copy_from_slice(&self.alpha);
-            case.alpha1_correct_boundary_conditions()?;
+            self.store_alpha(case)?;
             if a_corr == 0 {
                 for f in 0..mesh.n_faces {
                     self.alpha_phi10[f] += self.corr[f];
@@ -445,8 +450,7 @@ impl AlphaEqn {
             &self.controls.limiter,
         );
         println!("MULES: Solving for {}", self.alpha1_name);
-        case.alpha1_mut().copy_from_slice(&self.alpha);
-        case.alpha1_correct_boundary_conditions()?;
+        self.store_alpha(case)?;
         self.load_alpha(case)
     }
 
@@ -475,8 +479,7 @@ impl AlphaEqn {
             let v = mesh.cell_volumes[c];
             self.alpha[c] = (rdt * eps.old[c] * alpha_old[c] * v - div[c]) / (rdt * eps.new[c] * v);
         }
-        case.alpha1_mut().copy_from_slice(&self.alpha);
-        case.alpha1_correct_boundary_conditions()?;
+        self.store_alpha(case)?;
         self.load_alpha(case)
     }
 
