@@ -62,6 +62,12 @@ fn foam_hint(message: &str) -> String {
             "create {path}: an interFoam-type case needs 0/U, 0/p_rgh, 0/alpha.<phase> (setFields), \
              constant/transportProperties, constant/g and system/controlDict, fvSchemes, fvSolution"
         )
+    } else if message.contains("directory \"polyMesh\"") {
+        "create the mesh first (blockMesh, or the steps of the case's Allrun)".into()
+    } else if message.contains("from objectRegistry") && message.contains("failed") {
+        "a boundary condition or function object of the case needs this field, which \
+         cfdemSolverVOF does not provide: replace that condition (see the OpenFOAM message)"
+            .into()
     } else if message.contains("file:") {
         "correct the entry at the file and line named above".into()
     } else if message.contains("keyword") && message.contains("undefined") {
