@@ -37,24 +37,9 @@ fn prepare(dir: &Path, edits: &[(&str, &str, &str)]) -> PathBuf {
 
 /// Columns of the particle track by header name.
 fn track(cfd: &Path) -> Vec<std::collections::HashMap<String, f64>> {
-    let text =
-        std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
-    let mut lines = text.lines();
-    let names: Vec<String> = lines
-        .next()
-        .unwrap()
-        .trim_start_matches('#')
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    lines
-        .map(|l| {
-            names
-                .iter()
-                .cloned()
-                .zip(l.split_whitespace().map(|v| v.parse::<f64>().unwrap()))
-                .collect()
-        })
+    let (names, rows) = table(&cfd.join("postProcessing/particles/0/particleTrack.dat"));
+    rows.into_iter()
+        .map(|r| names.iter().cloned().zip(r).collect())
         .collect()
 }
 

@@ -34,23 +34,6 @@ fn tank(dir: &Path, probes: &str) {
     mesh_and_set_fields(dir);
 }
 
-/// Header names and rows of surfaceElevation.dat.
-fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(file).unwrap();
-    let mut lines = text.lines();
-    let names = lines
-        .next()
-        .unwrap()
-        .trim_start_matches('#')
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (names, rows)
-}
-
 #[test]
 fn flat_surface_elevation_and_volume() {
     let tmp = tempfile::tempdir().unwrap();

@@ -120,3 +120,21 @@ pub fn upstream_dam_break(dir: &Path) {
     copy_dir(Path::new(UPSTREAM_DAM_BREAK), dir);
     mesh_and_set_fields(dir);
 }
+
+/// Header names (`# name ...` line) and rows of a whitespace table written by the solver
+/// (particleTrack.dat, surfaceElevation.dat).
+pub fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut lines = text.lines();
+    let names = lines
+        .next()
+        .unwrap()
+        .trim_start_matches('#')
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (names, rows)
+}
