@@ -99,7 +99,9 @@ fn liggghts_error_exits_the_process() {
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1), "{out:?}");
-    let text = std::fs::read_to_string(&screen).unwrap();
+    // LIGGGHTS can leave stray non-UTF-8 bytes after its last line when it exits on an
+    // error: read the screen file leniently.
+    let text = String::from_utf8_lossy(&std::fs::read(&screen).unwrap()).into_owned();
     assert!(text.contains("ERROR"), "{text}");
     assert!(text.contains("this_is_not_a_command"), "{text}");
 }

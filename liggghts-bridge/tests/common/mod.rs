@@ -38,7 +38,9 @@ impl Sim {
 
     /// The last lines LIGGGHTS printed, for assertion messages.
     pub fn screen_tail(&self) -> String {
-        let text = std::fs::read_to_string(self.screen_path()).unwrap_or_default();
+        let text = std::fs::read(self.screen_path())
+            .map(|b| String::from_utf8_lossy(&b).into_owned())
+            .unwrap_or_default();
         let lines: Vec<&str> = text.lines().collect();
         let from = lines.len().saturating_sub(15);
         format!(
