@@ -12,6 +12,7 @@ pub mod foam;
 pub mod post;
 pub mod probes;
 pub mod solver;
+pub mod study;
 // Face and cell loops index several parallel arrays at once, as OpenFOAM's forAll does.
 #[allow(clippy::needless_range_loop)]
 pub mod vof;

@@ -1,5 +1,5 @@
 //! `cfdemSolverVOF`: runs in an OpenFOAM case folder like any OpenFOAM solver
-//! (`cfdemSolverVOF [-case DIR]`).
+//! (`cfdemSolverVOF [-case DIR]`); `cfdemSolverVOF study SPEC.toml` runs a parameter study.
 
 use std::process::ExitCode;
 
@@ -18,6 +18,10 @@ fn main() -> ExitCode {
         );
         let code = cfdem_vof::coupling::dem::run_child_body(&script, &screen, flag == Some(init));
         std::process::exit(code);
+    }
+    if flag == Some("study") {
+        // Parameter studies: `cfdemSolverVOF study SPEC.toml [options]`
+        return ExitCode::from(cfdem_vof::study::main(&args[1..]));
     }
     if args
         .iter()

@@ -1,0 +1,420 @@
+//! The template case of a study: where each parameter goes (dictionary key paths and
+//! LIGGGHTS variables), the checks made before any variant runs, and the clone of a variant.
+
+use super::keypath::{self, NewValue};
+use super::spec::{MetricKind, Spec};
+use super::variants::Variant;
+use crate::error::{Error, Result};
+use std::path::{Path, PathBuf};
+
+/// Where a parameter's value goes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Target {
+    /// An entry of a dictionary file of the case.
+    Dict {
+        /// The file, relative to the case.
+        file: PathBuf,
+        /// The key path inside it.
+        path: Vec<String>,
+    },
+    /// `variable NAME equal|index VALUE` in the DEM scripts.
+    Liggghts(String),
+}
+
+/// The solver's own outputs under postProcessing/ (besides function objects).
+const SOLVER_OUTPUTS: &[(&str, &str)] = &[
+    (
+        "particles",
+        "coupled cases (constant/couplingProperties), at most 1000 particles",
+    ),
+    ("surfaceElevation", "cases with system/surfaceElevation"),
+];
+
+/// The columns of the particle track.
+pub const TRACK_COLUMNS: &[&str] = &[
+    "time", "id", "x", "y", "z", "vx", "vy", "vz", "Fx", "Fy", "Fz", "eps", "Ufx", "Ufy", "Ufz",
+];
+
+/// Resolves `target` (a key path under `case` or `liggghts:NAME`).
+pub fn resolve(case: &Path, target: &str) -> std::result::Result<Target, String> {
+    if let Some(name) = target.strip_prefix("liggghts:") {
+        return Ok(Target::Liggghts(name.trim().to_string()));
+    }
+    let segs: Vec<&str> = target.split('/').filter(|s| !s.is_empty()).collect();
+    for k in (1..segs.len()).rev() {
+        let file: PathBuf = segs[..k].iter().collect();
+        if case.join(&file).is_file() {
+            return Ok(Target::Dict {
+                file,
+                path: segs[k..].iter().map(|s| s.to_string()).collect(),
+            });
+        }
+    }
+    Err(format!(
+        "no file of the case holds `{target}` (the key path starts with a file under the case, e.g. \
+         `constant/couplingProperties/porousSphereProps/a`, or is `liggghts:NAME`)"
+    ))
+}
+
+/// The DEM scripts of the coupled case `case` (liggghtsScript, liggghtsInitScript).
+fn dem_scripts(case: &Path) -> std::result::Result<Vec<PathBuf>, String> {
+    let props = case.join("constant/couplingProperties");
+    let text = std::fs::read_to_string(&props)
+        .map_err(|_| "the case is not coupled (no constant/couplingProperties)".to_string())?;
+    let mut out = Vec::new();
+    for key in ["liggghtsScript", "liggghtsInitScript"] {
+        if let Ok(t) = keypath::find(&text, &[key]) {
+            out.push(case.join(t.old.trim_matches('"')));
+        }
+    }
+    Ok(out)
+}
+
+/// The byte range of the value of `variable NAME style VALUE` lines of `text`.
+fn liggghts_values(text: &str, name: &str) -> Vec<std::ops::Range<usize>> {
+    let mut out = Vec::new();
+    let mut offset = 0;
+    for line in text.split_inclusive('\n') {
+        let code = line.split('#').next().unwrap_or("");
+        let words: Vec<&str> = code.split_whitespace().collect();
+        if words.len() == 4
+            && words[0] == "variable"
+            && words[1] == name
+            && ["equal", "index", "string"].contains(&words[2])
+        {
+            let start = code.rfind(words[3]).unwrap_or(0);
+            out.push(offset + start..offset + start + words[3].len());
+        }
+        offset += line.len();
+    }
+    out
+}
+
+/// The names of the single-valued variables of `text`.
+fn liggghts_names(text: &str) -> Vec<String> {
+    text.lines()
+        .filter_map(|l| {
+            let w: Vec<&str> = l.split('#').next()?.split_whitespace().collect();
+            (w.len() == 4 && w[0] == "variable").then(|| w[1].to_string())
+        })
+        .collect()
+}
+
+/// Sets `value` at `target` in the case `case` (in place); the error names the file.
+pub fn apply(
+    case: &Path,
+    target: &Target,
+    value: &NewValue,
+) -> std::result::Result<(), (String, String)> {
+    match target {
+        Target::Dict { file, path } => {
+            let p = case.join(file);
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| (file.display().to_string(), e.to_string()))?;
+            let segs: Vec<&str> = path.iter().map(String::as_str).collect();
+            let new =
+                keypath::set(&text, &segs, value).map_err(|e| (file.display().to_string(), e))?;
+            write_atomic(&p, &new).map_err(|e| (file.display().to_string(), e))
+        }
+        Target::Liggghts(name) => {
+            let scripts =
+                dem_scripts(case).map_err(|e| ("constant/couplingProperties".into(), e))?;
+            let mut found = Vec::new();
+            let mut names = Vec::new();
+            for s in &scripts {
+                let shown = s.strip_prefix(case).unwrap_or(s).display().to_string();
+                let text =
+                    std::fs::read_to_string(s).map_err(|e| (shown.clone(), e.to_string()))?;
+                let ranges = liggghts_values(&text, name);
+                names.extend(liggghts_names(&text));
+                if ranges.is_empty() {
+                    continue;
+                }
+                let mut new = text.clone();
+                for r in ranges.iter().rev() {
+                    let old = &text[r.clone()];
+                    let numeric = old.parse::<f64>().is_ok();
+                    let v = match value {
+                        NewValue::Integer(_) | NewValue::Number(_) => value.label(),
+                        NewValue::Text(t) if !numeric && !t.contains(char::is_whitespace) => {
+                            t.clone()
+                        }
+                        _ => {
+                            return Err((
+                                shown,
+                                format!(
+                                    "variable {name}: the value `{}` does not fit `{old}` (a {})",
+                                    value.label(),
+                                    if numeric { "number" } else { "word" }
+                                ),
+                            ))
+                        }
+                    };
+                    new.replace_range(r.clone(), &v);
+                }
+                write_atomic(s, &new).map_err(|e| (shown.clone(), e))?;
+                found.push(shown);
+            }
+            if found.is_empty() {
+                let shown: Vec<String> = scripts
+                    .iter()
+                    .map(|s| s.strip_prefix(case).unwrap_or(s).display().to_string())
+                    .collect();
+                return Err((
+                    shown.join(", "),
+                    format!(
+                        "no `variable {name} equal <value>` line in the DEM script(s); variables there: {}",
+                        if names.is_empty() { "(none)".into() } else { names.join(", ") }
+                    ),
+                ));
+            }
+            Ok(())
+        }
+    }
+}
+
+/// Writes `text` to `path` through a temporary file and a rename.
+pub fn write_atomic(path: &Path, text: &str) -> std::result::Result<(), String> {
+    let tmp = path.with_extension("study-tmp");
+    std::fs::write(&tmp, text)
+        .and_then(|_| std::fs::rename(&tmp, path))
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
+/// Checks everything that can be checked on the template before a variant runs: each
+/// target exists and takes each value, and each metric reads an output the case writes.
+/// Returns the resolved targets of each parameter.
+pub fn check(spec: &Spec) -> Result<Vec<Vec<Target>>> {
+    let file = spec.file();
+    let case = spec.template.join(&spec.study.case);
+    let scratch = tempfile::tempdir()
+        .map_err(|e| Error::Usage(format!("cannot make a temporary folder: {e}")))?;
+    let mut all = Vec::new();
+    for (k, (p, values)) in spec.parameters.iter().enumerate() {
+        let mut targets = Vec::new();
+        for t in &p.set {
+            let key = format!("parameter[{k}] ({}).set", p.name);
+            let target = resolve(&case, t).map_err(|e| {
+                Error::input(
+                    &file,
+                    &key,
+                    e,
+                    "name an existing entry of the template case",
+                )
+            })?;
+            // Try every value on a copy of the file(s) concerned.
+            for v in values {
+                // nested, so that DEM scripts in ../DEM (or ../../) stay inside the scratch folder
+                let copy = scratch.path().join("a/b/c/case");
+                let _ = std::fs::remove_dir_all(scratch.path().join("a"));
+                copy_files_for(&case, &copy, &target).map_err(Error::Usage)?;
+                apply(&copy, &target, v).map_err(|(f, e)| {
+                    Error::input(
+                        &format!("{} (template {f})", file),
+                        &format!("{key} `{t}`"),
+                        e,
+                        "fix the key path or the value in the spec (the template's entry must exist and the \
+                         value must have its type)",
+                    )
+                })?;
+            }
+            targets.push(target);
+        }
+        all.push(targets);
+    }
+    check_metrics(spec, &case)?;
+    Ok(all)
+}
+
+/// Copies what applying `target` reads and writes: the dictionary file, or couplingProperties
+/// and the DEM scripts (keeping their relative places).
+fn copy_files_for(case: &Path, copy: &Path, target: &Target) -> std::result::Result<(), String> {
+    let files: Vec<PathBuf> = match target {
+        Target::Dict { file, .. } => vec![case.join(file)],
+        Target::Liggghts(_) => {
+            let mut v = vec![case.join("constant/couplingProperties")];
+            if let Ok(s) = dem_scripts(case) {
+                v.extend(s);
+            }
+            v
+        }
+    };
+    for f in files {
+        if !f.is_file() {
+            continue;
+        }
+        let rel = pathdiff(&f, case);
+        let dst = copy.join(rel);
+        std::fs::create_dir_all(dst.parent().unwrap_or(copy)).map_err(|e| e.to_string())?;
+        std::fs::copy(&f, &dst).map_err(|e| format!("{}: {e}", f.display()))?;
+    }
+    Ok(())
+}
+
+/// `f` relative to `base`, with `..` components where `f` is outside it (DEM scripts in
+/// ../DEM): the copy then nests the case one level down per `..`.
+fn pathdiff(f: &Path, base: &Path) -> PathBuf {
+    if let Ok(r) = f.strip_prefix(base) {
+        return r.to_path_buf();
+    }
+    let f = std::fs::canonicalize(f).unwrap_or_else(|_| f.to_path_buf());
+    let b = std::fs::canonicalize(base).unwrap_or_else(|_| base.to_path_buf());
+    let common = f
+        .components()
+        .zip(b.components())
+        .take_while(|(x, y)| x == y)
+        .count();
+    let mut out = PathBuf::new();
+    for _ in b.components().skip(common) {
+        out.push("..");
+    }
+    out.extend(f.components().skip(common));
+    out
+}
+
+/// Checks that each series metric reads a file the case writes: postProcessing/<name>/...
+/// with <name> a function object of system/controlDict or one of the solver's outputs.
+fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
+    let file = spec.file();
+    let control = std::fs::read_to_string(case.join("system/controlDict")).unwrap_or_default();
+    let mut functions = keypath::keys(&control, &["functions"]).unwrap_or_default();
+    // `#includeFunc name(...)` lines
+    for l in control.lines() {
+        if let Some(rest) = l.trim().strip_prefix("#includeFunc") {
+            let name: String = rest
+                .trim()
+                .chars()
+                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                .collect();
+            functions.push(name);
+        }
+    }
+    let coupled = case.join("constant/couplingProperties").is_file();
+    let elevation = case.join("system/surfaceElevation").is_file();
+    for (k, m) in spec.metrics.iter().enumerate() {
+        if m.kind != MetricKind::Series {
+            continue;
+        }
+        let key = format!("metric[{k}] ({}).file", m.name);
+        let f = m.file.as_deref().unwrap_or("");
+        let mut parts = f.split('/');
+        let (root, name) = (parts.next(), parts.next());
+        let Some(name) = name.filter(|_| root == Some("postProcessing")) else {
+            return Err(Error::input(
+                &file,
+                &key,
+                format!("`{f}` is not under postProcessing/<name>/"),
+                "read a table the case writes under postProcessing/ (a function object's or the solver's)",
+            ));
+        };
+        let writes = functions.iter().any(|fo| fo == name)
+            || (name == "particles" && coupled)
+            || (name == "surfaceElevation" && elevation);
+        if !writes {
+            let solver: Vec<String> = SOLVER_OUTPUTS
+                .iter()
+                .map(|(n, w)| format!("{n} ({w})"))
+                .collect();
+            return Err(Error::input(
+                &file,
+                &key,
+                format!(
+                    "the template case does not write postProcessing/{name}: system/controlDict has no function \
+                     object `{name}` (it has: {}), and it is not one of the solver's outputs written by this case \
+                     (the solver writes {})",
+                    if functions.is_empty() { "none".to_string() } else { functions.join(", ") },
+                    solver.join(", ")
+                ),
+                "name a function object of the case, or add it to the case's system/controlDict",
+            ));
+        }
+        if name == "particles" {
+            if let Some(toml::Value::String(c)) = &m.column {
+                if !TRACK_COLUMNS.contains(&c.as_str()) {
+                    return Err(Error::input(
+                        &file,
+                        &format!("metric[{k}] ({}).column", m.name),
+                        format!("the particle track has no column `{c}`"),
+                        format!("use one of: {}", TRACK_COLUMNS.join(" ")),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Copies the template to `dst` for a variant: everything but the results of earlier runs in
+/// the case folder (time folders but 0, postProcessing, VTK, processor*, log.*, and the mesh
+/// when blockMeshDict makes it) and the study folder itself.
+pub fn clone_template(spec: &Spec, dst: &Path) -> std::result::Result<(), String> {
+    let case = spec.template.join(&spec.study.case);
+    let skip_mesh = case.join("system/blockMeshDict").is_file();
+    let output = std::fs::canonicalize(&spec.output).ok();
+    copy_tree(&spec.template, dst, &|src: &Path| {
+        if output.as_deref() == std::fs::canonicalize(src).ok().as_deref() {
+            return true;
+        }
+        let Some(parent) = src.parent() else {
+            return false;
+        };
+        let name = src
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        if parent == case {
+            let time = name.parse::<f64>().map(|t| t != 0.0).unwrap_or(false);
+            return time
+                || name == "postProcessing"
+                || name == "VTK"
+                || name.starts_with("processor")
+                || name.starts_with("log.")
+                || name.ends_with(".study-tmp");
+        }
+        skip_mesh && src == case.join("constant/polyMesh")
+    })
+}
+
+fn copy_tree(
+    src: &Path,
+    dst: &Path,
+    skip: &dyn Fn(&Path) -> bool,
+) -> std::result::Result<(), String> {
+    std::fs::create_dir_all(dst).map_err(|e| format!("{}: {e}", dst.display()))?;
+    let entries = std::fs::read_dir(src).map_err(|e| format!("{}: {e}", src.display()))?;
+    for e in entries {
+        let e = e.map_err(|e| e.to_string())?;
+        let p = e.path();
+        if skip(&p) {
+            continue;
+        }
+        let to = dst.join(e.file_name());
+        if p.is_dir() {
+            copy_tree(&p, &to, skip)?;
+        } else {
+            std::fs::copy(&p, &to).map_err(|err| format!("{}: {err}", p.display()))?;
+        }
+    }
+    Ok(())
+}
+
+/// Clones the template into `dir` and sets the variant's values.
+pub fn prepare_variant(
+    spec: &Spec,
+    targets: &[Vec<Target>],
+    v: &Variant,
+    dir: &Path,
+) -> std::result::Result<(), String> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)
+            .map_err(|e| format!("cannot remove {}: {e}", dir.display()))?;
+    }
+    clone_template(spec, dir)?;
+    let case = dir.join(&spec.study.case);
+    for (ts, value) in targets.iter().zip(&v.values) {
+        for t in ts {
+            apply(&case, t, value).map_err(|(f, e)| format!("{f}: {e}"))?;
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,364 @@
+//! Collecting the metrics of the finished variants: postProcessing tables reduced over a
+//! window, wall time and time steps; derived quantities against a reference variant or
+//! value; the long-format CSV.
+
+use super::runner::{self, Status};
+use super::spec::{Derived, DerivedOp, Group, Metric, MetricKind, Reduce, Spec};
+use super::variants::Variant;
+use std::path::{Path, PathBuf};
+
+/// One value of the CSV: a variant's metric (at `x` for profiles).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// Variant number.
+    pub variant: usize,
+    /// Metric or derived name.
+    pub metric: String,
+    /// Abscissa of a profile row.
+    pub x: Option<f64>,
+    /// The value.
+    pub value: f64,
+}
+
+/// Files matching `pattern` under `case` (`*` in a segment matches any part of a name),
+/// ordered by the numeric value of the matched names (time folders), else by name.
+pub fn glob(case: &Path, pattern: &str) -> Vec<PathBuf> {
+    let mut found = vec![(case.to_path_buf(), Vec::<f64>::new())];
+    for seg in pattern.split('/').filter(|s| !s.is_empty()) {
+        let mut next = Vec::new();
+        for (dir, keys) in &found {
+            if !seg.contains('*') {
+                let p = dir.join(seg);
+                if p.exists() {
+                    next.push((p, keys.clone()));
+                }
+                continue;
+            }
+            let (pre, post) = seg.split_once('*').unwrap_or((seg, ""));
+            let Ok(rd) = std::fs::read_dir(dir) else {
+                continue;
+            };
+            for e in rd.flatten() {
+                let name = e.file_name().to_string_lossy().to_string();
+                if name.len() >= pre.len() + post.len()
+                    && name.starts_with(pre)
+                    && name.ends_with(post)
+                {
+                    let mid = &name[pre.len()..name.len() - post.len()];
+                    let mut k = keys.clone();
+                    k.push(mid.parse::<f64>().unwrap_or(f64::INFINITY));
+                    next.push((e.path(), k));
+                }
+            }
+        }
+        found = next;
+    }
+    found.sort_by(|a, b| {
+        a.1.partial_cmp(&b.1)
+            .unwrap_or(std::cmp::Ordering::Equal)
+            .then(a.0.cmp(&b.0))
+    });
+    found
+        .into_iter()
+        .filter(|(p, _)| p.is_file())
+        .map(|(p, _)| p)
+        .collect()
+}
+
+/// A table: column names (from the last `#` line with as many names as there are columns)
+/// and numeric rows. Parentheses are ignored, so probe vectors `(1 2 3)` are three columns.
+#[derive(Debug, Default)]
+pub struct Table {
+    /// Column names, if a header gave them.
+    pub names: Vec<String>,
+    /// Rows.
+    pub rows: Vec<Vec<f64>>,
+}
+
+/// Reads a whitespace-separated table.
+pub fn read_table(path: &Path) -> std::result::Result<Table, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = String::from_utf8_lossy(&bytes);
+    let mut headers: Vec<Vec<String>> = Vec::new();
+    let mut rows = Vec::new();
+    for line in text.lines() {
+        let l = line.trim();
+        if let Some(h) = l.strip_prefix('#') {
+            headers.push(h.split_whitespace().map(String::from).collect());
+            continue;
+        }
+        let clean = l.replace(['(', ')'], " ");
+        let row: Option<Vec<f64>> = clean.split_whitespace().map(|w| w.parse().ok()).collect();
+        if let Some(r) = row.filter(|r| !r.is_empty()) {
+            rows.push(r);
+        }
+    }
+    let ncol = rows.first().map_or(0, Vec::len);
+    let names = headers
+        .into_iter()
+        .rev()
+        .find(|h| h.len() == ncol)
+        .unwrap_or_default();
+    Ok(Table { names, rows })
+}
+
+/// The values of metric `m` for the variant whose case is `case`.
+pub fn collect(
+    m: &Metric,
+    case: &Path,
+    status: &Status,
+    last_log: &str,
+) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+    match m.kind {
+        MetricKind::WallTime => Ok(vec![(None, status.wall_time)]),
+        MetricKind::Steps => {
+            let log = case.join(last_log);
+            let text = std::fs::read(&log).map_err(|e| format!("{}: {e}", log.display()))?;
+            let n = String::from_utf8_lossy(&text)
+                .lines()
+                .filter(|l| l.starts_with("Time = "))
+                .count();
+            Ok(vec![(None, n as f64)])
+        }
+        MetricKind::Series => series(m, case),
+    }
+}
+
+fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+    let pattern = m.file.as_deref().unwrap_or("");
+    let mut files = glob(case, pattern);
+    if files.is_empty() {
+        return Err(format!("no file {pattern} in {}", case.display()));
+    }
+    if m.latest {
+        files = files.split_off(files.len() - 1);
+    }
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    for f in &files {
+        let t = read_table(f)?;
+        let col = match &m.column {
+            Some(toml::Value::Integer(i)) if *i >= 1 => (*i - 1) as usize,
+            Some(toml::Value::String(s)) => {
+                t.names.iter().position(|n| n == s).ok_or_else(|| {
+                    format!(
+                        "{}: no column `{s}` (header: {})",
+                        f.display(),
+                        if t.names.is_empty() {
+                            "none".to_string()
+                        } else {
+                            t.names.join(" ")
+                        }
+                    )
+                })?
+            }
+            _ => return Err("`column` must be a name or a number >= 1".into()),
+        };
+        // a restarted run's file replaces the rows from its first x on
+        let first = t.rows.first().and_then(|r| r.first()).copied();
+        if let Some(x0) = first {
+            pts.retain(|(x, _)| *x < x0);
+        }
+        for r in &t.rows {
+            let v = *r
+                .get(col)
+                .ok_or_else(|| format!("{}: a row has no column {}", f.display(), col + 1))?;
+            pts.push((r[0], v));
+        }
+    }
+    if let Some(g) = m.group {
+        let mut grouped: Vec<(f64, Vec<f64>)> = Vec::new();
+        for (x, v) in pts {
+            match grouped.last_mut() {
+                Some((gx, vs)) if *gx == x => vs.push(v),
+                _ => grouped.push((x, vec![v])),
+            }
+        }
+        pts = grouped
+            .into_iter()
+            .map(|(x, vs)| {
+                let n = vs.len() as f64;
+                let v = match g {
+                    Group::Mean => vs.iter().sum::<f64>() / n,
+                    Group::Sum => vs.iter().sum(),
+                    Group::Min => vs.iter().cloned().fold(f64::INFINITY, f64::min),
+                    Group::Max => vs.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+                };
+                (x, v)
+            })
+            .collect();
+    }
+    if m.abs {
+        for p in &mut pts {
+            p.1 = p.1.abs();
+        }
+    }
+    if let Some([a, b]) = m.window {
+        pts.retain(|(x, _)| *x >= a && *x <= b);
+    }
+    if pts.is_empty() {
+        return Err(format!(
+            "{pattern}: no rows{}",
+            m.window
+                .map(|w| format!(" in the window {w:?}"))
+                .unwrap_or_default()
+        ));
+    }
+    let vals: Vec<f64> = pts.iter().map(|p| p.1).collect();
+    let n = vals.len() as f64;
+    let mean = vals.iter().sum::<f64>() / n;
+    let one = |v: f64| Ok(vec![(None, v)]);
+    match m.reduce {
+        Reduce::All => Ok(pts.into_iter().map(|(x, v)| (Some(x), v)).collect()),
+        Reduce::Last => one(vals[vals.len() - 1]),
+        Reduce::First => one(vals[0]),
+        Reduce::Mean => one(mean),
+        Reduce::Min => one(vals.iter().cloned().fold(f64::INFINITY, f64::min)),
+        Reduce::Max => one(vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max)),
+        Reduce::Std => one((vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()),
+    }
+}
+
+/// The value of `d` for variant `v` from the rows of the metrics.
+fn derive(
+    spec: &Spec,
+    d: &Derived,
+    v: &Variant,
+    variants: &[Variant],
+    rows: &[Row],
+) -> Option<f64> {
+    let value_of = |i: usize| {
+        rows.iter()
+            .find(|r| r.variant == i && r.metric == d.metric && r.x.is_none())
+            .map(|r| r.value)
+    };
+    let m = value_of(v.index)?;
+    let reference = match (&d.reference, d.value) {
+        (_, Some(x)) => x,
+        (Some(sel), None) => {
+            let want: Vec<String> = spec
+                .parameters
+                .iter()
+                .zip(&v.values)
+                .map(|((p, _), x)| match sel.get(&p.name) {
+                    Some(t) => super::spec::value_label(t),
+                    None => x.label(),
+                })
+                .collect();
+            let r = variants
+                .iter()
+                .find(|w| w.values.iter().map(|x| x.label()).collect::<Vec<_>>() == want)?;
+            value_of(r.index)?
+        }
+        (None, None) => return None,
+    };
+    Some(match d.op {
+        DerivedOp::Ratio => m / reference,
+        DerivedOp::RelativeError => m / reference - 1.0,
+        DerivedOp::Difference => m - reference,
+    })
+}
+
+/// The rows of every finished variant, and the warnings for metrics that could not be read.
+pub fn gather(spec: &Spec, variants: &[Variant]) -> (Vec<Row>, Vec<String>) {
+    let mut rows = Vec::new();
+    let mut warnings = Vec::new();
+    let last_log = runner::run_commands(spec)
+        .last()
+        .map(|c| runner::log_name(c))
+        .unwrap_or_default();
+    for v in variants {
+        let dir = spec.output.join(&v.name);
+        let Some(status) = runner::read_status(&dir).filter(|s| s.state == "done") else {
+            continue;
+        };
+        let case = dir.join(&spec.study.case);
+        for m in &spec.metrics {
+            match collect(m, &case, &status, &last_log) {
+                Ok(vals) => rows.extend(vals.into_iter().map(|(x, value)| Row {
+                    variant: v.index,
+                    metric: m.name.clone(),
+                    x,
+                    value,
+                })),
+                Err(e) => warnings.push(format!("variant {}: metric {}: {e}", v.name, m.name)),
+            }
+        }
+    }
+    let mut derived = Vec::new();
+    for d in &spec.derived {
+        for v in variants {
+            if let Some(value) = derive(spec, d, v, variants, &rows) {
+                derived.push(Row {
+                    variant: v.index,
+                    metric: d.name.clone(),
+                    x: None,
+                    value,
+                });
+            }
+        }
+    }
+    rows.extend(derived);
+    rows.sort_by_key(|r| r.variant);
+    (rows, warnings)
+}
+
+/// A CSV cell, quoted when needed.
+pub fn cell(s: &str) -> String {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\"").replace('\n', " | "))
+    } else {
+        s.to_string()
+    }
+}
+
+/// The long-format CSV: variant, the parameters, metric, x, value.
+pub fn csv(spec: &Spec, variants: &[Variant], rows: &[Row]) -> String {
+    let mut out = String::from("variant");
+    for (p, _) in &spec.parameters {
+        out.push(',');
+        out.push_str(&cell(&p.name));
+    }
+    out.push_str(",metric,x,value\n");
+    for r in rows {
+        let v = &variants[r.variant];
+        out.push_str(&v.name);
+        for x in &v.values {
+            out.push(',');
+            out.push_str(&cell(&x.label()));
+        }
+        let x = r.x.map(|x| format!("{x}")).unwrap_or_default();
+        out.push_str(&format!(",{},{x},{}\n", cell(&r.metric), r.value));
+    }
+    out
+}
+
+/// The table of variants: parameters, status, wall time, error.
+pub fn variants_csv(spec: &Spec, variants: &[Variant]) -> String {
+    let mut out = String::from("variant");
+    for (p, _) in &spec.parameters {
+        out.push(',');
+        out.push_str(&cell(&p.name));
+    }
+    out.push_str(",status,wall_time,error\n");
+    for v in variants {
+        let st = runner::read_status(&spec.output.join(&v.name));
+        let (state, wall, err) = match &st {
+            Some(s) if s.state == "running" => {
+                ("pending".to_string(), String::new(), String::new())
+            }
+            Some(s) => (
+                s.state.clone(),
+                format!("{:.2}", s.wall_time),
+                s.error.clone(),
+            ),
+            None => ("pending".into(), String::new(), String::new()),
+        };
+        out.push_str(&v.name);
+        for x in &v.values {
+            out.push(',');
+            out.push_str(&cell(&x.label()));
+        }
+        out.push_str(&format!(",{state},{wall},{}\n", cell(&err)));
+    }
+    out
+}

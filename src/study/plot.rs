@@ -1,0 +1,188 @@
+//! The PNG plots of a study: metrics against a parameter (one line per combination of the
+//! `lines` parameters), or profiles (`x = "x"`, one line per variant).
+
+use super::metrics::Row;
+use super::spec::{value_label, Plot, Spec};
+use super::variants::Variant;
+use crate::post::plot::{draw_line, erase, key, legend_box, load_font, Pen, FAMILY};
+use plotters::prelude::*;
+
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The lines of plot `p`: (label, points sorted by x).
+fn lines(
+    spec: &Spec,
+    p: &Plot,
+    variants: &[Variant],
+    rows: &[Row],
+) -> Vec<(String, Vec<(f64, f64)>)> {
+    let index = |name: &str| spec.parameters.iter().position(|(q, _)| q.name == name);
+    let selected = |v: &Variant| {
+        p.only.as_ref().is_none_or(|sel| {
+            sel.iter()
+                .all(|(k, want)| index(k).is_some_and(|i| v.values[i].label() == value_label(want)))
+        })
+    };
+    let label_of = |v: &Variant, names: &[String]| {
+        names
+            .iter()
+            .filter_map(|n| index(n).map(|i| format!("{n} = {}", v.values[i].label())))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut out: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut push = |label: String, pt: (f64, f64)| match out.iter_mut().find(|(l, _)| *l == label) {
+        Some((_, pts)) => pts.push(pt),
+        None => out.push((label, vec![pt])),
+    };
+    for y in &p.y {
+        let suffix = if p.y.len() > 1 {
+            format!(" {y}")
+        } else {
+            String::new()
+        };
+        for r in rows.iter().filter(|r| r.metric == *y) {
+            let v = &variants[r.variant];
+            if !selected(v) {
+                continue;
+            }
+            if p.x == "x" {
+                let Some(x) = r.x else { continue };
+                // one line per variant: named by the lines parameters, else by all
+                let names: Vec<String> = if p.lines.is_empty() {
+                    spec.parameters
+                        .iter()
+                        .map(|(q, _)| q.name.clone())
+                        .collect()
+                } else {
+                    p.lines.clone()
+                };
+                push(format!("{}{suffix}", label_of(v, &names)), (x, r.value));
+            } else if let Some(x) = index(&p.x).and_then(|i| v.values[i].as_f64()) {
+                if r.x.is_none() {
+                    push(format!("{}{suffix}", label_of(v, &p.lines)), (x, r.value));
+                }
+            }
+        }
+    }
+    for (_, pts) in &mut out {
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    out
+}
+
+/// Draws plot `p` into the study folder.
+pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result<(), String> {
+    load_font(None).map_err(erase)?;
+    let path = spec.output.join(&p.file);
+    let tx = |x: f64| if p.logx { x.log10() } else { x };
+    let ty = |y: f64| {
+        if p.logy {
+            y.abs().max(1e-300).log10()
+        } else {
+            y
+        }
+    };
+    let data: Vec<(String, Vec<(f64, f64)>)> = lines(spec, p, variants, rows)
+        .into_iter()
+        .map(|(l, pts)| {
+            (
+                l,
+                pts.into_iter()
+                    .map(|(x, y)| (tx(x), ty(y)))
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .collect::<Vec<_>>(),
+            )
+        })
+        .filter(|(_, pts)| !pts.is_empty())
+        .collect();
+    if data.is_empty() {
+        return Err(format!(
+            "{}: no data to plot (no finished variant has {})",
+            p.file,
+            p.y.join(", ")
+        ));
+    }
+    let range = |f: fn(&(f64, f64)) -> f64| {
+        let (lo, hi) = data
+            .iter()
+            .flat_map(|(_, pts)| pts.iter().map(f))
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                (a.min(v), b.max(v))
+            });
+        let pad = if hi > lo {
+            0.05 * (hi - lo)
+        } else {
+            lo.abs().max(1e-12) * 0.05
+        };
+        lo - pad..hi + pad
+    };
+    let (xr, yr) = (range(|p| p.0), range(|p| p.1));
+    let root = BitMapBackend::new(&path, (1000, 700)).into_drawing_area();
+    root.fill(&WHITE).map_err(erase)?;
+    let axis = |name: &str, log: bool| {
+        if log {
+            format!("log10 {name}")
+        } else {
+            name.to_string()
+        }
+    };
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            p.title
+                .clone()
+                .unwrap_or_else(|| format!("{} against {}", p.y.join(", "), p.x)),
+            (FAMILY, 22),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(85)
+        .build_cartesian_2d(xr, yr)
+        .map_err(erase)?;
+    chart
+        .configure_mesh()
+        .x_desc(axis(&p.x, p.logx))
+        .y_desc(axis(&p.y.join(", "), p.logy))
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(erase)?;
+    let profile = p.x == "x";
+    for (k, (label, pts)) in data.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let pen = if k < PALETTE.len() {
+            Pen::solid(colour, 2)
+        } else {
+            Pen::dashed(colour, 2, 8, 5)
+        };
+        let anno = draw_line(&mut chart, pts.iter().copied(), pen)?;
+        if !label.is_empty() {
+            anno.label(label.clone()).legend(key(colour, 3));
+        }
+        if !profile || pts.len() <= 60 {
+            chart
+                .draw_series(
+                    pts.iter()
+                        .map(|&(x, y)| Circle::new((x, y), 3, colour.filled())),
+                )
+                .map_err(erase)?;
+        }
+    }
+    if data.iter().any(|(l, _)| !l.is_empty()) {
+        legend_box(&mut chart, SeriesLabelPosition::UpperRight)?;
+    }
+    root.present()
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
