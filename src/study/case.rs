@@ -70,24 +70,44 @@ fn dem_scripts(case: &Path) -> std::result::Result<Vec<PathBuf>, String> {
     Ok(out)
 }
 
-/// The byte range of the value of `variable NAME style VALUE` lines of `text`.
+/// The byte ranges of the value `NAME` stands for in the LIGGGHTS script `text`: the value of
+/// `variable NAME equal|index|string VALUE` lines; without such a line, the argument after
+/// the word NAME in commands (`timestep 1e-6`, `couple_every 100` of `fix ... couple/cfd`).
 fn liggghts_values(text: &str, name: &str) -> Vec<std::ops::Range<usize>> {
-    let mut out = Vec::new();
+    let mut vars = Vec::new();
+    let mut args = Vec::new();
     let mut offset = 0;
     for line in text.split_inclusive('\n') {
         let code = line.split('#').next().unwrap_or("");
-        let words: Vec<&str> = code.split_whitespace().collect();
+        // words with their byte offsets in the line
+        let mut words = Vec::new();
+        let mut at = 0;
+        for w in code.split_whitespace() {
+            let k = code[at..].find(w).map_or(at, |k| at + k);
+            words.push((k, w));
+            at = k + w.len();
+        }
+        let range = |(k, w): (usize, &str)| offset + k..offset + k + w.len();
         if words.len() == 4
-            && words[0] == "variable"
-            && words[1] == name
-            && ["equal", "index", "string"].contains(&words[2])
+            && words[0].1 == "variable"
+            && words[1].1 == name
+            && ["equal", "index", "string"].contains(&words[2].1)
         {
-            let start = code.rfind(words[3]).unwrap_or(0);
-            out.push(offset + start..offset + start + words[3].len());
+            vars.push(range(words[3]));
+        } else if words.first().is_some_and(|w| w.1 != "variable") {
+            if let Some(i) = words.iter().position(|w| w.1 == name) {
+                if let Some(&next) = words.get(i + 1) {
+                    args.push(range(next));
+                }
+            }
         }
         offset += line.len();
     }
-    out
+    if vars.is_empty() {
+        args
+    } else {
+        vars
+    }
 }
 
 /// The names of the single-valued variables of `text`.
@@ -163,7 +183,8 @@ pub fn apply(
                 return Err((
                     shown.join(", "),
                     format!(
-                        "no `variable {name} equal <value>` line in the DEM script(s); variables there: {}",
+                        "no `variable {name} equal <value>` line and no command with `{name} <value>` in the DEM \
+                         script(s); variables there: {}",
                         if names.is_empty() { "(none)".into() } else { names.join(", ") }
                     ),
                 ));

@@ -170,14 +170,12 @@ impl NewValue {
 
 /// A number as OpenFOAM reads it back exactly (shortest round-trip form).
 pub fn fmt_number(x: f64) -> String {
-    let s = format!("{x}");
-    if s.len() > 12 {
-        let e = format!("{x:e}");
-        if e.len() < s.len() {
-            return e;
-        }
+    let (s, e) = (format!("{x}"), format!("{x:e}"));
+    if e.len() < s.len() {
+        e
+    } else {
+        s
     }
-    s
 }
 
 /// A word of an OpenFOAM dictionary: no blanks, quotes or punctuation.

@@ -85,6 +85,8 @@ pub struct Metric {
     /// Only the file under the highest-numbered `*` folder.
     #[serde(default)]
     pub latest: bool,
+    /// The regular expression of a log metric (its first group is the value).
+    pub pattern: Option<String>,
 }
 
 /// What a metric measures.
@@ -98,6 +100,8 @@ pub enum MetricKind {
     WallTime,
     /// Time steps in the solver log.
     Steps,
+    /// A number matched in the solver log (`pattern`, one capture group), one per time step.
+    Log,
 }
 
 /// Combining the rows of one x.
@@ -131,6 +135,8 @@ pub enum Reduce {
     Max,
     /// Standard deviation.
     Std,
+    /// Maximum minus minimum.
+    Range,
     /// Every row (a profile).
     All,
 }
@@ -428,6 +434,26 @@ fn check_outputs(spec: &Spec) -> Result<()> {
                 "add `file = \"postProcessing/<name>/*/<file>\"` and `column = \"<name>\"` (or a number), \
                  or set `kind = \"wallTime\"` / `\"steps\"`",
             ));
+        }
+        if m.kind == MetricKind::Log {
+            let ok = m
+                .pattern
+                .as_deref()
+                .and_then(|p| regex::Regex::new(p).ok())
+                .is_some_and(|r| r.captures_len() >= 2);
+            if !ok || m.column.is_some() {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    "a log metric needs a `pattern`: a regular expression with one group for the number",
+                    "e.g. `pattern = 'Courant Number mean: \\S+ max: (\\S+)'` (`file` may name the log, \
+                     default: the log of the last run command)",
+                ));
+            }
+            continue;
+        }
+        if m.pattern.is_some() {
+            return Err(Error::input(&file, &key, "`pattern` is for log metrics", "remove it, or set `kind = \"log\"`"));
         }
         if !series && (m.file.is_some() || m.column.is_some()) {
             return Err(Error::input(
