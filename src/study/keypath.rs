@@ -150,6 +150,18 @@ impl NewValue {
             }
             (ValueKind::Text, NewValue::Text(s)) => Ok(format!("\"{s}\"")),
             (ValueKind::Numbers(n), NewValue::Numbers(v)) if v.len() == *n => Ok(self.label()),
+            // a list written as text, "(0.1 0.2 0.3)"
+            (ValueKind::Numbers(n), NewValue::Text(s))
+                if s.trim().starts_with('(')
+                    && s.trim().ends_with(')')
+                    && s.trim()[1..s.trim().len() - 1]
+                        .split_whitespace()
+                        .map(|w| w.parse::<f64>().ok())
+                        .collect::<Option<Vec<_>>>()
+                        .is_some_and(|v| v.len() == *n) =>
+            {
+                Ok(s.trim().to_string())
+            }
             (ValueKind::Other, NewValue::Text(s)) => Ok(s.clone()),
             (ValueKind::Other, v) => Ok(v.label()),
             _ => wrong(),

@@ -111,6 +111,7 @@ pub fn collect(
 ) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
     match m.kind {
         MetricKind::WallTime => Ok(vec![(None, status.wall_time)]),
+        MetricKind::CpuTime => Ok(vec![(None, status.cpu_time)]),
         MetricKind::Steps => {
             let log = case.join(last_log);
             let text = std::fs::read(&log).map_err(|e| format!("{}: {e}", log.display()))?;

@@ -22,6 +22,9 @@ pub struct Status {
     pub state: String,
     /// Wall time of the run commands, s.
     pub wall_time: f64,
+    /// CPU time (user + system) of the run commands and their children, s.
+    #[serde(default)]
+    pub cpu_time: f64,
     /// The error of a failed variant.
     #[serde(default)]
     pub error: String,
@@ -110,8 +113,34 @@ fn path_env() -> String {
     format!("{}:{old}", exe_dir.display())
 }
 
-/// Runs `cmd` with bash in `dir`, output to `log`; Err(message) on failure or interruption.
-fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<(), String> {
+/// Waits for the child `pid`: its exit status and its CPU time (user + system, with its
+/// waited-for descendants), s.
+fn wait_with_cpu(pid: i32) -> std::io::Result<(std::process::ExitStatus, f64)> {
+    use std::os::unix::process::ExitStatusExt;
+    let mut raw = 0;
+    // SAFETY: rusage is plain data; all-zero is a valid value.
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    loop {
+        // SAFETY: wait4 writes the status and the rusage we own; pid is our own child.
+        let r = unsafe { libc::wait4(pid, &mut raw, 0, &mut usage) };
+        if r == pid {
+            break;
+        }
+        let e = std::io::Error::last_os_error();
+        if e.kind() != std::io::ErrorKind::Interrupted {
+            return Err(e);
+        }
+    }
+    let secs = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    Ok((
+        std::process::ExitStatus::from_raw(raw),
+        secs(usage.ru_utime) + secs(usage.ru_stime),
+    ))
+}
+
+/// Runs `cmd` with bash in `dir`, output to `log`; its CPU time, or Err(message) on failure
+/// or interruption.
+fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<f64, String> {
     use std::os::unix::process::CommandExt;
     let out =
         std::fs::File::create(log).map_err(|e| format!("cannot create {}: {e}", log.display()))?;
@@ -136,22 +165,23 @@ fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<(), Str
     if interrupted() {
         return Err("interrupted".into());
     }
-    let mut child = command
+    let child = command
         .spawn()
         .map_err(|e| format!("cannot start bash for `{cmd}`: {e}"))?;
     let pid = child.id() as i32;
     guard.push(pid);
     drop(guard);
-    let status = child.wait();
+    // std's Child is not waited for (wait4 reaps it, with its resource usage)
+    let status = wait_with_cpu(pid);
     if let Ok(mut g) = RUNNING.lock() {
         g.retain(|p| *p != pid);
     }
-    let status = status.map_err(|e| e.to_string())?;
+    let (status, cpu) = status.map_err(|e| e.to_string())?;
     if interrupted() {
         return Err("interrupted".into());
     }
     if status.success() {
-        return Ok(());
+        return Ok(cpu);
     }
     let text = std::fs::read(log).unwrap_or_default();
     let text = String::from_utf8_lossy(&text);
@@ -212,6 +242,7 @@ fn run_variant(spec: &Spec, targets: &[Vec<Target>], v: &Variant, dir: &Path) ->
     let mut status = Status {
         state: "running".into(),
         wall_time: 0.0,
+        cpu_time: 0.0,
         error: String::new(),
         parameters,
     };
@@ -233,9 +264,12 @@ fn run_variant(spec: &Spec, targets: &[Vec<Target>], v: &Variant, dir: &Path) ->
     let case = dir.join(&spec.study.case);
     let start = Instant::now();
     for cmd in run_commands(spec) {
-        if let Err(e) = run_command(&cmd, &case, &case.join(log_name(&cmd))) {
-            status.wall_time = start.elapsed().as_secs_f64();
-            return fail(status, e);
+        match run_command(&cmd, &case, &case.join(log_name(&cmd))) {
+            Ok(cpu) => status.cpu_time += cpu,
+            Err(e) => {
+                status.wall_time = start.elapsed().as_secs_f64();
+                return fail(status, e);
+            }
         }
     }
     status.wall_time = start.elapsed().as_secs_f64();

@@ -98,6 +98,9 @@ pub enum MetricKind {
     Series,
     /// Wall time of the run commands, s.
     WallTime,
+    /// CPU time (user + system) of the run commands, s: less sensitive than the wall time
+    /// to other work on the machine.
+    CpuTime,
     /// Time steps in the solver log.
     Steps,
     /// A number matched in the solver log (`pattern`, one capture group), one per time step.
