@@ -310,6 +310,16 @@ fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
             functions.push(name);
         }
     }
+    // run commands besides the solver (and the scripts they name) may write tables too
+    let mut commands = String::new();
+    for cmd in super::runner::run_commands(spec) {
+        for w in cmd.split_whitespace() {
+            if let Ok(t) = std::fs::read_to_string(case.join(w)) {
+                commands.push_str(&t);
+            }
+        }
+        commands.push_str(&cmd);
+    }
     let coupled = case.join("constant/couplingProperties").is_file();
     let elevation = case.join("system/surfaceElevation").is_file();
     for (k, m) in spec.metrics.iter().enumerate() {
@@ -329,6 +339,7 @@ fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
             ));
         };
         let writes = functions.iter().any(|fo| fo == name)
+            || commands.contains(name)
             || (name == "particles" && coupled)
             || (name == "surfaceElevation" && elevation);
         if !writes {
@@ -341,8 +352,8 @@ fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
                 &key,
                 format!(
                     "the template case does not write postProcessing/{name}: system/controlDict has no function \
-                     object `{name}` (it has: {}), and it is not one of the solver's outputs written by this case \
-                     (the solver writes {})",
+                     object `{name}` (it has: {}), no run command names it, and it is not one of the solver's \
+                     outputs written by this case (the solver writes {})",
                     if functions.is_empty() { "none".to_string() } else { functions.join(", ") },
                     solver.join(", ")
                 ),

@@ -248,22 +248,24 @@ fn reduce(m: &Metric, mut pts: Vec<(f64, f64)>) -> std::result::Result<Vec<(Opti
     }
 }
 
-/// The value of `d` for variant `v` from the rows of the metrics.
+/// The values of `d` for variant `v` from the rows of the metrics: one, or one per x of a
+/// profile (matched by x in the reference variant's profile).
 fn derive(
     spec: &Spec,
     d: &Derived,
     v: &Variant,
     variants: &[Variant],
     rows: &[Row],
-) -> Option<f64> {
-    let value_of = |i: usize| {
+) -> Vec<(Option<f64>, f64)> {
+    let values_of = |i: usize| -> Vec<(Option<f64>, f64)> {
         rows.iter()
-            .find(|r| r.variant == i && r.metric == d.metric && r.x.is_none())
-            .map(|r| r.value)
+            .filter(|r| r.variant == i && r.metric == d.metric)
+            .map(|r| (r.x, r.value))
+            .collect()
     };
-    let m = value_of(v.index)?;
-    let reference = match (&d.reference, d.value) {
-        (_, Some(x)) => x,
+    let mine = values_of(v.index);
+    let reference: Vec<(Option<f64>, f64)> = match (&d.reference, d.value) {
+        (_, Some(x)) => mine.iter().map(|(at, _)| (*at, x)).collect(),
         (Some(sel), None) => {
             let want: Vec<String> = spec
                 .parameters
@@ -274,18 +276,27 @@ fn derive(
                     None => x.label(),
                 })
                 .collect();
-            let r = variants
+            match variants
                 .iter()
-                .find(|w| w.values.iter().map(|x| x.label()).collect::<Vec<_>>() == want)?;
-            value_of(r.index)?
+                .find(|w| w.values.iter().map(|x| x.label()).collect::<Vec<_>>() == want)
+            {
+                Some(r) => values_of(r.index),
+                None => return Vec::new(),
+            }
         }
-        (None, None) => return None,
+        (None, None) => return Vec::new(),
     };
-    Some(match d.op {
-        DerivedOp::Ratio => m / reference,
-        DerivedOp::RelativeError => m / reference - 1.0,
-        DerivedOp::Difference => m - reference,
-    })
+    mine.iter()
+        .filter_map(|(at, m)| {
+            let r = reference.iter().find(|(x, _)| x == at)?.1;
+            let value = match d.op {
+                DerivedOp::Ratio => m / r,
+                DerivedOp::RelativeError => m / r - 1.0,
+                DerivedOp::Difference => m - r,
+            };
+            Some((*at, value))
+        })
+        .collect()
 }
 
 /// The rows of every finished variant, and the warnings for metrics that could not be read.
@@ -317,11 +328,11 @@ pub fn gather(spec: &Spec, variants: &[Variant]) -> (Vec<Row>, Vec<String>) {
     let mut derived = Vec::new();
     for d in &spec.derived {
         for v in variants {
-            if let Some(value) = derive(spec, d, v, variants, &rows) {
+            for (x, value) in derive(spec, d, v, variants, &rows) {
                 derived.push(Row {
                     variant: v.index,
                     metric: d.name.clone(),
-                    x: None,
+                    x,
                     value,
                 });
             }

@@ -477,20 +477,12 @@ fn check_outputs(spec: &Spec) -> Result<()> {
                 "give a distinct name",
             ));
         }
-        let Some(m) = spec.metrics.iter().find(|m| m.name == d.metric) else {
+        if !spec.metrics.iter().any(|m| m.name == d.metric) {
             return Err(Error::input(
                 &file,
                 &format!("{key}.metric"),
                 format!("no metric `{}`", d.metric),
                 format!("name one of the metrics: {}", names.join(", ")),
-            ));
-        };
-        if m.reduce == Reduce::All {
-            return Err(Error::input(
-                &file,
-                &format!("{key}.metric"),
-                format!("`{}` is a profile (reduce = \"all\")", d.metric),
-                "derive from a metric reduced to one number (mean, max, ...)",
             ));
         }
         match (&d.reference, d.value) {
