@@ -125,20 +125,29 @@ pub fn collect(
         MetricKind::Log => {
             let log = case.join(m.file.as_deref().unwrap_or(last_log));
             let text = std::fs::read(&log).map_err(|e| format!("{}: {e}", log.display()))?;
-            let re = regex::Regex::new(m.pattern.as_deref().unwrap_or("")).map_err(|e| e.to_string())?;
+            let re =
+                regex::Regex::new(m.pattern.as_deref().unwrap_or("")).map_err(|e| e.to_string())?;
             // x: the time of the step ("Time = t" lines), else the match number
             let (mut t, mut k, mut pts) = (f64::NAN, 0.0, Vec::new());
             for line in String::from_utf8_lossy(&text).lines() {
                 if let Some(rest) = line.strip_prefix("Time = ") {
                     t = rest.trim().parse().unwrap_or(f64::NAN);
                 }
-                if let Some(v) = re.captures(line).and_then(|c| c.get(1)).and_then(|g| g.as_str().parse::<f64>().ok()) {
+                if let Some(v) = re
+                    .captures(line)
+                    .and_then(|c| c.get(1))
+                    .and_then(|g| g.as_str().parse::<f64>().ok())
+                {
                     k += 1.0;
                     pts.push((if t.is_nan() { k } else { t }, v));
                 }
             }
             if pts.is_empty() {
-                return Err(format!("{}: no line matches `{}`", log.display(), m.pattern.as_deref().unwrap_or("")));
+                return Err(format!(
+                    "{}: no line matches `{}`",
+                    log.display(),
+                    m.pattern.as_deref().unwrap_or("")
+                ));
             }
             reduce(m, pts)
         }
@@ -212,7 +221,10 @@ fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)
 }
 
 /// Applies the metric's abs, window and reduction to the points (x, value).
-fn reduce(m: &Metric, mut pts: Vec<(f64, f64)>) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+fn reduce(
+    m: &Metric,
+    mut pts: Vec<(f64, f64)>,
+) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
     let pattern = m.file.as_deref().or(m.pattern.as_deref()).unwrap_or("");
     if m.abs {
         for p in &mut pts {
@@ -242,9 +254,8 @@ fn reduce(m: &Metric, mut pts: Vec<(f64, f64)>) -> std::result::Result<Vec<(Opti
         Reduce::Min => one(vals.iter().cloned().fold(f64::INFINITY, f64::min)),
         Reduce::Max => one(vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max)),
         Reduce::Std => one((vals.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n).sqrt()),
-        Reduce::Range => one(
-            vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max) - vals.iter().cloned().fold(f64::INFINITY, f64::min),
-        ),
+        Reduce::Range => one(vals.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+            - vals.iter().cloned().fold(f64::INFINITY, f64::min)),
     }
 }
 

@@ -322,14 +322,19 @@ pub fn run_all(
                     r.retain(|n| *n != v.name);
                     bar.set_message(show(&r));
                 }
-                match &outcome {
-                    Outcome::Done => bar.println(format!("  {} done", v.name)),
-                    Outcome::Failed(e) => bar.println(format!(
-                        "  {} FAILED: {}",
-                        v.name,
-                        e.lines().next().unwrap_or("")
-                    )),
-                    Outcome::Interrupted => bar.println(format!("  {} interrupted", v.name)),
+                let wall = read_status(&dir).map_or(0.0, |s| s.wall_time);
+                let line = match &outcome {
+                    Outcome::Done => format!("  {} done ({wall:.1} s)", v.name),
+                    Outcome::Failed(e) => {
+                        format!("  {} FAILED: {}", v.name, e.lines().next().unwrap_or(""))
+                    }
+                    Outcome::Interrupted => format!("  {} interrupted", v.name),
+                };
+                // the bar prints above itself; without a terminal it is hidden: print plainly
+                if bar.is_hidden() {
+                    eprintln!("{line}");
+                } else {
+                    bar.println(line);
                 }
                 bar.inc(1);
                 if let Ok(mut r) = results.lock() {

@@ -456,7 +456,12 @@ fn check_outputs(spec: &Spec) -> Result<()> {
             continue;
         }
         if m.pattern.is_some() {
-            return Err(Error::input(&file, &key, "`pattern` is for log metrics", "remove it, or set `kind = \"log\"`"));
+            return Err(Error::input(
+                &file,
+                &key,
+                "`pattern` is for log metrics",
+                "remove it, or set `kind = \"log\"`",
+            ));
         }
         if !series && (m.file.is_some() || m.column.is_some()) {
             return Err(Error::input(
