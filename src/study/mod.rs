@@ -15,6 +15,7 @@ pub mod metrics;
 pub mod plot;
 pub mod runner;
 pub mod spec;
+pub mod summary;
 pub mod variants;
 
 use crate::error::{Error, Result};
@@ -186,6 +187,7 @@ fn report(spec: &spec::Spec, all: &[variants::Variant]) -> Result<()> {
         .map_err(|e| Error::Usage(format!("cannot create {}: {e}", spec.output.display())))?;
     let csv = write("study.csv", metrics::csv(spec, all, &rows))?;
     write("variants.csv", metrics::variants_csv(spec, all))?;
+    let md = write("summary.md", summary::markdown(spec, all, &rows))?;
     let finished = all
         .iter()
         .filter(|v| {
@@ -193,9 +195,10 @@ fn report(spec: &spec::Spec, all: &[variants::Variant]) -> Result<()> {
         })
         .count();
     println!(
-        "study: {finished}/{} variants finished; metrics in {}",
+        "study: {finished}/{} variants finished; metrics in {}, table in {}",
         all.len(),
-        csv.display()
+        csv.display(),
+        md.display()
     );
     for p in &spec.plots {
         match plot::draw(spec, p, all, &rows) {

@@ -197,6 +197,21 @@ pub struct Plot {
     pub only: Option<toml::Table>,
 }
 
+/// A `[[recommend]]`: the cheapest variant within each error bound.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Recommend {
+    /// The error metric or derived quantity (its absolute value is bounded).
+    pub error: String,
+    /// The bounds.
+    pub bounds: Vec<f64>,
+    /// The cost metric minimised (e.g. cpuTime).
+    pub cost: String,
+    /// Parameters giving one recommendation per combination.
+    #[serde(default)]
+    pub by: Vec<String>,
+}
+
 /// The whole file.
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -210,6 +225,8 @@ struct SpecFile {
     derived: Vec<Derived>,
     #[serde(default)]
     plot: Vec<Plot>,
+    #[serde(default)]
+    recommend: Vec<Recommend>,
 }
 
 /// A loaded spec with its paths resolved.
@@ -231,6 +248,8 @@ pub struct Spec {
     pub derived: Vec<Derived>,
     /// Plots.
     pub plots: Vec<Plot>,
+    /// Recommendations.
+    pub recommend: Vec<Recommend>,
 }
 
 impl Spec {
@@ -375,6 +394,7 @@ pub fn load(path: &Path) -> Result<Spec> {
         metrics: raw.metric,
         derived: raw.derived,
         plots: raw.plot,
+        recommend: raw.recommend,
         study: raw.study,
     };
     check_outputs(&spec)?;
@@ -563,6 +583,30 @@ fn check_outputs(spec: &Spec) -> Result<()> {
                     format!("name parameters: {}", params.join(", ")),
                 ));
             }
+        }
+    }
+    for (k, r) in spec.recommend.iter().enumerate() {
+        let key = format!("recommend[{k}]");
+        for m in [&r.error, &r.cost] {
+            if !names.contains(&m.as_str()) {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    format!("no metric or derived quantity `{m}`"),
+                    format!("name one of: {}", names.join(", ")),
+                ));
+            }
+        }
+        if r.bounds.is_empty() || r.by.iter().any(|b| !params.contains(&b.as_str())) {
+            return Err(Error::input(
+                &file,
+                &key,
+                "needs error bounds, and `by` must name parameters",
+                format!(
+                    "e.g. `bounds = [0.01, 0.05]`, `by = [\"{}\"]`",
+                    params.first().unwrap_or(&"")
+                ),
+            ));
         }
     }
     Ok(())
