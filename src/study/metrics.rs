@@ -278,19 +278,37 @@ fn derive(
     let reference: Vec<(Option<f64>, f64)> = match (&d.reference, d.value) {
         (_, Some(x)) => mine.iter().map(|(at, _)| (*at, x)).collect(),
         (Some(sel), None) => {
-            let want: Vec<String> = spec
+            // the reference: the selected values, the others as in `v`, except parameters
+            // zipped with a selected one, which follow it
+            let tag = |name: &str| {
+                let p = spec
+                    .parameters
+                    .iter()
+                    .find(|(p, _)| p.name == name)
+                    .map(|(p, _)| p);
+                match spec.study.combine {
+                    super::spec::Combine::Zip => Some("all".to_string()),
+                    super::spec::Combine::Product => p.and_then(|p| p.zip.clone()),
+                }
+            };
+            let followers: Vec<Option<String>> =
+                sel.keys().map(|k| tag(k)).filter(Option::is_some).collect();
+            let want: Vec<Option<String>> = spec
                 .parameters
                 .iter()
                 .zip(&v.values)
                 .map(|((p, _), x)| match sel.get(&p.name) {
-                    Some(t) => super::spec::value_label(t),
-                    None => x.label(),
+                    Some(t) => Some(super::spec::value_label(t)),
+                    None if followers.contains(&tag(&p.name)) => None,
+                    None => Some(x.label()),
                 })
                 .collect();
-            match variants
-                .iter()
-                .find(|w| w.values.iter().map(|x| x.label()).collect::<Vec<_>>() == want)
-            {
+            match variants.iter().find(|w| {
+                w.values
+                    .iter()
+                    .zip(&want)
+                    .all(|(x, want)| want.as_ref().is_none_or(|want| x.label() == *want))
+            }) {
                 Some(r) => values_of(r.index),
                 None => return Vec::new(),
             }
