@@ -128,7 +128,12 @@ pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result
         };
         lo - pad..hi + pad
     };
-    let (xr, yr) = (range(|p| p.0), range(|p| p.1));
+    let (xr, mut yr) = (range(|p| p.0), range(|p| p.1));
+    for &h in &p.hline {
+        let h = ty(h);
+        yr = yr.start.min(h)..yr.end.max(h);
+    }
+    let (xr_start, xr_end) = (xr.start, xr.end);
     let root = BitMapBackend::new(&path, (1000, 700)).into_drawing_area();
     root.fill(&WHITE).map_err(erase)?;
     let axis = |name: &str, log: bool| {
@@ -179,6 +184,12 @@ pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result
                 )
                 .map_err(erase)?;
         }
+    }
+    for &h in &p.hline {
+        let (x0, x1, y) = (xr_start, xr_end, ty(h));
+        draw_line(&mut chart, [(x0, y), (x1, y)], Pen::dashed(BLACK, 1, 6, 4))?
+            .label(format!("{h}"))
+            .legend(key(BLACK, 1));
     }
     if data.iter().any(|(l, _)| !l.is_empty()) {
         legend_box(&mut chart, SeriesLabelPosition::UpperRight)?;

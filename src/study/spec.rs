@@ -195,6 +195,9 @@ pub struct Plot {
     pub logy: bool,
     /// Only variants with these parameter values.
     pub only: Option<toml::Table>,
+    /// Horizontal reference lines (e.g. an analytic value), drawn dashed.
+    #[serde(default)]
+    pub hline: Vec<f64>,
 }
 
 /// A `[[recommend]]`: the cheapest variant within each error bound.

@@ -8,7 +8,7 @@ use super::variants::Variant;
 
 /// A number for a table: 4 significant digits.
 fn num(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
+    if x.fract() == 0.0 && x.abs() < 1e6 || !x.is_finite() {
         return format!("{x}");
     }
     let e = x.abs().log10().floor() as i32;
