@@ -709,7 +709,7 @@ flag on;
         assert!(out.contains("(32 20 40)"));
         assert_eq!(out.len(), BLOCK_MESH.len());
         let out = set(&out, &["dp"], &NewValue::Number(1e-4)).unwrap();
-        assert!(out.contains("dp 0.0001;"));
+        assert!(out.contains("dp 1e-4;"));
         assert!(out.contains("/* derived */") && out.contains("// cell size"));
         let out = set(&out, &["model"], &NewValue::Text("divided".into())).unwrap();
         assert!(out.contains("model \"divided\";"));

@@ -432,3 +432,79 @@ pub fn variants_csv(spec: &Spec, variants: &[Variant]) -> String {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn references_follow_zipped_parameters_and_profiles_match_by_x() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir_all(dir.path().join("case/system")).unwrap();
+        std::fs::write(dir.path().join("case/system/controlDict"), "x 1;").unwrap();
+        let path = dir.path().join("s.toml");
+        std::fs::write(
+            &path,
+            r#"[study]
+template = "case"
+[[parameter]]
+name = "fluid"
+values = ["water", "oil"]
+[[parameter]]
+name = "SR"
+values = [2, 4]
+zip = "mesh"
+[[parameter]]
+name = "n"
+values = [20, 10]
+zip = "mesh"
+[[metric]]
+name = "vt"
+kind = "wallTime"
+[[metric]]
+name = "u"
+kind = "steps"
+[[derived]]
+name = "norm"
+metric = "vt"
+op = "ratio"
+reference = { SR = 4 }
+[[derived]]
+name = "du"
+metric = "u"
+op = "difference"
+reference = { SR = 4 }
+"#,
+        )
+        .unwrap();
+        let spec = super::super::spec::load(&path).unwrap();
+        let variants = super::super::variants::expand(&spec).unwrap();
+        // variants: water SR 2, water SR 4, oil SR 2, oil SR 4
+        let mut rows: Vec<Row> = [1.0, 2.0, 3.0, 6.0]
+            .iter()
+            .enumerate()
+            .map(|(i, v)| Row {
+                variant: i,
+                metric: "vt".into(),
+                x: None,
+                value: *v,
+            })
+            .collect();
+        for i in 0..4 {
+            for x in [0.5, 1.5] {
+                rows.push(Row {
+                    variant: i,
+                    metric: "u".into(),
+                    x: Some(x),
+                    value: x * i as f64,
+                });
+            }
+        }
+        let d =
+            |k: usize, i: usize| derive(&spec, &spec.derived[k], &variants[i], &variants, &rows);
+        assert_eq!(d(0, 0), vec![(None, 0.5)]);
+        assert_eq!(d(0, 2), vec![(None, 0.5)]);
+        assert_eq!(d(0, 3), vec![(None, 1.0)]);
+        assert_eq!(d(1, 2), vec![(Some(0.5), -0.5), (Some(1.5), -1.5)]);
+    }
+}
