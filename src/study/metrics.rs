@@ -439,12 +439,7 @@ mod tests {
 
     #[test]
     fn references_follow_zipped_parameters_and_profiles_match_by_x() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir_all(dir.path().join("case/system")).unwrap();
-        std::fs::write(dir.path().join("case/system/controlDict"), "x 1;").unwrap();
-        let path = dir.path().join("s.toml");
-        std::fs::write(
-            &path,
+        let (_dir, spec) = super::super::spec::test_spec(
             r#"[study]
 template = "case"
 [[parameter]]
@@ -475,9 +470,8 @@ metric = "u"
 op = "difference"
 reference = { SR = 4 }
 "#,
-        )
-        .unwrap();
-        let spec = super::super::spec::load(&path).unwrap();
+        );
+        let spec = spec.unwrap();
         let variants = super::super::variants::expand(&spec).unwrap();
         // variants: water SR 2, water SR 4, oil SR 2, oil SR 4
         let mut rows: Vec<Row> = [1.0, 2.0, 3.0, 6.0]

@@ -342,18 +342,7 @@ pub fn load(path: &Path) -> Result<Spec> {
     let mut names: Vec<&str> = Vec::new();
     for (k, p) in raw.parameter.iter().enumerate() {
         let key = format!("parameter[{k}] ({})", p.name);
-        if p.name.is_empty()
-            || p.name.contains([',', '"', '\n'])
-            || names.contains(&p.name.as_str())
-        {
-            return Err(Error::input(
-                &file,
-                &key,
-                "the name is empty, repeated or holds a comma or quote",
-                "give each parameter a distinct plain name (it becomes a CSV column)",
-            ));
-        }
-        names.push(&p.name);
+        check_name(&file, &key, &p.name, &mut names)?;
         if p.values.is_empty() {
             return Err(Error::input(
                 &file,
@@ -404,6 +393,32 @@ pub fn load(path: &Path) -> Result<Spec> {
     Ok(spec)
 }
 
+/// Checks that `name` (a CSV column or metric name) is plain and not in `names`, and adds it.
+fn check_name<'a>(file: &str, key: &str, name: &'a str, names: &mut Vec<&'a str>) -> Result<()> {
+    if name.is_empty() || name.contains([',', '"', '\n']) || names.contains(&name) {
+        return Err(Error::input(
+            file,
+            key,
+            "the name is empty, repeated or holds a comma or quote",
+            "give each parameter, metric and derived quantity a distinct plain name",
+        ));
+    }
+    names.push(name);
+    Ok(())
+}
+
+/// A spec written from `text` next to a template holding only system/controlDict (tests).
+#[cfg(test)]
+pub(crate) fn test_spec(text: &str) -> (tempfile::TempDir, Result<Spec>) {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    std::fs::create_dir_all(dir.path().join("case/system")).expect("case folder");
+    std::fs::write(dir.path().join("case/system/controlDict"), "x 1;").expect("controlDict");
+    let path = dir.path().join("s.toml");
+    std::fs::write(&path, text).expect("spec");
+    let spec = load(&path);
+    (dir, spec)
+}
+
 /// A TOML value as written in the CSV (as a parameter value would be).
 pub fn value_label(v: &toml::Value) -> String {
     to_value(v)
@@ -442,15 +457,7 @@ fn check_outputs(spec: &Spec) -> Result<()> {
     let mut names: Vec<&str> = Vec::new();
     for (k, m) in spec.metrics.iter().enumerate() {
         let key = format!("metric[{k}] ({})", m.name);
-        if m.name.is_empty() || m.name.contains([',', '"']) || names.contains(&m.name.as_str()) {
-            return Err(Error::input(
-                &file,
-                &key,
-                "the name is empty, repeated or holds a comma or quote",
-                "give each metric a distinct plain name",
-            ));
-        }
-        names.push(&m.name);
+        check_name(&file, &key, &m.name, &mut names)?;
         let series = m.kind == MetricKind::Series;
         if series && (m.file.is_none() || m.column.is_none()) {
             return Err(Error::input(

@@ -108,20 +108,9 @@ pub fn parse_only(text: &str, n: usize) -> Result<Vec<usize>> {
 mod tests {
     use super::*;
 
-    fn spec(text: &str) -> Spec {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir_all(dir.path().join("case/system")).unwrap();
-        std::fs::write(dir.path().join("case/system/controlDict"), "x 1;").unwrap();
-        let path = dir.path().join("s.toml");
-        std::fs::write(&path, text).unwrap();
-        let s = super::super::spec::load(&path).unwrap();
-        std::mem::forget(dir);
-        s
-    }
-
     #[test]
     fn product_of_zip_groups() {
-        let s = spec(
+        let (_dir, s) = super::super::spec::test_spec(
             r#"[study]
 template = "case"
 [[parameter]]
@@ -137,7 +126,7 @@ values = [40, 30, 20]
 zip = "m"
 "#,
         );
-        let v = expand(&s).unwrap();
+        let v = expand(&s.unwrap()).unwrap();
         assert_eq!(v.len(), 6);
         assert_eq!(v[0].name, "000");
         let labels: Vec<String> = v[4].values.iter().map(NewValue::label).collect();
@@ -148,17 +137,11 @@ zip = "m"
 
     #[test]
     fn zipped_lists_must_have_equal_lengths() {
-        let dir = tempfile::tempdir().unwrap();
-        std::fs::create_dir_all(dir.path().join("case/system")).unwrap();
-        std::fs::write(dir.path().join("case/system/controlDict"), "x 1;").unwrap();
-        let path = dir.path().join("s.toml");
-        std::fs::write(
-            &path,
+        let (_dir, s) = super::super::spec::test_spec(
             "[study]\ntemplate = \"case\"\ncombine = \"zip\"\n[[parameter]]\nname = \"a\"\nvalues = [1, 2]\n\
              [[parameter]]\nname = \"b\"\nvalues = [1]\n",
-        )
-        .unwrap();
-        let e = expand(&super::super::spec::load(&path).unwrap()).unwrap_err();
+        );
+        let e = expand(&s.unwrap()).unwrap_err();
         assert!(e.to_string().contains("same length"), "{e}");
     }
 }
