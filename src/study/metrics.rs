@@ -122,6 +122,7 @@ pub fn collect(
             Ok(vec![(None, n as f64)])
         }
         MetricKind::Series => series(m, case),
+        MetricKind::Particles => particles(m, case),
         MetricKind::Log => {
             let log = case.join(m.file.as_deref().unwrap_or(last_log));
             let text = std::fs::read(&log).map_err(|e| format!("{}: {e}", log.display()))?;
@@ -152,6 +153,61 @@ pub fn collect(
             reduce(m, pts)
         }
     }
+}
+
+/// A quantity of the particles at each write time (VTK/particles.pvd), combined over the
+/// particles by `group` (default mean).
+fn particles(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+    use crate::coupling::vtk;
+    let index = case.join("VTK/particles.pvd");
+    let pvd = vtk::PvdIndex::open(&index).map_err(|e| format!("{}: {e}", index.display()))?;
+    if pvd.entries().is_empty() {
+        return Err(format!("{}: no particle files", index.display()));
+    }
+    let q = m.quantity.as_deref().unwrap_or("");
+    let (base, comp) = q.split_once('_').unwrap_or((q, ""));
+    let mut pts = Vec::new();
+    for e in pvd.entries() {
+        let f = case.join("VTK").join(&e.file);
+        let d = vtk::read_vtp(&f).map_err(|err| format!("{}: {err}", f.display()))?;
+        let axis = |c: &str| ["x", "y", "z"].iter().position(|a| *a == c);
+        let values: Vec<f64> = match (base, comp) {
+            ("count", _) => vec![d.number_of_points as f64],
+            ("x" | "y" | "z", "") => {
+                let k = axis(base).unwrap_or(0);
+                d.points.values.chunks(3).map(|p| p[k]).collect()
+            }
+            _ => {
+                let a = d
+                    .point_data
+                    .get(base)
+                    .ok_or_else(|| format!("{}: no array {base}", f.display()))?;
+                let n = a.components.max(1);
+                match axis(comp) {
+                    Some(k) if n == 3 => a.values.chunks(3).map(|v| v[k]).collect(),
+                    None if n == 3 => a
+                        .values
+                        .chunks(3)
+                        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+                        .collect(),
+                    _ => a.values.clone(),
+                }
+            }
+        };
+        if values.is_empty() {
+            continue;
+        }
+        let n = values.len() as f64;
+        let v = match m.group.unwrap_or(Group::Mean) {
+            _ if base == "count" => values[0],
+            Group::Mean => values.iter().sum::<f64>() / n,
+            Group::Sum => values.iter().sum(),
+            Group::Min => values.iter().cloned().fold(f64::INFINITY, f64::min),
+            Group::Max => values.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+        };
+        pts.push((e.time, v));
+    }
+    reduce(m, pts)
 }
 
 fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {

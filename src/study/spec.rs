@@ -87,6 +87,9 @@ pub struct Metric {
     pub latest: bool,
     /// The regular expression of a log metric (its first group is the value).
     pub pattern: Option<String>,
+    /// The particle quantity of a particles metric: x, y, z, radius, voidfraction, count, or
+    /// a vector's component or magnitude: velocity_z, fluidForce_x, velocity (magnitude).
+    pub quantity: Option<String>,
 }
 
 /// What a metric measures.
@@ -105,6 +108,9 @@ pub enum MetricKind {
     Steps,
     /// A number matched in the solver log (`pattern`, one capture group), one per time step.
     Log,
+    /// A quantity of all particles (VTK/particles.pvd), combined over the particles by
+    /// `group` at each write time.
+    Particles,
 }
 
 /// Combining the rows of one x.
@@ -484,6 +490,44 @@ fn check_outputs(spec: &Spec) -> Result<()> {
                 ));
             }
             continue;
+        }
+        if m.kind == MetricKind::Particles {
+            let q = m.quantity.as_deref().unwrap_or("");
+            let (base, comp) = q.split_once('_').unwrap_or((q, ""));
+            let ok = ["x", "y", "z", "radius", "voidfraction", "count", "id"].contains(&q)
+                || (["velocity", "fluidForce"].contains(&base)
+                    && ["", "x", "y", "z"].contains(&comp));
+            if !ok || m.file.is_some() || m.column.is_some() {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    format!("`quantity = \"{q}\"` is not a particle quantity"),
+                    "give one of x y z radius voidfraction count velocity velocity_x|y|z fluidForce \
+                     fluidForce_x|y|z (read from VTK/particles.pvd), and `group` = mean|sum|min|max",
+                ));
+            }
+            if !spec
+                .template
+                .join(&spec.study.case)
+                .join("constant/couplingProperties")
+                .is_file()
+            {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    "a particles metric needs a coupled case (the template has no constant/couplingProperties)",
+                    "use a series metric of the case's outputs",
+                ));
+            }
+            continue;
+        }
+        if m.quantity.is_some() {
+            return Err(Error::input(
+                &file,
+                &key,
+                "`quantity` is for particles metrics",
+                "remove it, or set `kind = \"particles\"`",
+            ));
         }
         if m.pattern.is_some() {
             return Err(Error::input(
