@@ -71,7 +71,8 @@ pub fn markdown(spec: &Spec, variants: &[Variant], rows: &[Row]) -> String {
 }
 
 /// The recommendation lines of `r`: per group of the `by` parameters and per bound, the
-/// variant of least cost whose |error| is within the bound.
+/// variant of least cost such that it and every costlier variant have |error| within the
+/// bound (convergence "from this setting on").
 fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> String {
     let index = |n: &str| spec.parameters.iter().position(|(p, _)| p.name == n);
     let describe = |v: &Variant, skip: &[String]| {
@@ -95,7 +96,7 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
         }
     }
     let mut out = format!(
-        "Recommended (least {} with |{}| within the bound{}):\n\n",
+        "Recommended (least {}, with |{}| within the bound for it and every costlier variant{}):\n\n",
         r.cost,
         r.error,
         if r.by.is_empty() {
@@ -106,7 +107,9 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
     );
     for g in &groups {
         for &b in &r.bounds {
-            let best = variants
+            // the group's variants from the costliest down: the last one before the first
+            // that leaves the bound (a lucky cheap variant past a failing one is not taken)
+            let mut members: Vec<(&Variant, f64, f64)> = variants
                 .iter()
                 .filter(|v| {
                     let gv = r
@@ -118,11 +121,19 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                     gv == *g
                 })
                 .filter_map(|v| {
-                    let e = value(rows, v.index, &r.error)?;
-                    let c = value(rows, v.index, &r.cost)?;
-                    (e.abs() <= b).then_some((v, e, c))
+                    Some((
+                        v,
+                        value(rows, v.index, &r.error)?,
+                        value(rows, v.index, &r.cost)?,
+                    ))
                 })
-                .min_by(|a, b| a.2.total_cmp(&b.2));
+                .collect();
+            members.sort_by(|a, b| b.2.total_cmp(&a.2));
+            let best = members
+                .iter()
+                .take_while(|(_, e, _)| e.abs() <= b)
+                .last()
+                .copied();
             let head = if g.is_empty() {
                 String::new()
             } else {
@@ -132,7 +143,7 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                 Some((v, e, c)) => format!(
                     "- {head}|{}| <= {}: variant {} ({}), {} = {}, {} = {}\n",
                     r.error,
-                    num(b),
+                    super::keypath::fmt_number(b),
                     v.name,
                     describe(v, &r.by),
                     r.error,
@@ -143,7 +154,7 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                 None => format!(
                     "- {head}|{}| <= {}: no variant reaches it\n",
                     r.error,
-                    num(b)
+                    super::keypath::fmt_number(b)
                 ),
             });
         }
