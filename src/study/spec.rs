@@ -214,7 +214,7 @@ pub struct Recommend {
     pub error: String,
     /// The bounds.
     pub bounds: Vec<f64>,
-    /// The cost metric minimised (e.g. cpuTime).
+    /// What is minimised: a metric (e.g. cpuTime) or a numeric parameter (e.g. a).
     pub cost: String,
     /// Parameters giving one recommendation per combination.
     #[serde(default)]
@@ -642,7 +642,7 @@ fn check_outputs(spec: &Spec) -> Result<()> {
     for (k, r) in spec.recommend.iter().enumerate() {
         let key = format!("recommend[{k}]");
         for m in [&r.error, &r.cost] {
-            if !names.contains(&m.as_str()) {
+            if !names.contains(&m.as_str()) && !(m == &r.cost && params.contains(&m.as_str())) {
                 return Err(Error::input(
                     &file,
                     &key,

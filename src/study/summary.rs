@@ -75,11 +75,12 @@ pub fn markdown(spec: &Spec, variants: &[Variant], rows: &[Row]) -> String {
 /// bound (convergence "from this setting on").
 fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> String {
     let index = |n: &str| spec.parameters.iter().position(|(p, _)| p.name == n);
+    // the parameters that vary, but for the `by` ones
     let describe = |v: &Variant, skip: &[String]| {
         spec.parameters
             .iter()
             .zip(&v.values)
-            .filter(|((p, _), _)| !skip.contains(&p.name))
+            .filter(|((p, values), _)| !skip.contains(&p.name) && values.len() > 1)
             .map(|((p, _), x)| format!("{} = {}", p.name, x.label()))
             .collect::<Vec<_>>()
             .join(", ")
@@ -96,7 +97,7 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
         }
     }
     let mut out = format!(
-        "Recommended (least {}, with |{}| within the bound for it and every costlier variant{}):\n\n",
+        "Recommended (least {}, with |{}| within the bound for it and every variant of larger {0}{}):\n\n",
         r.cost,
         r.error,
         if r.by.is_empty() {
@@ -121,11 +122,12 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                     gv == *g
                 })
                 .filter_map(|v| {
-                    Some((
-                        v,
-                        value(rows, v.index, &r.error)?,
-                        value(rows, v.index, &r.cost)?,
-                    ))
+                    // the cost: a metric, or a numeric parameter (e.g. SR, a)
+                    let cost = match index(&r.cost) {
+                        Some(i) => v.values[i].as_f64(),
+                        None => value(rows, v.index, &r.cost),
+                    };
+                    Some((v, value(rows, v.index, &r.error)?, cost?))
                 })
                 .collect();
             members.sort_by(|a, b| b.2.total_cmp(&a.2));
@@ -141,15 +143,19 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
             };
             out.push_str(&match best {
                 Some((v, e, c)) => format!(
-                    "- {head}|{}| <= {}: variant {} ({}), {} = {}, {} = {}\n",
+                    "- {head}|{}| <= {}: variant {} ({}), {} = {}{}\n",
                     r.error,
                     super::keypath::fmt_number(b),
                     v.name,
                     describe(v, &r.by),
                     r.error,
                     num(e),
-                    r.cost,
-                    num(c)
+                    // a parameter cost is in the description already
+                    if index(&r.cost).is_some() {
+                        String::new()
+                    } else {
+                        format!(", {} = {}", r.cost, num(c))
+                    }
                 ),
                 None => format!(
                     "- {head}|{}| <= {}: no variant reaches it\n",
