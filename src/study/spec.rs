@@ -642,7 +642,9 @@ fn check_outputs(spec: &Spec) -> Result<()> {
     for (k, r) in spec.recommend.iter().enumerate() {
         let key = format!("recommend[{k}]");
         for m in [&r.error, &r.cost] {
-            if !names.contains(&m.as_str()) && !(m == &r.cost && params.contains(&m.as_str())) {
+            let known =
+                names.contains(&m.as_str()) || (m == &r.cost && params.contains(&m.as_str()));
+            if !known {
                 return Err(Error::input(
                     &file,
                     &key,
