@@ -75,7 +75,7 @@ fn study(spec: &Path, args: &[&str]) -> Output {
         .expect("run cfdemSolverVOF study")
 }
 
-fn text(o: &Output) -> String {
+fn text_of(o: &Output) -> String {
     format!(
         "{}{}",
         String::from_utf8_lossy(&o.stdout),
@@ -99,17 +99,17 @@ fn sweep_records_failures_collects_metrics_and_resumes() {
     let out = tmp.path().join("tank.run");
 
     let list = study(&s, &["--list"]);
-    assert!(list.status.success(), "{}", text(&list));
+    assert!(list.status.success(), "{}", text_of(&list));
     assert!(
-        text(&list).contains("005      pending    20  1"),
+        text_of(&list).contains("005      pending    20  1"),
         "{}",
-        text(&list)
+        text_of(&list)
     );
     assert!(!out.exists(), "--list must not create the study folder");
 
     // n = 0 makes blockMesh fail: those two variants are recorded, the others run.
     let run = study(&s, &["--jobs", "2"]);
-    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert_eq!(run.status.code(), Some(1), "{}", text_of(&run));
     let variants = csv(&out.join("variants.csv"));
     assert_eq!(
         variants[0],
@@ -173,9 +173,9 @@ fn sweep_records_failures_collects_metrics_and_resumes() {
     let again = study(&s, &[]);
     assert_eq!(again.status.code(), Some(1));
     assert!(
-        text(&again).contains("4 finished, running 2"),
+        text_of(&again).contains("4 finished, running 2"),
         "{}",
-        text(&again)
+        text_of(&again)
     );
     let after = std::fs::metadata(out.join("004/study.status"))
         .unwrap()
@@ -186,8 +186,8 @@ fn sweep_records_failures_collects_metrics_and_resumes() {
 
     // --only and --prepare-only: a clone with the values, nothing run.
     let prep = study(&s, &["--only", "1", "--prepare-only"]);
-    assert!(prep.status.success(), "{}", text(&prep));
-    assert!(text(&prep).contains("prepared"), "{}", text(&prep));
+    assert!(prep.status.success(), "{}", text_of(&prep));
+    assert!(text_of(&prep).contains("prepared"), "{}", text_of(&prep));
     assert!(!out.join("001/log.blockMesh").exists());
     let mesh = std::fs::read_to_string(out.join("001/system/blockMeshDict")).unwrap();
     assert!(mesh.contains("(0 0 1) simpleGrading"), "{mesh}");
@@ -214,7 +214,7 @@ set = ["system/controlDict/endTime"]
 "#;
     let reference = spec(tmp.path(), "reference", params, "jobs = 2");
     let r = study(&reference, &[]);
-    assert!(r.status.success(), "{}", text(&r));
+    assert!(r.status.success(), "{}", text_of(&r));
 
     let s = spec(tmp.path(), "interrupted", params, "jobs = 1");
     let out = tmp.path().join("interrupted.run");
@@ -248,12 +248,12 @@ set = ["system/controlDict/endTime"]
     assert_eq!(variants[1][4], "done");
 
     let resumed = study(&s, &[]);
-    assert!(resumed.status.success(), "{}", text(&resumed));
+    assert!(resumed.status.success(), "{}", text_of(&resumed));
     let done = 4 - pending;
     assert!(
-        text(&resumed).contains(&format!("{done} finished, running {pending}")),
+        text_of(&resumed).contains(&format!("{done} finished, running {pending}")),
         "{}",
-        text(&resumed)
+        text_of(&resumed)
     );
     assert_eq!(
         std::fs::read_to_string(out.join("study.csv")).unwrap(),
@@ -267,7 +267,7 @@ fn bad_specs_are_refused_before_any_variant_runs() {
     let one = |name: &str, params: &str, extra: &str, expect: &[&str]| {
         let s = spec(tmp.path(), name, params, extra);
         let o = study(&s, &[]);
-        let t = text(&o);
+        let t = text_of(&o);
         assert_eq!(o.status.code(), Some(1), "{name}: {t}");
         assert!(!t.contains("panicked"), "{name}: {t}");
         assert!(t.contains("fix:"), "{name}: {t}");
@@ -344,11 +344,107 @@ fn bad_specs_are_refused_before_any_variant_runs() {
     );
     std::fs::write(&s, t).unwrap();
     let o = study(&s, &[]);
-    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    assert_eq!(o.status.code(), Some(1), "{}", text_of(&o));
     assert!(
-        text(&o).contains("does not write postProcessing/probes"),
+        text_of(&o).contains("does not write postProcessing/probes"),
         "{}",
-        text(&o)
+        text_of(&o)
     );
     assert!(!tmp.path().join("noOutput.run").exists());
+}
+
+/// Particle, log and recommendation outputs on the small pouring case (tests/cases/pouringSmall):
+/// the particles metrics equal what the last VTK particle file holds, the log metric the
+/// largest Courant number of the solver log, and summary.md names the cheapest variant from
+/// which on the error stays within the bound.
+#[test]
+fn particle_log_metrics_and_recommendations_on_a_coupled_case() {
+    let tmp = tempfile::tempdir().unwrap();
+    let spec = tmp.path().join("pour.toml");
+    let text = format!(
+        r#"[study]
+template = "{}"
+case = "CFD"
+run = ["cp 0/alpha.water.orig 0/alpha.water", "blockMesh", "setFields", "cfdemSolverVOF"]
+
+[[parameter]]
+name = "alphaMin"
+values = [0.3, 0.35]
+set = ["constant/couplingProperties/centreProps/alphaMin"]
+
+[[metric]]
+name = "n"
+kind = "particles"
+quantity = "count"
+reduce = "last"
+
+[[metric]]
+name = "zMean"
+kind = "particles"
+quantity = "z"
+reduce = "last"
+
+[[metric]]
+name = "vMax"
+kind = "particles"
+quantity = "velocity"
+group = "max"
+reduce = "max"
+
+[[metric]]
+name = "maxCo"
+kind = "log"
+pattern = '^Courant Number mean: \S+ max: (\S+)'
+reduce = "max"
+
+[[metric]]
+name = "cpu"
+kind = "cpuTime"
+
+[[derived]]
+name = "zErr"
+metric = "zMean"
+op = "relativeError"
+reference = {{ alphaMin = 0.3 }}
+
+[[recommend]]
+error = "zErr"
+bounds = [1e-12, 1]
+cost = "cpu"
+"#,
+        repo("tests/cases/pouringSmall").display()
+    );
+    std::fs::write(&spec, text).unwrap();
+    let o = study(&spec, &[]);
+    assert!(o.status.success(), "{}", text_of(&o));
+    let out = tmp.path().join("pour.run");
+    let rows = csv(&out.join("study.csv"));
+    let value = |variant: &str, metric: &str| -> f64 {
+        rows.iter()
+            .find(|r| r[0] == variant && r[2] == metric)
+            .unwrap_or_else(|| panic!("no {metric} of {variant}"))[4]
+            .parse()
+            .unwrap()
+    };
+    // the last particle file of variant 000
+    let cfd = out.join("000/CFD");
+    let pvd = cfdem_vof::coupling::vtk::PvdIndex::open(cfd.join("VTK/particles.pvd")).unwrap();
+    let last = pvd.entries().last().unwrap();
+    let frame = cfdem_vof::coupling::vtk::read_vtp(&cfd.join("VTK").join(&last.file)).unwrap();
+    let n = frame.number_of_points;
+    assert!(n > 0);
+    assert_eq!(value("000", "n"), n as f64);
+    let z: f64 = frame.points.values.chunks(3).map(|p| p[2]).sum::<f64>() / n as f64;
+    assert!((value("000", "zMean") - z).abs() <= 1e-12 * z.abs(), "{z}");
+    assert!(value("000", "vMax") > 0.0);
+    let log = std::fs::read_to_string(cfd.join("log.cfdemSolverVOF")).unwrap();
+    let co = log
+        .lines()
+        .filter_map(|l| l.strip_prefix("Courant Number mean: "))
+        .filter_map(|l| l.split("max: ").nth(1)?.trim().parse::<f64>().ok())
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert_eq!(value("000", "maxCo"), co);
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(summary.contains("| 000 | 0.3 |"), "{summary}");
+    assert!(summary.contains("|zErr| <= 1: variant"), "{summary}");
 }
