@@ -219,6 +219,8 @@ pub struct Recommend {
     /// Parameters giving one recommendation per combination.
     #[serde(default)]
     pub by: Vec<String>,
+    /// Only variants with these parameter values.
+    pub only: Option<toml::Table>,
 }
 
 /// The whole file.

@@ -120,6 +120,13 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                         .collect::<Vec<_>>()
                         .join(", ");
                     gv == *g
+                        && r.only.as_ref().is_none_or(|sel| {
+                            sel.iter().all(|(k, want)| {
+                                index(k).is_some_and(|i| {
+                                    v.values[i].label() == super::spec::value_label(want)
+                                })
+                            })
+                        })
                 })
                 .filter_map(|v| {
                     // the cost: a metric, or a numeric parameter (e.g. SR, a)
