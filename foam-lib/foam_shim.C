@@ -18,6 +18,7 @@
 #include "foamVersion.H"
 #include "gravityMeshObject.H"
 #include "alphaContactAngleTwoPhaseFvPatchScalarField.H"
+#include "cyclicFvPatch.H"
 
 #include <map>
 #include <memory>
@@ -183,6 +184,9 @@ struct FoamCase
     volVectorField* fExplicit = nullptr;
     bool couplingActive = true;
     std::map<std::string, std::unique_ptr<IOdictionary>> dicts;
+
+    // fvPatch::delta() of the coupled patches (empty for the others)
+    List<vectorField> patchDelta;
 
     surfaceScalarField* alphaPhi10 = nullptr;
     bool alphaRestart = false;
@@ -455,6 +459,16 @@ int foam_open(int argc, char** argv, FoamCase** out)
             }
         }
 
+        c->patchDelta.setSize(mesh.boundary().size());
+        forAll(mesh.boundary(), patchi)
+        {
+            const fvPatch& fp = mesh.boundary()[patchi];
+            if (fp.coupled())
+            {
+                c->patchDelta[patchi] = fp.delta();
+            }
+        }
+
         mesh.setFluxRequired(p_rgh.name());
         mesh.setFluxRequired(alpha1.name());
 
@@ -519,6 +533,18 @@ int foam_patch(const FoamCase* c, int patchi, FoamPatch* out)
         out->coupled = fp.coupled() ? 1 : 0;
         out->face_cells = fp.size() ? fp.faceCells().cdata() : nullptr;
         out->weights = fp.size() ? mesh.weights().boundaryField()[patchi].cdata() : nullptr;
+        out->neighb_patch = -1;
+        out->parallel = 0;
+        out->nbr_face_cells = nullptr;
+        out->delta = fp.coupled() && fp.size()
+            ? reinterpret_cast<const double*>(c->patchDelta[patchi].cdata()) : nullptr;
+        if (isType<cyclicFvPatch>(fp))
+        {
+            const cyclicFvPatch& cp = refCast<const cyclicFvPatch>(fp);
+            out->neighb_patch = cp.neighbPatchID();
+            out->parallel = cp.parallel() ? 1 : 0;
+            out->nbr_face_cells = fp.size() ? cp.neighbPatch().faceCells().cdata() : nullptr;
+        }
     });
 }
 
@@ -702,7 +728,9 @@ int foam_print_execution_time(FoamCase* c)
 }
 
 int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
-                      const double* lower, const double* source, FoamSolverPerf* perf)
+                      const double* lower, const double* source,
+                      const double* internal_coeffs, const double* boundary_coeffs,
+                      FoamSolverPerf* perf)
 {
     return guarded([&]()
     {
@@ -714,6 +742,15 @@ int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
         eqn.upper() = scalarField(UList<scalar>(const_cast<double*>(upper), nFaces));
         eqn.lower() = scalarField(UList<scalar>(const_cast<double*>(lower), nFaces));
         eqn.source() = scalarField(UList<scalar>(const_cast<double*>(source), nCells));
+        forAll(c->mesh->boundary(), patchi)
+        {
+            const fvPatch& fp = c->mesh->boundary()[patchi];
+            if (!fp.size()) continue;
+            eqn.internalCoeffs()[patchi] =
+                scalarField(UList<scalar>(const_cast<double*>(internal_coeffs) + fp.start(), fp.size()));
+            eqn.boundaryCoeffs()[patchi] =
+                scalarField(UList<scalar>(const_cast<double*>(boundary_coeffs) + fp.start(), fp.size()));
+        }
         solverPerformance sp = eqn.solve();
         perf->initial_residual = sp.initialResidual();
         perf->final_residual = sp.finalResidual();

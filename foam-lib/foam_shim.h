@@ -47,6 +47,12 @@ typedef struct FoamPatch {
     int coupled;             /* 1 for processor/cyclic patches */
     const int* face_cells;   /* size */
     const double* weights;   /* size, patch interpolation weights */
+    /* A cyclic patch (fvPatch type "cyclic"): the index of its partner patch (face i of the
+     * two patches is the same face seen from either side), else -1. */
+    int neighb_patch;
+    int parallel;            /* cyclic: the partner is a translation (no rotation) */
+    const int* nbr_face_cells; /* cyclic: size, the cell across each face, else NULL */
+    const double* delta;     /* coupled: 3 * size, fvPatch::delta() (P to N across the face), else NULL */
 } FoamPatch;
 
 /* One boundary field patch. */
@@ -129,11 +135,17 @@ const char* foam_time_name(const FoamCase* c);
 int foam_write(FoamCase* c);
 int foam_print_execution_time(FoamCase* c);
 
-/* Solve (diag, upper, lower, source) for alpha1 with the fvSolution solver of alpha1
- * (boundary contributions already folded into diag and source by the caller). Updates
- * alpha1 in place, evaluates its boundary conditions, prints OpenFOAM's solver line. */
+/* Solve (diag, upper, lower, source) for alpha1 with the fvSolution solver of alpha1.
+ * internal_coeffs, boundary_coeffs: the fvMatrix's internalCoeffs and boundaryCoeffs of
+ * every patch, face-indexed (n_faces values; entry start + i is face i of a patch; the
+ * internal-face entries are not read). OpenFOAM adds them as fvMatrix::solve does: into
+ * the diagonal and the source on non-coupled patches, as the coupling to the cell across
+ * on coupled (cyclic) patches. Updates alpha1 in place, evaluates its boundary
+ * conditions, prints OpenFOAM's solver line. */
 int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
-                      const double* lower, const double* source, FoamSolverPerf* perf);
+                      const double* lower, const double* source,
+                      const double* internal_coeffs, const double* boundary_coeffs,
+                      FoamSolverPerf* perf);
 /* Re-evaluate alpha1's boundary conditions after Rust changed the internal field. */
 int foam_alpha1_correct_bcs(FoamCase* c);
 /* Upwind-weighted (pos0(phi)) value coefficients of alpha1's boundary condition on a patch:

@@ -161,6 +161,25 @@ pub struct Patch {
     pub coupled: bool,
     /// Cell next to each face.
     pub face_cells: &'static [i32],
+    /// Linear interpolation weights of the face cell (the owner side) of each face.
+    pub weights: &'static [f64],
+    /// A cyclic patch: its partner patch and how the two are related (else `None`).
+    pub cyclic: Option<Cyclic>,
+    /// Coupled patches: the vectors from the face cell to the cell across each face
+    /// (fvPatch::delta); empty for the other patches.
+    pub delta: &'static [[f64; 3]],
+}
+
+/// The pairing of a cyclic patch with its partner: face `i` of the two patches is the same
+/// face seen from either side.
+#[derive(Debug, Clone, Copy)]
+pub struct Cyclic {
+    /// Index of the partner patch.
+    pub neighbour_patch: usize,
+    /// The partner is a translation of this patch (no rotation).
+    pub parallel: bool,
+    /// The cell across each face (the partner's face cells).
+    pub neighbour_cells: &'static [i32],
 }
 
 impl Patch {
@@ -256,16 +275,23 @@ pub struct TimeInfo {
     pub elapsed_clock: f64,
 }
 
-/// Matrix of a scalar equation in OpenFOAM's LDU layout (boundary terms folded in).
+/// Matrix of a scalar equation in OpenFOAM's LDU layout with the patch coefficients of
+/// fvMatrix.
 pub struct LduSystem<'a> {
-    /// Diagonal (cells).
+    /// Diagonal (cells), without the patch terms.
     pub diag: &'a [f64],
     /// Upper coefficients (internal faces).
     pub upper: &'a [f64],
     /// Lower coefficients (internal faces).
     pub lower: &'a [f64],
-    /// Source (cells).
+    /// Source (cells), without the patch terms.
     pub source: &'a [f64],
+    /// fvMatrix::internalCoeffs of the patch faces (face-indexed, all faces; the
+    /// internal-face entries are not read): added to the diagonal of the face cell.
+    pub internal_coeffs: &'a [f64],
+    /// fvMatrix::boundaryCoeffs of the patch faces (face-indexed): added to the source on
+    /// non-coupled patches, the coupling to the cell across on cyclic ones.
+    pub boundary_coeffs: &'a [f64],
 }
 
 static OPENED: AtomicBool = AtomicBool::new(false);
@@ -331,8 +357,19 @@ impl Case {
                 start: p.start as usize,
                 size: p.size as usize,
                 coupled: p.coupled != 0,
-                // SAFETY: the static mesh's arrays live for the process (the case is never freed).
+                // SAFETY: the static mesh's arrays live for the process (the case is never
+                // freed); delta is size vectors of 3 doubles.
                 face_cells: unsafe { slice(p.face_cells, p.size as usize) },
+                weights: unsafe { slice(p.weights, p.size as usize) },
+                delta: unsafe { slice(p.delta as *const [f64; 3], p.size as usize) },
+                cyclic: usize::try_from(p.neighb_patch)
+                    .ok()
+                    .map(|neighbour_patch| Cyclic {
+                        neighbour_patch,
+                        parallel: p.parallel != 0,
+                        // SAFETY: as face_cells.
+                        neighbour_cells: unsafe { slice(p.nbr_face_cells, p.size as usize) },
+                    }),
             });
         }
         // SAFETY: the static mesh's arrays live as long as the process; Vector is 3 doubles.
@@ -457,6 +494,8 @@ impl Case {
         let (nc, ni) = (self.mesh.n_cells, self.mesh.n_internal_faces);
         assert!(sys.diag.len() == nc && sys.source.len() == nc);
         assert!(sys.upper.len() == ni && sys.lower.len() == ni);
+        let nf = self.mesh.n_faces;
+        assert!(sys.internal_coeffs.len() == nf && sys.boundary_coeffs.len() == nf);
         // SAFETY: plain data.
         let mut perf: ffi::FoamSolverPerf = unsafe { std::mem::zeroed() };
         // SAFETY: arrays of the mesh sizes (checked above).
@@ -467,6 +506,8 @@ impl Case {
                 sys.upper.as_ptr(),
                 sys.lower.as_ptr(),
                 sys.source.as_ptr(),
+                sys.internal_coeffs.as_ptr(),
+                sys.boundary_coeffs.as_ptr(),
                 &mut perf,
             )
         };

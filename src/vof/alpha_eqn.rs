@@ -7,7 +7,7 @@
 
 use super::alpha_controls::AlphaControls;
 use super::interface::{delta_n, n_hatf};
-use super::interpolation::{gauss_grad, interpolate, linear, pos0, Scheme};
+use super::interpolation::{coupling_faces, gauss_grad, interpolate, linear, pos0, Scheme};
 use super::mules::{Correction, Mules, PatchLimit};
 use super::mules_explicit::ExplicitSolve;
 use crate::dict::fmt_g;
@@ -26,6 +26,7 @@ pub const SUPPORTED_ALPHA_BCS: &[&str] = &[
     "symmetry",
     "wedge",
     "calculated",
+    "cyclic",
 ];
 
 /// The alpha equation and its work arrays.
@@ -63,11 +64,13 @@ pub struct AlphaEqn {
     corr: Vec<f64>,
     rho_phi: Vec<f64>,
     rho_phi_sum: Vec<f64>,
+    internal_coeffs: Vec<f64>,
+    boundary_coeffs: Vec<f64>,
+    n_hat: Vec<f64>,
+    gradf: Vec<[f64; 3]>,
     // internal faces
     upper: Vec<f64>,
     lower: Vec<f64>,
-    n_hat: Vec<f64>,
-    gradf: Vec<[f64; 3]>,
     // per patch
     vic: Vec<Vec<f64>>,
     vbc: Vec<Vec<f64>>,
@@ -103,7 +106,8 @@ impl AlphaEqn {
         for (i, patch) in mesh.patches.iter().enumerate() {
             let fp = case.alpha1_patch(i)?;
             let key = format!("boundaryField/{}/type", patch.name);
-            if fp.coupled || patch.coupled {
+            let cyclic = patch.kind == "cyclic" && fp.kind == "cyclic";
+            if (fp.coupled || patch.coupled) && !cyclic {
                 return Err(Error::input(
                     &file,
                     &key,
@@ -111,7 +115,18 @@ impl AlphaEqn {
                         "coupled (`{}`) patches are not supported by the VOF yet",
                         fp.kind
                     ),
-                    "use a non-coupled mesh (no cyclic/processor patches) and run serially",
+                    "run serially on a mesh without processor patches (cyclic patches are supported)",
+                ));
+            }
+            if cyclic && !patch.cyclic.is_some_and(|c| c.parallel) {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    format!(
+                        "cyclic patch `{}` is rotational: only translational cyclics are supported by the VOF",
+                        patch.name
+                    ),
+                    "use cyclic patches related by a translation (transform translational or none)",
                 ));
             }
             if fp.contact_angle || !SUPPORTED_ALPHA_BCS.contains(&fp.kind.as_str()) {
@@ -125,7 +140,9 @@ impl AlphaEqn {
                     format!("use one of: {}", SUPPORTED_ALPHA_BCS.join(", ")),
                 ));
             }
-            patch_limits.push(if patch.kind == "wedge" {
+            patch_limits.push(if cyclic {
+                PatchLimit::Cyclic
+            } else if patch.kind == "wedge" {
                 PatchLimit::Wedge
             } else if fp.fixes_value {
                 PatchLimit::FixesValue
@@ -168,10 +185,12 @@ impl AlphaEqn {
             corr: faces(),
             rho_phi: faces(),
             rho_phi_sum: faces(),
+            internal_coeffs: faces(),
+            boundary_coeffs: faces(),
+            n_hat: faces(),
+            gradf: vec![[0.0; 3]; nf],
             upper: vec![0.0; ni],
             lower: vec![0.0; ni],
-            n_hat: vec![0.0; ni],
-            gradf: vec![[0.0; 3]; ni],
             vic: mesh.patches.iter().map(|p| vec![0.0; p.size]).collect(),
             vbc: mesh.patches.iter().map(|p| vec![0.0; p.size]).collect(),
         })
@@ -236,12 +255,13 @@ impl AlphaEqn {
         self.load_phi(case)?;
         let mesh = case.mesh().clone();
         let ni = mesh.n_internal_faces;
-        // phic = cAlpha*|phi/magSf|; no compression on non-coupled boundary faces
-        for f in 0..ni {
-            self.phic[f] = self.controls.c_alpha * (self.phi[f] / mesh.mag_face_areas[f]).abs();
-        }
+        // phic = cAlpha*|phi/magSf|; no compression on non-coupled boundary faces (the
+        // cyclic ones are compressed like internal faces)
         for p in &mesh.patches {
             self.phic[p.faces()].iter_mut().for_each(|x| *x = 0.0);
+        }
+        for f in coupling_faces(&mesh) {
+            self.phic[f] = self.controls.c_alpha * (self.phi[f] / mesh.mag_face_areas[f]).abs();
         }
 
         let n_sub = self.controls.n_alpha_sub_cycles;
@@ -328,15 +348,14 @@ impl AlphaEqn {
             for c in 0..nc {
                 self.source[c] = rdt * eps.old[c] * alpha_old[c] * v[c];
             }
+            // The patch coefficients of the upwind convection term (gaussConvectionScheme::
+            // fvmDiv); OpenFOAM adds them as fvMatrix::solve does (on cyclic patches they
+            // couple the two cells).
             for (i, p) in mesh.patches.iter().enumerate() {
                 case.alpha1_value_coeffs(i, &mut self.vic[i], &mut self.vbc[i])?;
                 for (j, f) in p.faces().enumerate() {
-                    self.diag[p.face_cells[j] as usize] += self.phi[f] * self.vic[i][j];
-                }
-            }
-            for (i, p) in mesh.patches.iter().enumerate() {
-                for (j, f) in p.faces().enumerate() {
-                    self.source[p.face_cells[j] as usize] += -self.phi[f] * self.vbc[i][j];
+                    self.internal_coeffs[f] = self.phi[f] * self.vic[i][j];
+                    self.boundary_coeffs[f] = -self.phi[f] * self.vbc[i][j];
                 }
             }
             case.solve_alpha1(&LduSystem {
@@ -344,6 +363,8 @@ impl AlphaEqn {
                 upper: &self.upper,
                 lower: &self.lower,
                 source: &self.source,
+                internal_coeffs: &self.internal_coeffs,
+                boundary_coeffs: &self.boundary_coeffs,
             })?;
             self.load_alpha(case)?;
             self.print_phase_fraction(mesh);
@@ -352,11 +373,14 @@ impl AlphaEqn {
                 self.alpha_phi10[f] = self.upper[f] * self.alpha[nei[f] as usize]
                     - self.lower[f] * self.alpha[own[f] as usize];
             }
-            for (i, p) in mesh.patches.iter().enumerate() {
+            for p in &mesh.patches {
                 for (j, f) in p.faces().enumerate() {
-                    let ic = self.phi[f] * self.vic[i][j];
-                    let bc = -self.phi[f] * self.vbc[i][j];
-                    self.alpha_phi10[f] = ic * self.alpha[p.face_cells[j] as usize] - bc;
+                    let (ic, bc) = (self.internal_coeffs[f], self.boundary_coeffs[f]);
+                    let internal = ic * self.alpha[p.face_cells[j] as usize];
+                    self.alpha_phi10[f] = match &p.cyclic {
+                        Some(c) => internal - bc * self.alpha[c.neighbour_cells[j] as usize],
+                        None => internal - bc,
+                    };
                 }
             }
             if eps.old != eps.new {
@@ -486,7 +510,6 @@ impl AlphaEqn {
     /// The unlimited high-order alpha flux: phi*alpha_f(vanLeer) plus the compression flux
     /// phirb*alpha_f with phirb = -(-phir*alpha2_f), phir = phic*nHatf.
     fn alpha_flux(&mut self, mesh: &Mesh) {
-        let ni = mesh.n_internal_faces;
         for c in 0..mesh.n_cells {
             self.alpha2[c] = 1.0 - self.alpha[c];
         }
@@ -505,13 +528,13 @@ impl AlphaEqn {
             &mut self.gradf,
             &mut self.n_hat,
         );
-        for f in 0..ni {
-            self.minus_phir[f] = -(self.phic[f] * self.n_hat[f]);
-        }
         for p in &mesh.patches {
             self.minus_phir[p.faces()]
                 .iter_mut()
                 .for_each(|x| *x = -0.0);
+        }
+        for f in coupling_faces(mesh) {
+            self.minus_phir[f] = -(self.phic[f] * self.n_hat[f]);
         }
 
         // phi*interpolate(alpha1) with vanLeer

@@ -2,7 +2,7 @@
 //! linear face interpolate of the Gauss linear gradient of alpha1, normalised with the
 //! stabilisation deltaN = 1e-8/cbrt(mean cell volume), dotted with Sf.
 
-use super::interpolation::linear_vector;
+use super::interpolation::{coupling_faces, linear_vector};
 use crate::foam::Mesh;
 
 /// Stabilisation of the normal: 1e-8/average(V)^(1/3).
@@ -12,8 +12,9 @@ pub fn delta_n(mesh: &Mesh) -> f64 {
     1e-8 / mean.powf(1.0 / 3.0)
 }
 
-/// nHatf on the internal faces from the cell gradient of alpha1 (boundary faces carry no
-/// compression flux, so their normal is not needed).
+/// nHatf on the internal and the cyclic faces (face-indexed) from the cell gradient of
+/// alpha1 (non-coupled boundary faces carry no compression flux, so their normal is not
+/// needed and their entries are left as they are).
 pub fn n_hatf(
     mesh: &Mesh,
     grad: &[[f64; 3]],
@@ -22,7 +23,7 @@ pub fn n_hatf(
     out: &mut [f64],
 ) {
     linear_vector(mesh, grad, gradf);
-    for f in 0..mesh.n_internal_faces {
+    for f in coupling_faces(mesh) {
         let g = &gradf[f];
         let m = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt() + delta_n;
         let n = [g[0] / m, g[1] / m, g[2] / m];

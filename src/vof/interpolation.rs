@@ -4,9 +4,11 @@
 //!
 //! Face fields are indexed by global face: internal faces first, then each patch's faces at
 //! `patch.start..patch.start + patch.size`. Boundary values of a cell field are given in the
-//! same face-indexed layout (only the patch entries are read).
+//! same face-indexed layout (only the patch entries are read). Cyclic patch faces couple the
+//! cells on either side as internal faces do: there a face value is interpolated from the
+//! two cells (the patch's own weights and deltas), never taken from the boundary values.
 
-use crate::foam::Mesh;
+use crate::foam::{Mesh, Patch};
 
 /// OpenFOAM's pos0: 1 for x >= 0, else 0.
 #[inline]
@@ -53,30 +55,73 @@ impl Scheme {
     }
 }
 
-/// Copy the boundary values into a face field (non-coupled patches take the patch value).
-fn boundary_values(mesh: &Mesh, bvals: &[f64], out: &mut [f64]) {
+/// The faces that couple two cells: the internal faces, then the faces of the cyclic
+/// patches (face indices).
+pub fn coupling_faces(mesh: &Mesh) -> impl Iterator<Item = usize> + '_ {
+    let cyclic = mesh.patches.iter().filter(|p| p.cyclic.is_some());
+    std::iter::once(0..mesh.n_internal_faces)
+        .chain(cyclic.map(Patch::faces))
+        .flatten()
+}
+
+/// The patch faces of a face field: non-coupled patches take the boundary values; on
+/// cyclic patches `lambda(patch, i)` weighs the face cell of face `i` against the cell
+/// across, lambda*vP + (1 - lambda)*vN (surfaceInterpolationScheme on coupled patches).
+fn patch_values(
+    mesh: &Mesh,
+    cells: &[f64],
+    bvals: &[f64],
+    lambda: impl Fn(&Patch, usize, usize) -> f64,
+    out: &mut [f64],
+) {
     for p in &mesh.patches {
-        let r = p.faces();
-        out[r.clone()].copy_from_slice(&bvals[r]);
+        let Some(cyclic) = &p.cyclic else {
+            let r = p.faces();
+            out[r.clone()].copy_from_slice(&bvals[r]);
+            continue;
+        };
+        for (i, f) in p.faces().enumerate() {
+            let (vp, vn) = (
+                cells[p.face_cells[i] as usize],
+                cells[cyclic.neighbour_cells[i] as usize],
+            );
+            let l = lambda(p, i, f);
+            out[f] = l * vp + (1.0 - l) * vn;
+        }
     }
 }
 
-/// Linear interpolation to faces: w*(vP - vN) + vN; boundary faces take the patch values.
+/// Linear interpolation to faces: w*(vP - vN) + vN; non-coupled boundary faces take the
+/// patch values, cyclic faces w*vP + (1 - w)*vN.
 pub fn linear(mesh: &Mesh, cells: &[f64], bvals: &[f64], out: &mut [f64]) {
     for f in 0..mesh.n_internal_faces {
         let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
         out[f] = mesh.weights[f] * (cells[p] - cells[n]) + cells[n];
     }
-    boundary_values(mesh, bvals, out);
+    patch_values(mesh, cells, bvals, |p, i, _| p.weights[i], out);
 }
 
-/// Linear interpolation of a vector field to the internal faces.
+/// Linear interpolation of a vector field to the internal and the cyclic faces (the
+/// entries of the other patch faces are left as they are).
 pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], out: &mut [[f64; 3]]) {
     for f in 0..mesh.n_internal_faces {
         let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
         let w = mesh.weights[f];
         for k in 0..3 {
             out[f][k] = w * (cells[p][k] - cells[n][k]) + cells[n][k];
+        }
+    }
+    for p in &mesh.patches {
+        let Some(cyclic) = &p.cyclic else { continue };
+        for (i, f) in p.faces().enumerate() {
+            let (cp, cn) = (
+                &cells[p.face_cells[i] as usize],
+                &cells[cyclic.neighbour_cells[i] as usize],
+            );
+            let w = p.weights[i];
+            for k in 0..3 {
+                out[f][k] = w * cp[k] + (1.0 - w) * cn[k];
+            }
         }
     }
 }
@@ -155,7 +200,24 @@ pub fn interpolate(
                 let w = lim * mesh.weights[f] + (1.0 - lim) * pos0(flux[f]);
                 out[f] = w * (cells[p] - cells[n]) + cells[n];
             }
-            boundary_values(mesh, bvals, out);
+            // Cyclic faces: the limiter of the two cells with the patch's delta vector
+            let lambda = |p: &Patch, i: usize, f: usize| {
+                let cyclic = p
+                    .cyclic
+                    .as_ref()
+                    .expect("only cyclic faces are interpolated");
+                let (cp, cn) = (p.face_cells[i] as usize, cyclic.neighbour_cells[i] as usize);
+                let lim = van_leer_limiter(
+                    flux[f],
+                    cells[cp],
+                    cells[cn],
+                    &grad[cp],
+                    &grad[cn],
+                    &p.delta[i],
+                );
+                lim * p.weights[i] + (1.0 - lim) * pos0(flux[f])
+            };
+            patch_values(mesh, cells, bvals, lambda, out);
         }
     }
 }

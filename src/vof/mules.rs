@@ -33,6 +33,9 @@ pub enum PatchLimit {
     FixesValue,
     /// Other non-coupled patches: outflow faces limited by the cell.
     Free,
+    /// A cyclic patch: the cell across bounds the face cell, every face is limited by its
+    /// cell and takes the smaller limiter of the two sides.
+    Cyclic,
 }
 
 /// Work arrays of the limiter, kept between calls.
@@ -89,6 +92,27 @@ pub(super) fn face_sum(mesh: &Mesh, flux: &[f64], out: &mut [f64]) {
 /// faces (empty patches have none).
 pub(super) fn fv_face_ranges(mesh: &Mesh) -> impl Iterator<Item = std::ops::Range<usize>> + '_ {
     std::iter::once(0..mesh.n_internal_faces).chain(mesh.patches.iter().map(|p| p.faces()))
+}
+
+/// Both sides of each cyclic face take the smaller of their two values (syncTools::
+/// syncFaceList with minEqOp on a face-indexed field).
+fn sync_cyclic_min(mesh: &Mesh, faces: &mut [f64]) {
+    for (pi, patch) in mesh.patches.iter().enumerate() {
+        let Some(cyclic) = &patch.cyclic else {
+            continue;
+        };
+        // Each pair once, from its first patch
+        if cyclic.neighbour_patch < pi {
+            continue;
+        }
+        let other = mesh.patches[cyclic.neighbour_patch].start;
+        for i in 0..patch.size {
+            let (a, b) = (patch.start + i, other + i);
+            let m = faces[a].min(faces[b]);
+            faces[a] = m;
+            faces[b] = m;
+        }
+    }
 }
 
 /// OpenFOAM's max(min(x, 1), 0) (a NaN gives 1, where f64::clamp would keep it).
@@ -157,7 +181,12 @@ impl Mules {
         for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
             for (i, f) in patch.faces().enumerate() {
                 let cell = patch.face_cells[i] as usize;
-                if *limit == PatchLimit::FixesValue {
+                if *limit == PatchLimit::Cyclic {
+                    let cyclic = patch.cyclic.as_ref().expect("a cyclic patch");
+                    let nb = psi[cyclic.neighbour_cells[i] as usize];
+                    self.psi_maxn[cell] = self.psi_maxn[cell].max(nb);
+                    self.psi_minn[cell] = self.psi_minn[cell].min(nb);
+                } else if *limit == PatchLimit::FixesValue {
                     self.psi_maxn[cell] = self.psi_maxn[cell].max(psi_b[f]);
                     self.psi_minn[cell] = self.psi_minn[cell].min(psi_b[f]);
                 } else if bdelta > 0.0 {
@@ -189,9 +218,11 @@ impl Mules {
     }
 
     /// The limiter iterations: with psi_maxn/psi_minn holding the flux each cell may still
-    /// take in/give out, reduce lambda face by face. Wedge faces get lambda = 0; with
-    /// `outlet_flux` (limiterCorr) the outflow faces of the other patches are limited by
-    /// their cell, without it (limiter) the other boundary faces keep their lambda.
+    /// take in/give out, reduce lambda face by face. Wedge faces get lambda = 0; cyclic
+    /// faces are limited by their cell, then both sides of a face take the smaller lambda
+    /// (syncTools::syncFaceList with minEqOp); with `outlet_flux` (limiterCorr) the outflow
+    /// faces of the other patches are limited by their cell, without it (limiter) the
+    /// other boundary faces keep their lambda.
     pub(super) fn limit_lambda(
         &mut self,
         mesh: &Mesh,
@@ -251,6 +282,18 @@ impl Mules {
                     self.lambda[patch.faces()].iter_mut().for_each(|l| *l = 0.0);
                     continue;
                 }
+                if *limit == PatchLimit::Cyclic {
+                    for (i, f) in patch.faces().enumerate() {
+                        let cell = patch.face_cells[i] as usize;
+                        let bound = if phi_corr[f] > 0.0 {
+                            lambdap[cell]
+                        } else {
+                            lambdam[cell]
+                        };
+                        self.lambda[f] = self.lambda[f].min(bound);
+                    }
+                    continue;
+                }
                 let Some(phi) = outlet_flux else { continue };
                 for (i, f) in patch.faces().enumerate() {
                     // Limit outlet faces only
@@ -265,6 +308,7 @@ impl Mules {
                     }
                 }
             }
+            sync_cyclic_min(mesh, &mut self.lambda);
         }
     }
 

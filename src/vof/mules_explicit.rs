@@ -45,14 +45,24 @@ impl Mules {
         let v = mesh.cell_volumes;
         let (own, nei) = (mesh.owner, mesh.neighbour);
 
-        // limit: phiBD = upwind flux of psi (the boundary faces take phiPsi), phiCorr = phiPsi - phiBD
+        // limit: phiBD = upwind flux of psi (the non-coupled boundary faces take phiPsi),
+        // phiCorr = phiPsi - phiBD
         for f in 0..mesh.n_internal_faces {
             let (p, n) = (c.psi[own[f] as usize], c.psi[nei[f] as usize]);
             self.phi_bd[f] = c.phi[f] * (pos0(c.phi[f]) * (p - n) + n);
         }
         for patch in &mesh.patches {
             let r = patch.faces();
-            self.phi_bd[r.clone()].copy_from_slice(&c.phi_psi[r]);
+            let Some(cyclic) = &patch.cyclic else {
+                self.phi_bd[r.clone()].copy_from_slice(&c.phi_psi[r]);
+                continue;
+            };
+            for (i, f) in r.enumerate() {
+                let p = c.psi[patch.face_cells[i] as usize];
+                let n = c.psi[cyclic.neighbour_cells[i] as usize];
+                let w = pos0(c.phi[f]);
+                self.phi_bd[f] = c.phi[f] * (w * p + (1.0 - w) * n);
+            }
         }
         let phi_corr = c.phi_psi;
         for r in fv_face_ranges(mesh) {
