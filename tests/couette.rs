@@ -1,7 +1,8 @@
 //! Couette flow without particles (model.md "Couette flow"): the template of the Couette
 //! study (tutorials/studies/couette/CFD; periodic in x through a cyclic pair, walls 0.01 m
-//! apart moving at -+0.0005 m/s, mu_f = 0.01 Pa s) run without its coupling, from rest to
-//! 5 s, at SR = 5 (40 x 20 cells) and SR = 2.5 (80 x 40 cells).
+//! apart moving at -+0.0005 m/s, mu_f = 0.01 Pa s) run without its coupling, from rest (0/U
+//! as it is, no setExprFields) to 5 s, at SR = 5 (40 x 20 cells) and SR = 2.5 (80 x 40
+//! cells).
 //!
 //! The slowest transient decays as exp(-4 pi^2 nu t / gap^2) = exp(-4.03 t) (below 1e-6 of
 //! the wall velocity after 3.4 s), and a linear profile is an exact steady solution of the
@@ -44,19 +45,20 @@ fn cell_errors(case: &Case, t: &str) -> (f64, f64) {
 /// The sampled profile at time `t`: rows (y, Ux, Uy, Uz).
 fn sampled_profile(dir: &Path, t: &str) -> Vec<[f64; 4]> {
     let file = dir.join(format!(
-        "postProcessing/profile/{t}/gap_UColumn:columnAverage(UMean).xy"
+        "postProcessing/profile/{t}/gap_UColumn:columnAverage(U)_UColumn:columnAverage(UMean).xy"
     ));
     std::fs::read_to_string(&file)
         .unwrap_or_else(|e| panic!("{}: {e}", file.display()))
         .lines()
         .map(|l| {
             let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-            [v[0], v[1], v[2], v[3]]
+            // y, then U and UMean (3 components each): the mean
+            [v[0], v[4], v[5], v[6]]
         })
         .collect()
 }
 
-fn couette_at(sr: &str, ny: usize) {
+fn couette_at(sr: &str, nx: usize, ny: usize) {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("CFD");
     copy_dir(&repo("tutorials/studies/couette/CFD"), &dir);
@@ -73,16 +75,14 @@ fn couette_at(sr: &str, ny: usize) {
     ] {
         set_entry(&control, key, value);
     }
-    set_entry(&dir.join("system/blockMeshDict"), "SR", sr);
+    let mesh = dir.join("system/blockMeshDict");
+    set_entry(&mesh, "nx", &nx.to_string());
+    set_entry(&mesh, "ny", &ny.to_string());
     run_ok(&dir, "blockMesh", &[]);
     run_ok(&dir, solver().to_str().unwrap(), &[]);
     write_cell_geometry(&dir);
     let case = Case::open(&dir).unwrap();
-    assert_eq!(
-        case.geometry().unwrap().len(),
-        2 * ny * ny,
-        "SR {sr}: cells"
-    );
+    assert_eq!(case.geometry().unwrap().len(), nx * ny, "SR {sr}: cells");
 
     let (early, _) = cell_errors(&case, "1");
     let (ux, uy) = cell_errors(&case, "5");
@@ -114,10 +114,104 @@ fn couette_at(sr: &str, ny: usize) {
 
 #[test]
 fn couette_profile_is_linear_sr5() {
-    couette_at("5", 20);
+    couette_at("5", 40, 20);
 }
 
 #[test]
 fn couette_profile_is_linear_sr2_5() {
-    couette_at("2.5", 40);
+    couette_at("2.5", 80, 40);
+}
+
+/// The coupled case (SR 5, divided void fraction, 0.2 s from the linear profile) with one
+/// more particle placed just before the periodic plane, at x = 0.01995 m, y = 0.009 m where
+/// the flow carries it across at 4e-4 m/s: the run goes on (`lostParticles stop` in the
+/// template ends it if a centre is not located, e.g. beyond the plane before LIGGGHTS wraps
+/// it), the particle comes back at the other end, and the solid volume sum((1 - eps_f) V) of
+/// every write time is that of all 201 particles (at 0.15 s the particle straddles x = 0).
+/// How the volume is shared across the plane is checked by the unit test
+/// `periodic_plane_is_invisible_to_every_model` (src/coupling/void_fraction).
+#[test]
+fn coupled_particles_cross_the_periodic_plane() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = tmp.path().join("couette");
+    copy_dir(&repo("tutorials/studies/couette"), &study);
+    let dir = study.join("CFD");
+    let control = dir.join("system/controlDict");
+    for (key, value) in [
+        ("endTime", "0.2"),
+        ("writeInterval", "0.05"),
+        ("profileStart", "0.1"),
+    ] {
+        set_entry(&control, key, value);
+    }
+    let mesh = dir.join("system/blockMeshDict");
+    set_entry(&mesh, "nx", "40");
+    set_entry(&mesh, "ny", "20");
+    set_entry(
+        &dir.join("constant/couplingProperties"),
+        "voidFractionModel",
+        "divided",
+    );
+    let script = study.join("DEM/in.liggghts_run");
+    let text = std::fs::read_to_string(&script).unwrap();
+    let anchor = "set             group all diameter";
+    assert!(text.contains(anchor));
+    let text = text.replacen(
+        anchor,
+        &format!("create_atoms    1 single 0.01995 0.009 5e-5 units box\n{anchor}"),
+        1,
+    );
+    std::fs::write(&script, text).unwrap();
+    run_ok(&dir, "blockMesh", &[]);
+    run_ok(&dir, "setExprFields", &[]);
+    run_ok(&dir, solver().to_str().unwrap(), &[]);
+    write_cell_geometry(&dir);
+
+    let (names, rows) = table(&dir.join("postProcessing/particles/0/particleTrack.dat"));
+    let col = |n: &str| names.iter().position(|c| c == n).unwrap();
+    let (id, x) = (col("id"), col("x"));
+    let xs: Vec<f64> = rows
+        .iter()
+        .filter(|r| r[id] == 201.0)
+        .map(|r| r[x])
+        .collect();
+    let back = xs
+        .iter()
+        .position(|&x| x < 0.01)
+        .expect("comes back at x = 0");
+    println!(
+        "particle 201: x = {:.6} at the first step, {:.6} {} steps later, {:.6} at the end",
+        xs[0],
+        xs[back],
+        back,
+        xs.last().unwrap()
+    );
+    assert!(xs[0] > 0.0199, "starts before the plane");
+    assert!(
+        xs[..back].iter().all(|&x| x > 0.0199),
+        "moves across, not back"
+    );
+
+    let case = Case::open(&dir).unwrap();
+    let geometry = case.geometry().unwrap();
+    let vp = std::f64::consts::PI / 6.0 * 1e-12;
+    let times = case.times().unwrap();
+    assert_eq!(times.len(), 5, "write times 0, 0.05, ..., 0.2");
+    for t in times.iter().skip(1) {
+        let eps = case
+            .scalar_field(t, "voidfraction", geometry.len())
+            .unwrap();
+        let solid: f64 = eps
+            .iter()
+            .zip(&geometry.volumes)
+            .map(|(e, v)| (1.0 - e) * v)
+            .sum();
+        let rel = solid / (201.0 * vp) - 1.0;
+        println!("t = {}: solid volume / (201 Vp) - 1 = {rel:.3e}", t.value);
+        assert!(
+            rel.abs() <= 1e-9,
+            "t = {}: solid volume off by {rel:e}",
+            t.value
+        );
+    }
 }

@@ -111,4 +111,14 @@ pub enum Error {
          and `fix cfd2 all couple/cfd/force` to the LIGGGHTS script (before the particles are used)"
     )]
     NoDragforce,
+
+    /// The per-atom properties `Ksl` and `uf` do not exist.
+    #[error(
+        "the per-atom property `{what}` does not exist: the implicit drag needs \
+         `fix cfd2 all couple/cfd/force/implicit` in the LIGGGHTS script"
+    )]
+    NoImplicitDrag {
+        /// `Ksl` or `uf`.
+        what: &'static str,
+    },
 }

@@ -321,6 +321,14 @@ impl Instance {
         unsafe { (self.api.extract_fix)(self.handle, id.as_ptr(), 1, 2, 0, 0) }
     }
 
+    /// `lammps_extract_fix(id, style = 1 (per-atom), type = 1 (vector))`:
+    /// the fix's `vector_atom`, or NULL.
+    fn extract_fix_peratom_vector(&self, id: &CStr) -> *mut c_void {
+        let _guard = call_lock();
+        // SAFETY: as in `extract_fix_peratom_array`, for `fix->vector_atom`.
+        unsafe { (self.api.extract_fix)(self.handle, id.as_ptr(), 1, 1, 0, 0) }
+    }
+
     /// `lammps_get_natoms` (0 if the count exceeds a C `int`).
     pub(crate) fn get_natoms(&self) -> c_int {
         let _guard = call_lock();
@@ -441,6 +449,24 @@ impl Instance {
             return Err(ArrayProblem::Null);
         }
         self.rows3_mut(rows)
+    }
+}
+
+impl Instance {
+    /// The `vector_atom` (one double per atom) of the fix with id `id`, mutably.
+    pub(crate) fn fix_f64_mut(&mut self, id: &CStr) -> Result<&mut [f64], ArrayProblem> {
+        let n = self.nlocal();
+        if n == 0 {
+            return Ok(&mut []);
+        }
+        let ptr = self.extract_fix_peratom_vector(id).cast::<f64>();
+        if ptr.is_null() {
+            return Err(ArrayProblem::Null);
+        }
+        // SAFETY: a per-atom property of LIGGGHTS (fix property/atom) holds at
+        // least `atom->nmax >= nlocal` doubles; `&mut self` makes this the only
+        // live slice into the instance, and LIGGGHTS does not run while it lives.
+        Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
     }
 }
 

@@ -112,6 +112,13 @@
 //!   dragforce acts from the first half-kick; with `run N pre no` the first
 //!   half-kick still uses the previous step's dragforce (half a step late).
 //!
+//! With `fix ID2 all couple/cfd/force/implicit` instead, LIGGGHTS also keeps
+//! a per-atom drag coefficient `Ksl` and fluid velocity `uf`
+//! ([`Liggghts::ksl_mut`], [`Liggghts::uf_mut`]) and adds
+//! `Ksl (uf - v) + dragforce` in every DEM step, with the particle velocity
+//! `v` of that step: a drag that relaxes the particle towards `uf` however
+//! many DEM steps a coupling interval has (tested in `tests/dragforce.rs`).
+//!
 //! # Other LIGGGHTS 3.8 quirks
 //!
 //! * A `run` with no particles at all and no insertion fix is an error
@@ -455,6 +462,28 @@ impl Liggghts {
         }
     }
 
+    /// The per-atom drag coefficient `Ksl` (kg/s) of
+    /// `fix couple/cfd/force/implicit`, writable. In every DEM step LIGGGHTS
+    /// adds `Ksl (uf - v)` to each particle's force, with its velocity `v` of
+    /// that step, besides `dragforce` (see [`Liggghts::uf_mut`]).
+    pub fn ksl_mut(&mut self) -> Result<&mut [f64]> {
+        let nlocal = self.nlocal();
+        match self.inner.fix_f64_mut(c"Ksl") {
+            Ok(v) => Ok(v),
+            Err(problem) => implicit_error(problem, "Ksl", nlocal).map(|()| &mut [][..]),
+        }
+    }
+
+    /// The per-atom fluid velocity `uf` of `fix couple/cfd/force/implicit`,
+    /// writable (see [`Liggghts::ksl_mut`]).
+    pub fn uf_mut(&mut self) -> Result<&mut [[f64; 3]]> {
+        let nlocal = self.nlocal();
+        match self.inner.fix_rows3_mut(c"uf") {
+            Ok(rows) => Ok(rows),
+            Err(problem) => implicit_error(problem, "uf", nlocal).map(|()| &mut [][..]),
+        }
+    }
+
     fn rows3(&self, what: &'static str) -> Result<&[[f64; 3]]> {
         let c_name = CString::new(what).expect("property names have no NUL");
         let nlocal = self.nlocal();
@@ -487,6 +516,15 @@ fn dragforce_error(problem: ArrayProblem, nlocal: usize) -> Result<()> {
         ArrayProblem::Null if nlocal == 0 => Ok(()),
         ArrayProblem::Null => Err(Error::NoDragforce),
         ArrayProblem::NotContiguous => Err(Error::NotContiguous { what: "dragforce" }),
+    }
+}
+
+/// Maps a failed `Ksl`/`uf` lookup as [`dragforce_error`] does.
+fn implicit_error(problem: ArrayProblem, what: &'static str, nlocal: usize) -> Result<()> {
+    match problem {
+        ArrayProblem::Null if nlocal == 0 => Ok(()),
+        ArrayProblem::Null => Err(Error::NoImplicitDrag { what }),
+        ArrayProblem::NotContiguous => Err(Error::NotContiguous { what }),
     }
 }
 

@@ -133,3 +133,49 @@ fn no_dragforce_without_the_coupling_fixes() {
     assert!(matches!(err, Error::NoDragforce), "{err}");
     assert!(err.to_string().contains("couple/cfd/force"), "{err}");
 }
+
+/// `fix couple/cfd/force/implicit`: with `Ksl` and `uf` written once, LIGGGHTS applies
+/// `Ksl (uf - v)` with the velocity of every step, so the particle relaxes to `uf` in x and
+/// to the terminal velocity `-m g / Ksl` in z (relaxation time m / Ksl = 100 steps, run for
+/// 50 of them), while `dragforce` still adds to it.
+#[test]
+fn implicit_drag_relaxes_to_the_fluid_velocity() {
+    let mut sim = Sim::open();
+    let implicit = COUPLING.replace("couple/cfd/force", "couple/cfd/force/implicit");
+    sim.lmp
+        .commands(&(box_script() + &particles_script(1, 0.5) + &motion_script() + &implicit))
+        .unwrap();
+    let m = particle_mass();
+    let ksl = m / (100.0 * DT);
+    sim.lmp.command("run 0").unwrap();
+    sim.lmp.ksl_mut().unwrap()[0] = ksl;
+    sim.lmp.uf_mut().unwrap()[0] = [0.1, 0.0, 0.0];
+    sim.lmp.dragforce_mut().unwrap()[0] = [0.0, 0.5 * ksl, 0.0];
+    sim.lmp.command("run 5000").unwrap();
+    let v = sim.lmp.v().unwrap()[0];
+    let tail = sim.screen_tail();
+    assert!(rel(v[0], 0.1) < 1e-6, "v_x = {} vs 0.1\n{tail}", v[0]);
+    assert!(
+        rel(v[1], 0.5) < 1e-6,
+        "v_y = {} vs 0.5 (dragforce / Ksl)",
+        v[1]
+    );
+    let terminal = -m * G / ksl;
+    assert!(rel(v[2], terminal) < 1e-6, "v_z = {} vs {terminal}", v[2]);
+}
+
+#[test]
+fn no_implicit_drag_with_the_explicit_force_fix() {
+    let mut sim = coupled_sim(1);
+    let err = sim.lmp.ksl_mut().unwrap_err();
+    assert!(
+        matches!(err, Error::NoImplicitDrag { what: "Ksl" }),
+        "{err}"
+    );
+    let err = sim.lmp.uf_mut().unwrap_err();
+    assert!(matches!(err, Error::NoImplicitDrag { what: "uf" }), "{err}");
+    assert!(
+        err.to_string().contains("couple/cfd/force/implicit"),
+        "{err}"
+    );
+}

@@ -12,10 +12,12 @@ use super::dem::{check_script, preflight, run_init, Dem, ParticleData};
 use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::timers::{Phase, Timers};
-use super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle};
+use super::void_fraction::{
+    locate_periodic, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace,
+};
 use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
 use crate::error::{Error, Result};
-use crate::foam::{Case, CouplingFields};
+use crate::foam::{Case, CouplingFields, Mesh};
 use crate::vof::Porosity;
 
 /// Locates points with OpenFOAM's fvMesh::findCell.
@@ -25,6 +27,30 @@ impl CellLocator for FoamLocator<'_> {
     fn find_cell(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
         self.0.find_cell(p, hint).ok().flatten()
     }
+}
+
+/// The faces of the translational cyclic patches of `mesh`, each seen from its own side,
+/// with the translation of its pair (the partner's face centre minus this one's).
+fn periodic_faces(mesh: &Mesh) -> Vec<PeriodicFace> {
+    let mut faces = Vec::new();
+    for p in &mesh.patches {
+        let Some(cyclic) = p.cyclic.filter(|c| c.parallel) else {
+            continue;
+        };
+        let other = &mesh.patches[cyclic.neighbour_patch];
+        for i in 0..p.size {
+            let (a, b) = (
+                mesh.face_centres[p.start + i],
+                mesh.face_centres[other.start + i],
+            );
+            faces.push(PeriodicFace {
+                cell: p.face_cells[i] as usize,
+                across: cyclic.neighbour_cells[i] as usize,
+                t: [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
+            });
+        }
+    }
+    faces
 }
 
 /// The coupling state of a run.
@@ -152,7 +178,7 @@ impl Coupling {
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
         }
         preflight(&script, &screen)?;
-        let dem = Dem::open(&script, &screen)?;
+        let dem = Dem::open(&script, &screen, info.implicit_drag)?;
         let dem_dt = dem.timestep()?;
         let expect = props.coupling_interval as f64 * dem_dt;
         if ((t.delta_t - expect) / expect).abs() > 1e-9 {
@@ -179,7 +205,8 @@ impl Coupling {
             mesh.cell_volumes.to_vec(),
             &mesh.owner[..mesh.n_internal_faces],
             mesh.neighbour,
-        );
+        )
+        .with_periodic(&periodic_faces(mesh));
         let mut c = Coupling {
             props,
             dem,
@@ -251,19 +278,27 @@ impl Coupling {
         self.located.iter().filter(|p| p.cell.is_some()).count()
     }
 
+    /// The cell of each particle centre; on a periodic mesh a centre beyond a cyclic patch
+    /// (LIGGGHTS wraps its periodic coordinates only when it rebuilds its neighbour lists) is
+    /// taken at its periodic image inside the mesh.
     fn locate(&mut self, case: &Case) -> Result<()> {
         let p = &self.particles;
         self.located.clear();
+        let locator = FoamLocator(case);
         for i in 0..p.id.len() {
             let hint = self.last_cell.get(&p.id[i]).copied();
-            let cell = case.find_cell(p.x[i], hint)?;
-            if let Some(c) = cell {
+            let found = if self.topo.translations.is_empty() {
+                case.find_cell(p.x[i], hint)?.map(|c| (c, p.x[i]))
+            } else {
+                locate_periodic(&locator, &self.topo.translations, p.x[i], hint)
+            };
+            if let Some((c, _)) = found {
                 self.last_cell.insert(p.id[i], c);
             }
             self.located.push(Particle {
-                position: p.x[i],
+                position: found.map_or(p.x[i], |(_, x)| x),
                 radius: p.radius[i],
-                cell,
+                cell: found.map(|(c, _)| c),
             });
         }
         Ok(())
@@ -392,7 +427,7 @@ impl Coupling {
                 cf,
             );
         }
-        self.dem.set_forces(&self.total_force)?;
+        self.dem.set_forces(&self.forces, &self.particle_fluid)?;
         if !lost.is_empty() {
             self.lost_total += lost.len();
             println!(

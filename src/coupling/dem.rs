@@ -8,6 +8,7 @@ use std::process::Command;
 
 use liggghts_bridge::Liggghts;
 
+use super::forces::{FluidAtParticle, ParticleForce};
 use crate::error::{Error, Result};
 
 /// Hidden command-line flag of the solver binary: run a LIGGGHTS script in this process and
@@ -27,6 +28,9 @@ pub struct ScriptInfo {
     pub has_force_fix: bool,
     /// Whether an insertion fix (`insert/...`) may add particles during the run.
     pub has_insertion: bool,
+    /// The force fix is `couple/cfd/force/implicit`: LIGGGHTS computes the drag in every DEM
+    /// step from the particle's drag coefficient and the fluid velocity at the particle.
+    pub implicit_drag: bool,
 }
 
 fn display(p: &Path) -> String {
@@ -47,6 +51,7 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
     let mut has_cfd_fix = false;
     let mut has_force_fix = false;
     let mut has_insertion = false;
+    let mut implicit_drag = false;
     for line in text.lines() {
         let words: Vec<&str> = line
             .split('#')
@@ -64,7 +69,11 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
                     couple_every = words.get(i + 1).and_then(|w| w.parse().ok());
                 }
             }
-            "couple/cfd/force" | "couple/cfd/force/implicit" => has_force_fix = true,
+            "couple/cfd/force" => has_force_fix = true,
+            "couple/cfd/force/implicit" => {
+                has_force_fix = true;
+                implicit_drag = true;
+            }
             style if style.starts_with("insert/") => has_insertion = true,
             _ => {}
         }
@@ -81,6 +90,7 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
         couple_every,
         has_force_fix,
         has_insertion,
+        implicit_drag,
     })
 }
 
@@ -197,6 +207,8 @@ pub fn run_child_body(script: &str, screen: &str, init: bool) -> i32 {
 /// A running LIGGGHTS instance with the coupling fixes.
 pub struct Dem {
     lmp: Liggghts,
+    /// The drag goes to LIGGGHTS as `Ksl` and `uf` (`couple/cfd/force/implicit`).
+    implicit_drag: bool,
     /// The script.
     pub script: PathBuf,
     /// LIGGGHTS' screen output.
@@ -222,12 +234,15 @@ fn dem_error(e: liggghts_bridge::Error) -> Error {
 
 impl Dem {
     /// Load LIGGGHTS, run the script and `run 0` (sets up the dragforce property).
-    pub fn open(script: &Path, screen: &Path) -> Result<Dem> {
+    /// `implicit_drag`: the script's force fix is `couple/cfd/force/implicit`
+    /// ([`ScriptInfo::implicit_drag`]).
+    pub fn open(script: &Path, screen: &Path, implicit_drag: bool) -> Result<Dem> {
         let screen_s = display(screen);
         let mut lmp = Liggghts::open(&["-screen", &screen_s, "-log", "none"]).map_err(dem_error)?;
         load(&mut lmp, script).map_err(dem_error)?;
         Ok(Dem {
             lmp,
+            implicit_drag,
             script: script.to_path_buf(),
             screen: screen.to_path_buf(),
         })
@@ -274,17 +289,42 @@ impl Dem {
         Ok(())
     }
 
-    /// Set the fluid force on every particle (same order as [`Dem::particles`]).
-    pub fn set_forces(&mut self, forces: &[[f64; 3]]) -> Result<()> {
-        let drag = self.lmp.dragforce_mut().map_err(dem_error)?;
-        if drag.len() != forces.len() {
+    /// Set the fluid force on every particle (same order as [`Dem::particles`]): the
+    /// total force as `dragforce`, held over the DEM steps to the next coupling; with the
+    /// implicit drag the drag coefficient as `Ksl` and the fluid velocity at the particle
+    /// as `uf` (LIGGGHTS adds `Ksl (uf - v)` with the velocity of every DEM step) and the
+    /// other forces as `dragforce`.
+    pub fn set_forces(
+        &mut self,
+        forces: &[ParticleForce],
+        fluid: &[FluidAtParticle],
+    ) -> Result<()> {
+        let n = self.lmp.nlocal();
+        if n != forces.len() || n != fluid.len() {
             return Err(Error::Usage(format!(
-                "LIGGGHTS has {} particles, the coupling computed {} forces",
-                drag.len(),
+                "LIGGGHTS has {n} particles, the coupling computed {} forces",
                 forces.len()
             )));
         }
-        drag.copy_from_slice(forces);
+        if !self.implicit_drag {
+            let drag = self.lmp.dragforce_mut().map_err(dem_error)?;
+            for (d, f) in drag.iter_mut().zip(forces) {
+                *d = f.total();
+            }
+            return Ok(());
+        }
+        let other = self.lmp.dragforce_mut().map_err(dem_error)?;
+        for (d, f) in other.iter_mut().zip(forces) {
+            *d = f.other;
+        }
+        let ksl = self.lmp.ksl_mut().map_err(dem_error)?;
+        for (k, f) in ksl.iter_mut().zip(forces) {
+            *k = f.k;
+        }
+        let uf = self.lmp.uf_mut().map_err(dem_error)?;
+        for (u, f) in uf.iter_mut().zip(fluid) {
+            *u = f.u;
+        }
         Ok(())
     }
 

@@ -1,7 +1,7 @@
 //! Divided model: the particle volume split over the cells holding a lattice of sample
 //! points that fills the sphere.
 
-use super::{add_weight, CellLocator, MeshTopology, Particle, VoidFractionModel};
+use super::{add_weight, locate_periodic, CellLocator, MeshTopology, Particle, VoidFractionModel};
 
 /// Sub-volume sampling (CFDEMcoupling's dividedVoidFraction, with a configurable lattice).
 ///
@@ -15,7 +15,8 @@ use super::{add_weight, CellLocator, MeshTopology, Particle, VoidFractionModel};
 /// | N | 1 | 8 | 19 | 32 | 81 | 136 | 280 | 552 | 912 |
 ///
 /// Each sample is located with the [`CellLocator`] (hint: the particle's cell), so a particle
-/// costs N locator calls. A particle's weight in a cell is the fraction of its located
+/// costs N locator calls; a sample beyond a cyclic patch is located at its periodic image
+/// ([`locate_periodic`]). A particle's weight in a cell is the fraction of its located
 /// samples there: samples outside the mesh are dropped and the rest renormalised, so the
 /// mapped volume is always the particle volume (if none is inside, the whole volume goes to
 /// the particle's cell). Once a particle has `max_cells_per_particle` cells, samples in
@@ -63,7 +64,7 @@ impl VoidFractionModel for Divided {
 
     fn weigh(
         &mut self,
-        _topo: &MeshTopology,
+        topo: &MeshTopology,
         locator: &dyn CellLocator,
         particle: &Particle,
         cell: usize,
@@ -74,7 +75,7 @@ impl VoidFractionModel for Divided {
         let mut inside = 0usize;
         for s in &self.samples {
             let q = [0, 1, 2].map(|a| p[a] + r * s[a]);
-            let Some(c) = locator.find_cell(q, Some(cell)) else {
+            let Some((c, _)) = locate_periodic(locator, &topo.translations, q, Some(cell)) else {
                 continue;
             };
             if weights.len() == self.max_cells && !weights.iter().any(|&(w, _)| w == c) {

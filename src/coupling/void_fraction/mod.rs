@@ -15,6 +15,12 @@
 //! Every model conserves volume: the solid volume mapped onto the mesh is the sum of the
 //! volumes of the particles located in it. Particles whose centre is outside the mesh
 //! (`Particle::cell == None`) are skipped and counted in [`Mapping::skipped`].
+//!
+//! Periodic meshes (translational cyclic patches, [`MeshTopology::with_periodic`]): a point
+//! beyond a cyclic patch is looked for at its periodic image inside the mesh
+//! ([`locate_periodic`]), and the porous sphere spreads across the cyclic faces onto the
+//! cells at the other side, measuring distances to their images next to the particle, so a
+//! particle on the periodic plane keeps all its volume.
 
 mod centre;
 mod divided;
@@ -39,6 +45,30 @@ pub struct MeshTopology {
     pub offsets: Vec<usize>,
     /// CSR cell-cell adjacency (across internal faces), ascending per cell.
     pub adjacency: Vec<usize>,
+    /// CSR offsets of the periodic links: the links of cell `c` are
+    /// `periodic[periodic_offsets[c]..periodic_offsets[c + 1]]` (all empty without cyclic
+    /// patches).
+    pub periodic_offsets: Vec<usize>,
+    /// Periodic links (across cyclic faces): the cell at the other side and the shift that
+    /// puts the image of its centre next to this cell (image = centre + shift).
+    pub periodic: Vec<(usize, [f64; 3])>,
+    /// The translations that map the mesh onto itself (both directions of each cyclic
+    /// pair): a point that leaves through one patch of a pair is at `point + translation`
+    /// inside the mesh.
+    pub translations: Vec<[f64; 3]>,
+}
+
+/// A face of a translational cyclic pair seen from one side: `cell` at this side, `across`
+/// at the other, and the translation `t` that takes a point leaving the mesh through this
+/// side back into it (the face centre at the other side minus the face centre here).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeriodicFace {
+    /// The cell at this side.
+    pub cell: usize,
+    /// The cell at the other side.
+    pub across: usize,
+    /// Translation from this side of the pair to the other.
+    pub t: [f64; 3],
 }
 
 impl MeshTopology {
@@ -93,7 +123,52 @@ impl MeshTopology {
             volumes,
             offsets,
             adjacency,
+            periodic_offsets: vec![0; n + 1],
+            periodic: Vec::new(),
+            translations: Vec::new(),
         }
+    }
+
+    /// The topology with the faces of translational cyclic patches, each seen from both
+    /// sides (one entry per side): links between the cells on either side and the mesh's
+    /// translations.
+    ///
+    /// # Panics
+    /// If a face names a cell outside the mesh.
+    pub fn with_periodic(mut self, faces: &[PeriodicFace]) -> Self {
+        let n = self.n_cells();
+        let mut offsets = vec![0usize; n + 1];
+        for f in faces {
+            assert!(
+                f.cell < n && f.across < n,
+                "periodic face names a cell outside the mesh"
+            );
+            offsets[f.cell + 1] += 1;
+        }
+        for c in 0..n {
+            offsets[c + 1] += offsets[c];
+        }
+        let mut fill = offsets.clone();
+        let mut periodic = vec![(0, [0.0; 3]); offsets[n]];
+        for f in faces {
+            periodic[fill[f.cell]] = (f.across, f.t.map(|x| -x));
+            fill[f.cell] += 1;
+        }
+        let mut translations: Vec<[f64; 3]> = Vec::new();
+        for f in faces {
+            let known = translations.iter().any(|t| {
+                let d: f64 = (0..3).map(|i| (t[i] - f.t[i]).powi(2)).sum();
+                let m: f64 = f.t.iter().map(|x| x * x).sum();
+                d <= 1e-12 * m
+            });
+            if !known {
+                translations.push(f.t);
+            }
+        }
+        self.periodic_offsets = offsets;
+        self.periodic = periodic;
+        self.translations = translations;
+        self
     }
 
     /// Number of cells.
@@ -105,6 +180,47 @@ impl MeshTopology {
     pub fn neighbours(&self, c: usize) -> &[usize] {
         &self.adjacency[self.offsets[c]..self.offsets[c + 1]]
     }
+
+    /// The periodic links of cell `c`: (cell across a cyclic face, shift of its image).
+    pub fn periodic_neighbours(&self, c: usize) -> &[(usize, [f64; 3])] {
+        &self.periodic[self.periodic_offsets[c]..self.periodic_offsets[c + 1]]
+    }
+}
+
+/// The cell holding `p`, or, if `p` is outside the mesh, holding its periodic image: `p`
+/// moved by one of the mesh's `translations`, or by two of them (a corner of a mesh
+/// periodic in two directions). Returns the cell and the point inside (`p` or its image);
+/// `None` if neither is in the mesh.
+pub fn locate_periodic(
+    locator: &dyn CellLocator,
+    translations: &[[f64; 3]],
+    p: [f64; 3],
+    hint: Option<usize>,
+) -> Option<(usize, [f64; 3])> {
+    let shifted = |t: [f64; 3]| [p[0] + t[0], p[1] + t[1], p[2] + t[2]];
+    if let Some(c) = locator.find_cell(p, hint) {
+        return Some((c, p));
+    }
+    for t in translations {
+        let q = shifted(*t);
+        if let Some(c) = locator.find_cell(q, hint) {
+            return Some((c, q));
+        }
+    }
+    for (i, a) in translations.iter().enumerate() {
+        for b in &translations[i + 1..] {
+            let t = [a[0] + b[0], a[1] + b[1], a[2] + b[2]];
+            if t == [0.0; 3] {
+                // the two directions of one pair
+                continue;
+            }
+            let q = shifted(t);
+            if let Some(c) = locator.find_cell(q, hint) {
+                return Some((c, q));
+            }
+        }
+    }
+    None
 }
 
 /// Finds the cell holding a point.
@@ -442,6 +558,88 @@ mod tests {
             bad(VoidFractionProps { a: 0.5, ..props }, "divided"),
             "accepted"
         );
+    }
+
+    /// A point beyond the periodic ends is found at its image; beyond a corner of a mesh
+    /// periodic in x and y, by two translations; beyond a non-periodic side, not at all.
+    #[test]
+    fn periodic_points_are_located_at_their_images() {
+        let mesh = BoxMesh::uniform([4, 3, 2], [0.0; 3], [4.0, 3.0, 2.0]);
+        let topo = mesh.topology().with_periodic(&mesh.periodic_faces(&[0, 1]));
+        assert_eq!(topo.translations.len(), 4);
+        let at = |p: [f64; 3]| locate_periodic(&mesh, &topo.translations, p, None);
+        assert_eq!(at([0.5, 0.5, 0.5]), Some((0, [0.5, 0.5, 0.5])));
+        assert_eq!(at([-0.5, 0.5, 0.5]), Some((3, [3.5, 0.5, 0.5])));
+        assert_eq!(
+            at([4.5, 2.5, 1.5]),
+            Some((mesh.index(0, 2, 1), [0.5, 2.5, 1.5]))
+        );
+        assert_eq!(
+            at([-0.5, 3.5, 0.5]),
+            Some((mesh.index(3, 0, 0), [3.5, 0.5, 0.5]))
+        );
+        assert_eq!(at([0.5, 0.5, 2.5]), None);
+        // links: cell 0 sees cell 3 across x and cell (0, 2, 0) across y, shifted next to it
+        let links = topo.periodic_neighbours(0);
+        assert!(links.contains(&(3, [-4.0, 0.0, 0.0])), "{links:?}");
+        assert!(
+            links.contains(&(mesh.index(0, 2, 0), [0.0, -3.0, 0.0])),
+            "{links:?}"
+        );
+        assert!(topo.periodic_neighbours(mesh.index(1, 1, 0)).is_empty());
+    }
+
+    /// Every model on a mesh periodic in x: a particle near or across the periodic plane
+    /// gets the weights of the same particle moved by whole cells into the middle, with the
+    /// cells renumbered by the same move (the periodic plane is invisible), and keeps its
+    /// whole volume.
+    #[test]
+    fn periodic_plane_is_invisible_to_every_model() {
+        let (nx, h) = (10, 0.1);
+        let mesh = BoxMesh::uniform([nx, 6, 6], [0.0; 3], [1.0, 0.6, 0.6]);
+        let topo = mesh.topology().with_periodic(&mesh.periodic_faces(&[0]));
+        let props = VoidFractionProps {
+            a: 3.0,
+            ..VoidFractionProps::default()
+        };
+        let mut rng = Rng::new(7);
+        for name in MODEL_NAMES {
+            let mut model = new_model(name, &props).unwrap();
+            for _ in 0..40 {
+                let r = h * rng.uniform(0.3, 1.2);
+                let x = rng.uniform(-0.5, 0.5) * h;
+                let (y, z) = (rng.uniform(0.2, 0.4), rng.uniform(0.2, 0.4));
+                let (at_plane, cell) = locate_periodic(&mesh, &topo.translations, [x, y, z], None)
+                    .map(|(c, p)| (p, Some(c)))
+                    .unwrap();
+                let near = Particle {
+                    position: at_plane,
+                    radius: r,
+                    cell,
+                };
+                let shift = 5;
+                let middle = mesh.particle([x + shift as f64 * h, y, z], r);
+                let (mut a, mut b) = (Mapping::new(), Mapping::new());
+                model.map(&topo, &mesh, &[near], &mut a);
+                model.map(&topo, &mesh, &[middle], &mut b);
+                let moved = |c: usize| {
+                    let (i, rest) = (c % nx, c - c % nx);
+                    rest + (i + shift) % nx
+                };
+                let mut wa: Vec<(usize, f64)> =
+                    a.weights[0].iter().map(|&(c, w)| (moved(c), w)).collect();
+                let mut wb = b.weights[0].clone();
+                wa.sort_by_key(|&(c, _)| c);
+                wb.sort_by_key(|&(c, _)| c);
+                assert_eq!(wa.len(), wb.len(), "{name}: {wa:?} vs {wb:?}");
+                for ((ca, fa), (cb, fb)) in wa.iter().zip(&wb) {
+                    assert_eq!(ca, cb, "{name}");
+                    assert!((fa - fb).abs() < 1e-12, "{name}: {fa} vs {fb}");
+                }
+                let vp = near.volume();
+                assert!((a.total_solid_volume() - vp).abs() <= 1e-12 * vp, "{name}");
+            }
+        }
     }
 
     #[test]

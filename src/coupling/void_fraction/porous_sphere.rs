@@ -14,7 +14,10 @@ use super::{CellLocator, MeshTopology, Particle, VoidFractionModel};
 /// from, and if no centre is inside (a small particle, a close to 1) the whole volume goes
 /// to the particle's cell, as in the centre model. No locator calls: the cost per particle is
 /// the cells inside plus the ring around them that is tested and rejected, times their faces
-/// (about 33 + 55 cells at a = 4, SR = 1).
+/// (about 33 + 55 cells at a = 4, SR = 1). On a periodic mesh the fill also crosses the
+/// cyclic faces ([`MeshTopology::periodic_neighbours`]); a cell reached that way is tested
+/// with the image of its centre next to the particle (each cell is taken once, by the
+/// shortest path in face hops).
 ///
 /// Cap: once `max_cells_per_particle` cells are taken the fill stops; the cells kept are the
 /// first in breadth-first order (fewest face hops from the particle's cell, so roughly the
@@ -30,8 +33,9 @@ pub struct PorousSphere {
     seen: Vec<u32>,
     /// Current pass.
     pass: u32,
-    /// Flood-fill queue.
-    queue: Vec<usize>,
+    /// Flood-fill queue: cells and the shift of their images (non-zero once the fill has
+    /// crossed a cyclic face).
+    queue: Vec<(usize, [f64; 3])>,
 }
 
 impl PorousSphere {
@@ -74,20 +78,23 @@ impl VoidFractionModel for PorousSphere {
         let pass = self.next_pass(topo.n_cells());
         let reach2 = (self.a * particle.radius).powi(2);
         let p = particle.position;
-        let inside = |c: usize| {
+        let inside = |c: usize, shift: [f64; 3]| {
             let x = topo.centres[c];
-            (0..3).map(|i| (x[i] - p[i]).powi(2)).sum::<f64>() <= reach2
+            (0..3)
+                .map(|i| (x[i] + shift[i] - p[i]).powi(2))
+                .sum::<f64>()
+                <= reach2
         };
         let mut capped = false;
         let mut total = 0.0;
         self.queue.clear();
-        self.queue.push(cell);
+        self.queue.push((cell, [0.0; 3]));
         self.seen[cell] = pass;
         let mut head = 0;
         while head < self.queue.len() {
-            let c = self.queue[head];
+            let (c, shift) = self.queue[head];
             head += 1;
-            if inside(c) {
+            if inside(c, shift) {
                 if weights.len() == self.max_cells {
                     capped = true;
                     break;
@@ -100,7 +107,13 @@ impl VoidFractionModel for PorousSphere {
             for &nb in topo.neighbours(c) {
                 if self.seen[nb] != pass {
                     self.seen[nb] = pass;
-                    self.queue.push(nb);
+                    self.queue.push((nb, shift));
+                }
+            }
+            for &(nb, s) in topo.periodic_neighbours(c) {
+                if self.seen[nb] != pass {
+                    self.seen[nb] = pass;
+                    self.queue.push((nb, [0, 1, 2].map(|i| shift[i] + s[i])));
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! Test support: a structured box mesh with OpenFOAM's cell and face ordering, its cell
 //! locator, exact sphere-cell overlap volumes and a small deterministic random generator.
 
-use super::{CellLocator, MeshTopology, Particle};
+use super::{CellLocator, MeshTopology, Particle, PeriodicFace};
 
 /// An nx * ny * nz box mesh with cells numbered x fastest, then y, then z (as blockMesh
 /// numbers them).
@@ -99,6 +99,41 @@ impl BoxMesh {
             }
         }
         MeshTopology::new(centres, volumes, &owner, &neighbour)
+    }
+
+    /// The faces of cyclic pairs joining the two ends of the mesh along each of `axes`,
+    /// each seen from both sides (as the coupling builds them from the cyclic patches).
+    pub fn periodic_faces(&self, axes: &[usize]) -> Vec<PeriodicFace> {
+        let n = self.n();
+        let mut faces = Vec::new();
+        for &a in axes {
+            let length = self.nodes[a][n[a]] - self.nodes[a][0];
+            let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+            for u in 0..n[b] {
+                for v in 0..n[c] {
+                    let cell_at = |m: usize| {
+                        let mut ijk = [0; 3];
+                        (ijk[a], ijk[b], ijk[c]) = (m, u, v);
+                        self.index(ijk[0], ijk[1], ijk[2])
+                    };
+                    let (lo, hi) = (cell_at(0), cell_at(n[a] - 1));
+                    let mut t = [0.0; 3];
+                    t[a] = length;
+                    // leaving through the low end re-enters at the high end, and back
+                    faces.push(PeriodicFace {
+                        cell: lo,
+                        across: hi,
+                        t,
+                    });
+                    faces.push(PeriodicFace {
+                        cell: hi,
+                        across: lo,
+                        t: t.map(|x| -x),
+                    });
+                }
+            }
+        }
+        faces
     }
 
     /// A particle at `position` with its located cell.
