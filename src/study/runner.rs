@@ -289,9 +289,11 @@ pub fn run_all(
 ) -> Vec<(usize, Outcome)> {
     let bar = ProgressBar::new(todo.len() as u64);
     bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} variants (eta {eta})  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} variants (eta {eta})  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
     );
     let queue: Mutex<std::collections::VecDeque<&Variant>> = Mutex::new(todo.iter().collect());
     let running: Mutex<Vec<String>> = Mutex::new(Vec::new());
