@@ -14,9 +14,7 @@
 
 mod common;
 
-use cfdem_vof::post::case::Case;
 use cfdem_vof::post::check::TolSpec;
-use cfdem_vof::post::metrics::compare_cases;
 use common::*;
 use std::path::Path;
 
@@ -43,20 +41,7 @@ fn check_against_interfoam(dir: &Path, name: &str, label: &str, edits: &[Edit]) 
         edit(&ours, file, from, to);
     }
     mesh_and_set_fields(&ours);
-    copy_dir(&ours, &reference);
-    set_application(&reference, "interFoam");
-    run_ok(&reference, "interFoam", &[]);
-    run_ok(&ours, solver().to_str().unwrap(), &[]);
-    write_cell_geometry(&ours);
-    let case = Case::open(&ours).unwrap();
-    let geometry = case.geometry().unwrap();
-    let cmp = compare_cases(
-        &case,
-        &Case::open(&reference).unwrap(),
-        "alpha.water",
-        &geometry,
-    )
-    .unwrap();
+    let cmp = run_against_interfoam(&ours, &reference);
     println!("{label}:\n{}", cmp.table());
     assert_eq!(cmp.rows.len(), 7, "{label}: write times 0, 0.05, ..., 0.3");
     let all = TolSpec {

@@ -7,30 +7,9 @@
 
 mod common;
 
-use cfdem_vof::post::case::Case;
 use cfdem_vof::post::check::TolSpec;
-use cfdem_vof::post::metrics::{compare_cases, FieldComparison};
 use common::*;
 use std::path::Path;
-
-/// Copies the prepared case `ours` to `reference`, runs it with interFoam and `ours` with
-/// cfdemSolverVOF, and compares their alpha.water at every write time.
-fn run_against_interfoam(ours: &Path, reference: &Path) -> FieldComparison {
-    copy_dir(ours, reference);
-    set_application(ours, "cfdemSolverVOF");
-    run_ok(reference, "interFoam", &[]);
-    run_ok(ours, solver().to_str().unwrap(), &[]);
-    write_cell_geometry(ours);
-    let case = Case::open(ours).unwrap();
-    let geometry = case.geometry().unwrap();
-    compare_cases(
-        &case,
-        &Case::open(reference).unwrap(),
-        "alpha.water",
-        &geometry,
-    )
-    .unwrap()
-}
 
 #[test]
 fn dam_break_matches_interfoam() {

@@ -6,9 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use cfdem_vof::post::case::Case;
 use cfdem_vof::post::check::TolSpec;
-use cfdem_vof::post::metrics::compare_cases;
 use common::*;
 
 const UPSTREAM: &str =
@@ -22,20 +20,7 @@ fn ras_dam_break_matches_interfoam() {
     copy_dir(Path::new(UPSTREAM), &ours);
     mesh_and_set_fields(&ours);
     set_entry(&ours.join("system/controlDict"), "endTime", "0.2");
-    copy_dir(&ours, &reference);
-    set_application(&ours, "cfdemSolverVOF");
-    run_ok(&reference, "interFoam", &[]);
-    run_ok(&ours, solver().to_str().unwrap(), &[]);
-    write_cell_geometry(&ours);
-    let case = Case::open(&ours).unwrap();
-    let geometry = case.geometry().unwrap();
-    let cmp = compare_cases(
-        &case,
-        &Case::open(&reference).unwrap(),
-        "alpha.water",
-        &geometry,
-    )
-    .unwrap();
+    let cmp = run_against_interfoam(&ours, &reference);
     let mean = cmp.check_mean(TolSpec {
         tol: 1e-4,
         t_max: None,

@@ -282,15 +282,18 @@ impl Mules {
                     self.lambda[patch.faces()].iter_mut().for_each(|l| *l = 0.0);
                     continue;
                 }
+                // the limiter of the cell next to boundary face f (the i-th of the patch)
+                let bound = |i: usize, f: usize| {
+                    let cell = patch.face_cells[i] as usize;
+                    if phi_corr[f] > 0.0 {
+                        lambdap[cell]
+                    } else {
+                        lambdam[cell]
+                    }
+                };
                 if *limit == PatchLimit::Cyclic {
                     for (i, f) in patch.faces().enumerate() {
-                        let cell = patch.face_cells[i] as usize;
-                        let bound = if phi_corr[f] > 0.0 {
-                            lambdap[cell]
-                        } else {
-                            lambdam[cell]
-                        };
-                        self.lambda[f] = self.lambda[f].min(bound);
+                        self.lambda[f] = self.lambda[f].min(bound(i, f));
                     }
                     continue;
                 }
@@ -298,13 +301,7 @@ impl Mules {
                 for (i, f) in patch.faces().enumerate() {
                     // Limit outlet faces only
                     if phi[f] + phi_corr[f] > SMALL * SMALL {
-                        let cell = patch.face_cells[i] as usize;
-                        let bound = if phi_corr[f] > 0.0 {
-                            lambdap[cell]
-                        } else {
-                            lambdam[cell]
-                        };
-                        self.lambda[f] = self.lambda[f].min(bound);
+                        self.lambda[f] = self.lambda[f].min(bound(i, f));
                     }
                 }
             }

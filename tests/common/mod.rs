@@ -138,3 +138,27 @@ pub fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
         .collect();
     (names, rows)
 }
+
+/// Copies the prepared case `ours` to `reference`, runs the copy with interFoam and `ours`
+/// with cfdemSolverVOF, and compares their alpha.water at every write time.
+pub fn run_against_interfoam(
+    ours: &Path,
+    reference: &Path,
+) -> cfdem_vof::post::metrics::FieldComparison {
+    use cfdem_vof::post::case::Case;
+    copy_dir(ours, reference);
+    set_application(reference, "interFoam");
+    set_application(ours, "cfdemSolverVOF");
+    run_ok(reference, "interFoam", &[]);
+    run_ok(ours, solver().to_str().unwrap(), &[]);
+    write_cell_geometry(ours);
+    let case = Case::open(ours).unwrap();
+    let geometry = case.geometry().unwrap();
+    cfdem_vof::post::metrics::compare_cases(
+        &case,
+        &Case::open(reference).unwrap(),
+        "alpha.water",
+        &geometry,
+    )
+    .unwrap()
+}
