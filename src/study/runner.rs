@@ -159,6 +159,19 @@ fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<f64, St
         .stdout(out)
         .stderr(err)
         .process_group(0);
+    // If the study itself is killed (SIGKILL, a lost terminal), its commands must not go on
+    // writing into variant folders that the next run re-creates: they get SIGTERM when the
+    // study's thread that started them exits.
+    // SAFETY: prctl(2) is async-signal-safe and touches no memory of the parent; this runs in
+    // the forked child before exec.
+    unsafe {
+        command.pre_exec(|| {
+            if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
     let mut guard = RUNNING
         .lock()
         .map_err(|_| "internal: lock poisoned".to_string())?;
