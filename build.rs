@@ -138,8 +138,13 @@ fn main() {
         src.join("OpenFOAM/lnInclude").display()
     );
 
+    // A hash of the shim's sources, compiled into the shim and into the solver: a shim built
+    // from other sources (an old copy next to the executable) is refused at load time.
+    let abi = shim_abi();
+    println!("cargo:rustc-env=CFDEM_SHIM_ABI={abi}");
     let mut build = cc::Build::new();
     build
+        .define("CFDEM_SHIM_ABI", format!("\"{abi}\"").as_str())
         .cpp(true)
         .file("foam-lib/foam_shim.C")
         .include("foam-lib")
@@ -220,4 +225,17 @@ fn main() {
         "cargo:rustc-env=CFDEM_LIGGGHTS_DEB={}",
         package_version("libliggghts-dev")
     );
+}
+
+/// FNV-1a hash (hex) of foam-lib/foam_shim.h and foam_shim.C.
+fn shim_abi() -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for f in ["foam-lib/foam_shim.h", "foam-lib/foam_shim.C"] {
+        let bytes = std::fs::read(f).unwrap_or_else(|e| fail(&format!("cannot read {f}: {e}")));
+        for b in bytes {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
 }

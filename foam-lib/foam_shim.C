@@ -223,6 +223,11 @@ const char* foam_last_error(void)
     return lastError.c_str();
 }
 
+const char* foam_shim_abi(void)
+{
+    return CFDEM_SHIM_ABI;
+}
+
 const char* foam_version(void)
 {
     // Debian's build leaves the version string empty: fall back to the API level.

@@ -89,6 +89,9 @@ typedef struct FoamTimeInfo {
 const char* foam_last_error(void);
 /* OpenFOAM version and build strings, e.g. "v1912" and its build tag. */
 const char* foam_version(void);
+/* A hash of the shim's sources (set by build.rs): the solver refuses a shim built from other
+   sources than its own bindings, whose structures may differ. */
+const char* foam_shim_abi(void);
 const char* foam_build(void);
 
 /* Open a case as interFoam does: argv as on an OpenFOAM command line (-case DIR ...).

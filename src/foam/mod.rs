@@ -56,7 +56,19 @@ pub fn load() -> Result<()> {
             // SAFETY: loading the shim runs OpenFOAM's static initialisers, which only read
             // the environment and etc files; the library stays loaded for the process.
             match unsafe { ffi::FoamShim::new(c) } {
-                Ok(lib) => return Ok(lib),
+                Ok(lib) => {
+                    // SAFETY: returns a static NUL-terminated string of the shim.
+                    let abi = unsafe { cstr(lib.foam_shim_abi()) };
+                    if abi == env!("CFDEM_SHIM_ABI") {
+                        return Ok(lib);
+                    }
+                    errors.push(format!(
+                        "{}: built from other shim sources (abi {abi}, this solver needs {}): \
+                         remove it or copy the libcfdem_foam_shim.so of this build next to the solver",
+                        c.display(),
+                        env!("CFDEM_SHIM_ABI")
+                    ));
+                }
                 Err(e) => errors.push(format!("{}: {e}", c.display())),
             }
         }
