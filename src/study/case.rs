@@ -450,3 +450,76 @@ pub fn prepare_variant(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SCRIPT: &str =
+        "# settling\nvariable dp equal 0.001   # diameter\nvariable r equal ${dp}/2\n\
+                          timestep        1e-6\nfix cfd all couple/cfd couple_every 100 mpi\n\
+                          # timestep 5 in a comment\n";
+
+    #[test]
+    fn liggghts_variables_and_command_arguments() {
+        let at = |name: &str| -> Vec<&str> {
+            liggghts_values(SCRIPT, name)
+                .into_iter()
+                .map(|r| &SCRIPT[r])
+                .collect()
+        };
+        assert_eq!(at("dp"), ["0.001"]);
+        assert_eq!(at("timestep"), ["1e-6"]);
+        assert_eq!(at("couple_every"), ["100"]);
+        assert!(at("rho").is_empty());
+        // `r` is a variable with a formula: its value is the formula's text
+        assert_eq!(at("r"), ["${dp}/2"]);
+        assert_eq!(liggghts_names(SCRIPT), ["dp", "r"]);
+    }
+
+    #[test]
+    fn sets_liggghts_targets_in_the_scripts_of_the_case() {
+        let dir = tempfile::tempdir().unwrap();
+        let case = dir.path().join("CFD");
+        std::fs::create_dir_all(case.join("constant")).unwrap();
+        std::fs::create_dir_all(dir.path().join("DEM")).unwrap();
+        std::fs::write(
+            case.join("constant/couplingProperties"),
+            "FoamFile { object couplingProperties; }\nliggghtsScript \"../DEM/in.run\";\n",
+        )
+        .unwrap();
+        std::fs::write(dir.path().join("DEM/in.run"), SCRIPT).unwrap();
+        apply(
+            &case,
+            &Target::Liggghts("timestep".into()),
+            &NewValue::Number(2e-6),
+        )
+        .unwrap();
+        apply(
+            &case,
+            &Target::Liggghts("couple_every".into()),
+            &NewValue::Integer(50),
+        )
+        .unwrap();
+        let text = std::fs::read_to_string(dir.path().join("DEM/in.run")).unwrap();
+        assert!(
+            text.contains("timestep        2e-6\n") && text.contains("couple_every 50 mpi"),
+            "{text}"
+        );
+        assert!(text.contains("# timestep 5 in a comment"));
+        let e = apply(
+            &case,
+            &Target::Liggghts("dp".into()),
+            &NewValue::Text("big".into()),
+        )
+        .unwrap_err();
+        assert!(e.1.contains("does not fit"), "{e:?}");
+        let e = apply(
+            &case,
+            &Target::Liggghts("nope".into()),
+            &NewValue::Integer(1),
+        )
+        .unwrap_err();
+        assert!(e.1.contains("variables there: dp, r"), "{e:?}");
+    }
+}

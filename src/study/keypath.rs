@@ -473,6 +473,11 @@ impl<'a> Parser<'a> {
                     self.pos += 1;
                     continue;
                 }
+                // a file whose body is a list (particle positions: `N ( ... )`): no entries
+                Some(b'(') if !inner => {
+                    self.item()?;
+                    continue;
+                }
                 _ => {}
             }
             let start = self.pos;
@@ -498,6 +503,11 @@ impl<'a> Parser<'a> {
                         entries,
                     },
                 ));
+                continue;
+            }
+            if !inner && crate::dict::parse_label(&key_text).is_some() && self.peek() == Some(b'(')
+            {
+                // the count of a top-level list
                 continue;
             }
             if key_text.starts_with('$') {
@@ -599,6 +609,24 @@ impl<'a> Parser<'a> {
                     }
                 }
                 Err(format!("line {}: unterminated string", self.line()))
+            }
+            Some(b'$') if self.text[self.pos..].starts_with("${") => {
+                // scoped macro `${..master.patchFields}`, nested `${_${FOAM_EXECUTABLE}}`
+                let mut depth = 0;
+                for (k, c) in self.text[self.pos..].char_indices() {
+                    match c {
+                        '{' => depth += 1,
+                        '}' => {
+                            depth -= 1;
+                            if depth == 0 {
+                                self.pos += k + 1;
+                                return Ok(start..self.pos);
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                Err(format!("line {}: `${{` without `}}`", self.line()))
             }
             Some(b'#') if self.text[self.pos..].starts_with("#{") => {
                 let end = self.text[self.pos..]
@@ -726,5 +754,54 @@ flag on;
         let e = set(BLOCK_MESH, &["dp"], &NewValue::Text("big".into())).unwrap_err();
         assert!(e.contains("a number"), "{e}");
         assert!(set(BLOCK_MESH, &["blocks", "9"], &NewValue::Integer(1)).is_err());
+    }
+}
+
+#[cfg(test)]
+mod upstream {
+    /// Every dictionary of OpenFOAM's installed tutorials parses (the study must
+    /// read upstream cases copied unchanged); skipped where openfoam-examples is missing.
+    #[test]
+    fn parses_the_upstream_tutorial_dictionaries() {
+        let root = std::path::Path::new("/usr/share/doc/openfoam-examples/examples");
+        if !root.is_dir() {
+            eprintln!("skipped: {} not installed", root.display());
+            return;
+        }
+        let mut stack = vec![root.to_path_buf()];
+        let (mut parsed, mut failed) = (0, Vec::new());
+        while let Some(d) = stack.pop() {
+            for e in std::fs::read_dir(&d).unwrap().flatten() {
+                let p = e.path();
+                if p.is_dir() {
+                    // meshes and fields are data, not dictionaries to edit
+                    if !p.ends_with("polyMesh") {
+                        stack.push(p);
+                    }
+                    continue;
+                }
+                let in_dict_dir = ["system", "constant"]
+                    .iter()
+                    .any(|s| p.parent().is_some_and(|q| q.ends_with(s)));
+                let Ok(text) = std::fs::read_to_string(&p) else {
+                    continue;
+                };
+                if !in_dict_dir || !text.contains("FoamFile") {
+                    continue;
+                }
+                match super::keys(&text, &[]) {
+                    Ok(_) => parsed += 1,
+                    Err(e) => failed.push(format!("{}: {e}", p.display())),
+                }
+            }
+        }
+        assert!(parsed > 100, "only {parsed} dictionaries found");
+        assert!(
+            failed.is_empty(),
+            "{} of {} failed:\n{}",
+            failed.len(),
+            parsed + failed.len(),
+            failed.join("\n")
+        );
     }
 }
