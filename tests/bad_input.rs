@@ -54,13 +54,6 @@ fn check_bad(edit: impl FnOnce(&Path), expect: &[&str]) {
     );
 }
 
-fn edit_file(case: &Path, file: &str, from: &str, to: &str) {
-    let p = case.join(file);
-    let text = std::fs::read_to_string(&p).unwrap();
-    assert!(text.contains(from), "{file} contains `{from}`");
-    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-}
-
 #[test]
 fn missing_case_folder() {
     let tmp = tempfile::tempdir().unwrap();
@@ -87,7 +80,7 @@ fn missing_field_file() {
 fn malformed_dictionary_entry() {
     check_bad(
         |c| {
-            edit_file(
+            edit(
                 c,
                 "system/fvSolution",
                 "nAlphaCorr      2;",
@@ -102,7 +95,7 @@ fn malformed_dictionary_entry() {
 fn malformed_control_dict_entry() {
     check_bad(
         |c| {
-            edit_file(
+            edit(
                 c,
                 "system/controlDict",
                 "deltaT          0.001;",
@@ -116,7 +109,7 @@ fn malformed_control_dict_entry() {
 #[test]
 fn missing_alpha_control_key() {
     check_bad(
-        |c| edit_file(c, "system/fvSolution", "nLimiterIter    5;", ""),
+        |c| edit(c, "system/fvSolution", "nLimiterIter    5;", ""),
         &["system/fvSolution", "nLimiterIter", "add `nLimiterIter"],
     );
 }
@@ -124,7 +117,7 @@ fn missing_alpha_control_key() {
 #[test]
 fn missing_max_alpha_co() {
     check_bad(
-        |c| edit_file(c, "system/controlDict", "maxAlphaCo      1;", ""),
+        |c| edit(c, "system/controlDict", "maxAlphaCo      1;", ""),
         &["system/controlDict", "maxAlphaCo"],
     );
 }
@@ -133,7 +126,7 @@ fn missing_max_alpha_co() {
 fn unsupported_alpha_boundary_condition() {
     check_bad(
         |c| {
-            edit_file(
+            edit(
                 c,
                 "0/alpha.water",
                 "type            zeroGradient;",
@@ -152,7 +145,7 @@ fn unsupported_alpha_boundary_condition() {
 #[test]
 fn unsupported_alpha_scheme() {
     check_bad(
-        |c| edit_file(c, "system/fvSchemes", "Gauss vanLeer", "Gauss upwind"),
+        |c| edit(c, "system/fvSchemes", "Gauss vanLeer", "Gauss upwind"),
         &["system/fvSchemes", "div(phi,alpha)", "Gauss upwind"],
     );
 }

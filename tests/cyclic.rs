@@ -18,17 +18,6 @@ use cfdem_vof::post::check::TolSpec;
 use common::*;
 use std::path::Path;
 
-/// Replace `from` by `to` in a case file (the lines edited are unique).
-fn edit(case: &Path, file: &str, from: &str, to: &str) {
-    let p = case.join(file);
-    let text = std::fs::read_to_string(&p).unwrap();
-    assert!(text.contains(from), "{file} contains `{from}`");
-    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-}
-
-/// One edit of a case file: (file, text, replacement).
-type Edit = (&'static str, &'static str, &'static str);
-
 /// Copies tests/cases/`name` to `dir`/ours and `dir`/interFoam with `edits`, runs both
 /// solvers and checks alpha.water at every write time (0, 0.05, ..., 0.3 s): mean |d alpha|
 /// <= 1e-9, liquid volume within 1e-12 of interFoam's, and the excursion out of [0, 1]
@@ -63,35 +52,10 @@ fn check_against_interfoam(dir: &Path, name: &str, label: &str, edits: &[Edit]) 
 fn periodic_drop_matches_interfoam() {
     let variants: &[(&str, &[Edit])] = &[
         ("MULESCorr, 2 correctors", &[]),
-        (
-            "explicit MULES, 2 sub-cycles",
-            &[
-                (
-                    "system/fvSolution",
-                    "MULESCorr       yes;",
-                    "MULESCorr       no;",
-                ),
-                (
-                    "system/fvSolution",
-                    "nAlphaSubCycles 1;",
-                    "nAlphaSubCycles 2;",
-                ),
-            ],
-        ),
+        ("explicit MULES, 2 sub-cycles", EXPLICIT_MULES_2_SUBCYCLES),
         (
             "nLimiterIter 3, div(phirb,alpha) Gauss vanLeer",
-            &[
-                (
-                    "system/fvSolution",
-                    "nLimiterIter    5;",
-                    "nLimiterIter    3;",
-                ),
-                (
-                    "system/fvSchemes",
-                    "div(phirb,alpha) Gauss linear;",
-                    "div(phirb,alpha) Gauss vanLeer;",
-                ),
-            ],
+            LIMITER_3_VANLEER,
         ),
     ];
     let tmp = tempfile::tempdir().unwrap();

@@ -9,7 +9,6 @@ mod common;
 
 use cfdem_vof::post::check::TolSpec;
 use common::*;
-use std::path::Path;
 
 #[test]
 fn dam_break_matches_interfoam() {
@@ -63,37 +62,12 @@ fn dam_break_matches_interfoam() {
     assert!((ours_worst - ref_worst).abs() <= 1e-6);
 }
 
-/// Replace `from` by `to` in a case file (the upstream lines are unique).
-fn edit(case: &Path, file: &str, from: &str, to: &str) {
-    let p = case.join(file);
-    let text = std::fs::read_to_string(&p).unwrap();
-    assert!(text.contains(from), "{file} contains `{from}`");
-    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
-}
-
-/// One edit of a case file: (file, upstream text, replacement).
-type Edit = (&'static str, &'static str, &'static str);
-
 /// The alpha controls of fvSolution and the phirb scheme, each variant against interFoam
 /// with the same settings, to 0.2 s: mean |d alpha| <= 1e-4 at every write time.
 #[test]
 fn dam_break_alpha_controls_match_interfoam() {
     let variants: &[(&str, &[Edit])] = &[
-        (
-            "explicit MULES, 2 sub-cycles",
-            &[
-                (
-                    "system/fvSolution",
-                    "MULESCorr       yes;",
-                    "MULESCorr       no;",
-                ),
-                (
-                    "system/fvSolution",
-                    "nAlphaSubCycles 1;",
-                    "nAlphaSubCycles 2;",
-                ),
-            ],
-        ),
+        ("explicit MULES, 2 sub-cycles", EXPLICIT_MULES_2_SUBCYCLES),
         (
             "MULESCorr, 3 sub-cycles, 1 corrector, cAlpha 0.5",
             &[
@@ -116,18 +90,7 @@ fn dam_break_alpha_controls_match_interfoam() {
         ),
         (
             "nLimiterIter 3, div(phirb,alpha) Gauss vanLeer",
-            &[
-                (
-                    "system/fvSolution",
-                    "nLimiterIter    5;",
-                    "nLimiterIter    3;",
-                ),
-                (
-                    "system/fvSchemes",
-                    "div(phirb,alpha) Gauss linear;",
-                    "div(phirb,alpha) Gauss vanLeer;",
-                ),
-            ],
+            LIMITER_3_VANLEER,
         ),
         (
             "fixedValue alpha on the left wall",

@@ -162,3 +162,42 @@ pub fn run_against_interfoam(
     )
     .unwrap()
 }
+
+/// Replace `from` by `to` in a case file (the lines edited are unique).
+pub fn edit(case: &Path, file: &str, from: &str, to: &str) {
+    let p = case.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    assert!(text.contains(from), "{file} contains `{from}`");
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+}
+
+/// One edit of a case file: (file, text, replacement).
+pub type Edit = (&'static str, &'static str, &'static str);
+
+/// Explicit MULES (MULESCorr no) with 2 alpha sub-cycles, from interFoam's damBreak settings.
+pub const EXPLICIT_MULES_2_SUBCYCLES: &[Edit] = &[
+    (
+        "system/fvSolution",
+        "MULESCorr       yes;",
+        "MULESCorr       no;",
+    ),
+    (
+        "system/fvSolution",
+        "nAlphaSubCycles 1;",
+        "nAlphaSubCycles 2;",
+    ),
+];
+
+/// 3 limiter iterations and vanLeer for div(phirb,alpha), from damBreak's 5 and linear.
+pub const LIMITER_3_VANLEER: &[Edit] = &[
+    (
+        "system/fvSolution",
+        "nLimiterIter    5;",
+        "nLimiterIter    3;",
+    ),
+    (
+        "system/fvSchemes",
+        "div(phirb,alpha) Gauss linear;",
+        "div(phirb,alpha) Gauss vanLeer;",
+    ),
+];
