@@ -68,7 +68,7 @@ pub struct CouplingProperties {
     pub use_ddt_voidfraction: bool,
 }
 
-const VOID_FRACTION_MODELS: &[&str] = &["centre", "divided", "porousSphere", "bigParticle"];
+const VOID_FRACTION_MODELS: &[&str] = void_fraction::MODEL_NAMES;
 const FORCE_MODELS: &[&str] = &MODEL_NAMES;
 
 /// Top-level keys the file may hold.
@@ -222,7 +222,13 @@ impl CouplingProperties {
         let props_dict = format!("{vf_name}Props");
         r.check_keys(
             &props_dict,
-            &["alphaMin", "a", "maxCellsPerParticle", "subSamples"],
+            &[
+                "alphaMin",
+                "a",
+                "maxCellsPerParticle",
+                "subSamples",
+                "order",
+            ],
         )?;
         let sub = |k: &str| format!("{props_dict}/{k}");
         let alpha_min = r.scalar(&sub("alphaMin"), Some(0.3), "0.3")?;
@@ -237,10 +243,20 @@ impl CouplingProperties {
         let a = r.scalar(&sub("a"), Some(1.0), "4")?;
         let max_cells = r.scalar(&sub("maxCellsPerParticle"), Some(1000.0), "1000")?;
         let sub_samples = r.scalar(&sub("subSamples"), Some(4.0), "4")?;
+        let order = r.scalar(&sub("order"), Some(2.0), "2")?;
+        if order.fract() != 0.0 {
+            return Err(Error::input(
+                FILE,
+                &sub("order"),
+                format!("must be 1 or 2, found {order}"),
+                "use `order 2;` (quadratic) or `order 1;` (tent)",
+            ));
+        }
         let vf_props = VoidFractionProps {
             a,
             max_cells_per_particle: max_cells.max(1.0) as usize,
             sub_samples: sub_samples.max(1.0) as usize,
+            order: order.max(0.0) as usize,
         };
         let void_fraction = void_fraction::new_model(&vf_name, &vf_props).map_err(|e| {
             Error::input(

@@ -16,6 +16,11 @@ its data is missing (a missing series prints FAIL).
                         of 10 consecutive steps of the standard deviation of p_rgh
                         (postProcessing/probes/0/p_rgh), against 5 % of rho_w g H_bed,
                         H_bed = the block's height (--bed-height).
+  CHECK pRghStepNoise   the same windows, the standard deviation of the 9 step-to-step
+                        changes of p_rgh in each: the step-to-step swings (the issue's
+                        6-10 kPa), without the smooth change of the pressure over the window
+                        (a steady ramp of r Pa per step gives 0 here and r sqrt(33/4) =
+                        2.87 r in pRghSteadiness); same limit.
   INFO  solidVolume     max_t |sum (1 - eps_f) V - N Vp| / (N Vp): what the mapping's
                         clipping at alphaMin removes (with or without smoothing).
   INFO  maxFluidForce   the largest fluid force on a grain over its weight rho_p Vp g.
@@ -119,6 +124,7 @@ if probes:
         series.append(list(map(float, l.split())))
     n_probes = len(series[0]) - 1
     worst, where = 0.0, (0, 0.0)
+    noise, noise_where = 0.0, (0, 0.0)
     jumps = 0.0
     for p in range(n_probes):
         x = [s[p + 1] for s in series]
@@ -126,13 +132,20 @@ if probes:
             sd = statistics.pstdev(x[i:i + a.window])
             if sd > worst:
                 worst, where = sd, (p, series[i][0])
+            w = x[i:i + a.window]
+            sdd = statistics.pstdev([w[k + 1] - w[k] for k in range(len(w) - 1)])
+            if sdd > noise:
+                noise, noise_where = sdd, (p, series[i][0])
         jumps = max(jumps, max(abs(x[i + 1] - x[i]) for i in range(len(x) - 1)))
     check("pRghSteadiness", worst, f"{limit:.6g}", "(below)", worst < limit)
     emit(f"INFO pRghSteadiness worstWindow probe={where[0]} start={where[1]:.6g} s "
          f"largestStepJump={jumps:.6g} Pa limit=0.05*rho_w*g*H_bed={limit:.6g} Pa "
          f"(H_bed={a.bed_height} m)")
+    check("pRghStepNoise", noise, f"{limit:.6g}", "(below)", noise < limit)
+    emit(f"INFO pRghStepNoise worstWindow probe={noise_where[0]} start={noise_where[1]:.6g} s")
 else:
     check("pRghSteadiness", None, f"{limit:.6g}", "(below)", False)
+    check("pRghStepNoise", None, f"{limit:.6g}", "(below)", False)
 
 smoothing_on = re.search(r"^Coupling:.*smoothingModel constDiffSmoothing", log, re.M) is not None
 sm = [float(x) for x in re.findall(r"^smoothing .*kept to " + num, log, re.M)]

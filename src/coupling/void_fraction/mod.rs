@@ -11,6 +11,7 @@
 //! | `centre` | `centre.rs` | the whole volume to the cell holding the centre |
 //! | `divided` | `divided.rs` | split over the cells holding a lattice of sample points |
 //! | `porousSphere` (`bigParticle`) | `porous_sphere.rs` | spread over the cells whose centres lie in a sphere of diameter a d_p |
+//! | `bSpline` | `b_spline.rs` | spread with B-spline weights of the cell centres (continuous in time) |
 //!
 //! Every model conserves volume: the solid volume mapped onto the mesh is the sum of the
 //! volumes of the particles located in it. Particles whose centre is outside the mesh
@@ -22,12 +23,14 @@
 //! cells at the other side, measuring distances to their images next to the particle, so a
 //! particle on the periodic plane keeps all its volume.
 
+mod b_spline;
 mod centre;
 mod divided;
 mod porous_sphere;
 #[cfg(test)]
 mod test_mesh;
 
+pub use b_spline::BSpline;
 pub use centre::Centre;
 pub use divided::Divided;
 pub use porous_sphere::PorousSphere;
@@ -364,22 +367,32 @@ pub struct VoidFractionProps {
     /// Divided: sample points per particle diameter of the cubic sample lattice (>= 1);
     /// see [`Divided`] for the number of samples.
     pub sub_samples: usize,
+    /// B-spline: the order of the kernel, 1 (tent) or 2 (quadratic).
+    pub order: usize,
 }
 
 impl Default for VoidFractionProps {
     /// a = 1, at most 1000 cells per particle (CFDEMcoupling's tutorials), 4 samples per
-    /// diameter (32 sample points, close to the 29 of CFDEMcoupling's divided model).
+    /// diameter (32 sample points, close to the 29 of CFDEMcoupling's divided model), the
+    /// quadratic B-spline.
     fn default() -> Self {
         VoidFractionProps {
             a: 1.0,
             max_cells_per_particle: 1000,
             sub_samples: 4,
+            order: 2,
         }
     }
 }
 
 /// The names [`new_model`] accepts.
-pub const MODEL_NAMES: &[&str] = &["centre", "divided", "porousSphere", "bigParticle"];
+pub const MODEL_NAMES: &[&str] = &[
+    "centre",
+    "divided",
+    "porousSphere",
+    "bigParticle",
+    "bSpline",
+];
 
 /// Why a porosity model cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -437,12 +450,107 @@ pub fn new_model(
             at_least_one("a", props.a)?;
             Box::new(PorousSphere::new(props.a, props.max_cells_per_particle))
         }
+        "bSpline" => {
+            if !(1..=2).contains(&props.order) {
+                return Err(VoidFractionError::BadSetting {
+                    setting: "order",
+                    value: props.order as f64,
+                    requirement: "1 (tent) or 2 (quadratic)",
+                });
+            }
+            Box::new(BSpline::new(props.order, props.max_cells_per_particle))
+        }
         _ => {
             return Err(VoidFractionError::UnknownModel {
                 name: name.to_string(),
             })
         }
     })
+}
+
+/// A breadth-first flood fill over the cells around a particle, shared by the models that
+/// weigh cells by their centres (porous sphere, B-spline): from the particle's cell over face
+/// neighbours and cyclic faces, taking each cell once (by the shortest path in face hops) and
+/// going on only from the cells taken (and from the particle's cell, always).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FloodFill {
+    /// Per cell: the pass that last queued it.
+    seen: Vec<u32>,
+    /// Current pass.
+    pass: u32,
+    /// Queue: cells and the shift of their images (non-zero once the fill has crossed a
+    /// cyclic face).
+    queue: Vec<(usize, [f64; 3])>,
+}
+
+impl FloodFill {
+    /// A fresh pass mark for `n` cells.
+    fn next_pass(&mut self, n: usize) -> u32 {
+        if self.seen.len() != n || self.pass == u32::MAX {
+            self.seen.clear();
+            self.seen.resize(n, 0);
+            self.pass = 0;
+        }
+        self.pass += 1;
+        self.pass
+    }
+
+    /// Fills `weights` (empty) from `cell`: `weight(c, x)` is the raw weight of cell `c`
+    /// whose centre (or its periodic image next to the particle) is `x`, `None` for a cell
+    /// outside the model's reach. The weights are then divided by their sum; if no cell is
+    /// taken the whole volume goes to `cell`. Stops at `max_cells` cells (the first in
+    /// breadth-first order, roughly the nearest) and returns whether it did.
+    pub(crate) fn fill(
+        &mut self,
+        topo: &MeshTopology,
+        cell: usize,
+        max_cells: usize,
+        weights: &mut Vec<(usize, f64)>,
+        mut weight: impl FnMut(usize, [f64; 3]) -> Option<f64>,
+    ) -> bool {
+        let pass = self.next_pass(topo.n_cells());
+        let mut capped = false;
+        let mut total = 0.0;
+        self.queue.clear();
+        self.queue.push((cell, [0.0; 3]));
+        self.seen[cell] = pass;
+        let mut head = 0;
+        while head < self.queue.len() {
+            let (c, shift) = self.queue[head];
+            head += 1;
+            let x = topo.centres[c];
+            match weight(c, [0, 1, 2].map(|i| x[i] + shift[i])) {
+                Some(w) => {
+                    if weights.len() == max_cells {
+                        capped = true;
+                        break;
+                    }
+                    weights.push((c, w));
+                    total += w;
+                }
+                None if c != cell => continue,
+                None => {}
+            }
+            for &nb in topo.neighbours(c) {
+                if self.seen[nb] != pass {
+                    self.seen[nb] = pass;
+                    self.queue.push((nb, shift));
+                }
+            }
+            for &(nb, s) in topo.periodic_neighbours(c) {
+                if self.seen[nb] != pass {
+                    self.seen[nb] = pass;
+                    self.queue.push((nb, [0, 1, 2].map(|i| shift[i] + s[i])));
+                }
+            }
+        }
+        if weights.is_empty() {
+            weights.push((cell, 1.0));
+        } else {
+            weights.iter_mut().for_each(|(_, w)| *w /= total);
+        }
+        capped
+    }
 }
 
 /// Adds `w` to the weight of cell `c` in `weights`, appending it if absent; returns whether
@@ -501,6 +609,7 @@ mod tests {
             ("divided", "divided"),
             ("porousSphere", "porousSphere"),
             ("bigParticle", "porousSphere"),
+            ("bSpline", "bSpline"),
         ] {
             assert_eq!(new_model(name, &props).unwrap().name(), built);
         }
@@ -552,6 +661,14 @@ mod tests {
                 "divided"
             ),
             "max_cells_per_particle"
+        );
+        assert_eq!(
+            bad(VoidFractionProps { order: 3, ..props }, "bSpline"),
+            "order"
+        );
+        assert_eq!(
+            bad(VoidFractionProps { order: 0, ..props }, "bSpline"),
+            "order"
         );
         // A setting of another model does not matter.
         assert_eq!(

@@ -1,7 +1,7 @@
 //! Porous sphere model (CFDEMcoupling's bigParticle; model.md eqs 11-13): a particle's volume
 //! spread uniformly over the cells whose centres lie in a sphere of diameter a d_p.
 
-use super::{CellLocator, MeshTopology, Particle, VoidFractionModel};
+use super::{CellLocator, FloodFill, MeshTopology, Particle, VoidFractionModel};
 
 /// The porous sphere: particle volume Vp spread over the cells whose centres lie inside the
 /// sphere of diameter d_ps = a d_p around the particle centre (eq 11), in proportion to
@@ -29,13 +29,8 @@ pub struct PorousSphere {
     a: f64,
     /// Cell cap per particle.
     max_cells: usize,
-    /// Per cell: the pass that last queued it.
-    seen: Vec<u32>,
-    /// Current pass.
-    pass: u32,
-    /// Flood-fill queue: cells and the shift of their images (non-zero once the fill has
-    /// crossed a cyclic face).
-    queue: Vec<(usize, [f64; 3])>,
+    /// The flood fill over the cells.
+    fill: FloodFill,
 }
 
 impl PorousSphere {
@@ -44,21 +39,8 @@ impl PorousSphere {
         PorousSphere {
             a,
             max_cells: max_cells.max(1),
-            seen: Vec::new(),
-            pass: 0,
-            queue: Vec::new(),
+            fill: FloodFill::default(),
         }
-    }
-
-    /// A fresh pass mark for `n` cells.
-    fn next_pass(&mut self, n: usize) -> u32 {
-        if self.seen.len() != n || self.pass == u32::MAX {
-            self.seen.clear();
-            self.seen.resize(n, 0);
-            self.pass = 0;
-        }
-        self.pass += 1;
-        self.pass
     }
 }
 
@@ -75,54 +57,12 @@ impl VoidFractionModel for PorousSphere {
         cell: usize,
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
-        let pass = self.next_pass(topo.n_cells());
         let reach2 = (self.a * particle.radius).powi(2);
         let p = particle.position;
-        let inside = |c: usize, shift: [f64; 3]| {
-            let x = topo.centres[c];
-            (0..3)
-                .map(|i| (x[i] + shift[i] - p[i]).powi(2))
-                .sum::<f64>()
-                <= reach2
-        };
-        let mut capped = false;
-        let mut total = 0.0;
-        self.queue.clear();
-        self.queue.push((cell, [0.0; 3]));
-        self.seen[cell] = pass;
-        let mut head = 0;
-        while head < self.queue.len() {
-            let (c, shift) = self.queue[head];
-            head += 1;
-            if inside(c, shift) {
-                if weights.len() == self.max_cells {
-                    capped = true;
-                    break;
-                }
-                weights.push((c, topo.volumes[c]));
-                total += topo.volumes[c];
-            } else if c != cell {
-                continue;
-            }
-            for &nb in topo.neighbours(c) {
-                if self.seen[nb] != pass {
-                    self.seen[nb] = pass;
-                    self.queue.push((nb, shift));
-                }
-            }
-            for &(nb, s) in topo.periodic_neighbours(c) {
-                if self.seen[nb] != pass {
-                    self.seen[nb] = pass;
-                    self.queue.push((nb, [0, 1, 2].map(|i| shift[i] + s[i])));
-                }
-            }
-        }
-        if weights.is_empty() {
-            weights.push((cell, 1.0));
-        } else {
-            weights.iter_mut().for_each(|(_, w)| *w /= total);
-        }
-        capped
+        self.fill.fill(topo, cell, self.max_cells, weights, |c, x| {
+            let inside = (0..3).map(|i| (x[i] - p[i]).powi(2)).sum::<f64>() <= reach2;
+            inside.then_some(topo.volumes[c])
+        })
     }
 }
 
