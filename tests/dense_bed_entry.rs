@@ -8,15 +8,15 @@
 //! The step-to-step noise of that pressure: over every window of 10 steps, the standard
 //! deviation of the 9 step-to-step changes (a smooth ramp gives 0), against the issue's
 //! limit 5 % of rho_w g H_bed = 14.05 Pa.
-//! - `voidFractionModel bSpline` (order 2): eps_f is C^1 in the grains' positions, so the
-//!   source d(eps_f)/dt of the pressure equation is continuous in time. On the tutorial
-//!   (5054 grains) the noise is 9.5 Pa; asserted below the limit.
+//! - `voidFractionModel kernel` (its default shape, the quadratic B-spline): eps_f is C^1 in
+//!   the grains' positions, so the source d(eps_f)/dt of the pressure equation is continuous
+//!   in time. On the tutorial (5054 grains) the noise is 9.5 Pa; asserted below the limit.
 //! - `divided` (the tutorial's model): each of a grain's 8 sample points moves its share from
 //!   one cell to the next in one step, and a lattice layer does so at once: the source is a
 //!   train of impulses and the noise is kPa (tutorial: 44 kPa). Asserted above 10 x the
 //!   limit, so the check can fail: it tells the two models apart.
 //! - Both raise the free surface, by the water the grains under it displace (measured at
-//!   0.08 s: 4.9 mm with bSpline, 5.9 mm with divided, whose kPa forces change how fast the
+//!   0.08 s: 4.9 mm with the kernel, 5.9 mm with divided, whose kPa forces change how fast the
 //!   block sinks); asserted above 2 mm each. Without the source (`useDDTvoidfraction off`)
 //!   the surface stays at 0.0400 m (docs/coupling.md), so this shows the source is on.
 
@@ -67,18 +67,18 @@ fn run(dir: &Path, model: &str) -> (f64, f64) {
 }
 
 #[test]
-fn b_spline_keeps_the_pressure_under_an_entering_bed_steady() {
+fn kernel_keeps_the_pressure_under_an_entering_bed_steady() {
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let tmp = tempfile::tempdir().unwrap();
-    let (smooth, level_smooth) = run(&tmp.path().join("bSpline"), "bSpline");
+    let (smooth, level_smooth) = run(&tmp.path().join("kernel"), "kernel");
     let (divided, level_divided) = run(&tmp.path().join("divided"), "divided");
     println!(
-        "p_rgh step-to-step noise under the bed: bSpline {smooth:.3} Pa, divided {divided:.1} Pa \
+        "p_rgh step-to-step noise under the bed: kernel {smooth:.3} Pa, divided {divided:.1} Pa \
          (limit {LIMIT:.3} Pa); level at 0.08 s: {level_smooth:.5} and {level_divided:.5} m"
     );
-    assert!(smooth < LIMIT, "bSpline: noise {smooth} Pa");
+    assert!(smooth < LIMIT, "kernel: noise {smooth} Pa");
     assert!(divided > 10.0 * LIMIT, "divided: noise {divided} Pa");
-    for (model, level) in [("bSpline", level_smooth), ("divided", level_divided)] {
+    for (model, level) in [("kernel", level_smooth), ("divided", level_divided)] {
         assert!(level > 0.042, "{model}: level {level} at 0.08 s");
     }
 }

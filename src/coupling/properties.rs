@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use super::fluid_velocity::{self, FluidVelocityModel};
 use super::forces::{DiFeliceModel, ForceProps, ForceSet, GidaspowDrag, MODEL_NAMES};
 use super::smoothing::{self, ConstDiffSmoothingProps, SmoothingError, SmoothingModel};
-use super::void_fraction::{self, VoidFractionModel, VoidFractionProps};
+use super::void_fraction::{self, KernelShape, VoidFractionModel, VoidFractionProps};
 use crate::dict::{parse_label, parse_scalar, parse_switch};
 use crate::error::{Error, Result};
 use crate::foam::Case;
@@ -227,7 +227,7 @@ impl CouplingProperties {
                 "a",
                 "maxCellsPerParticle",
                 "subSamples",
-                "order",
+                "shape",
             ],
         )?;
         let sub = |k: &str| format!("{props_dict}/{k}");
@@ -243,20 +243,13 @@ impl CouplingProperties {
         let a = r.scalar(&sub("a"), Some(1.0), "4")?;
         let max_cells = r.scalar(&sub("maxCellsPerParticle"), Some(1000.0), "1000")?;
         let sub_samples = r.scalar(&sub("subSamples"), Some(4.0), "4")?;
-        let order = r.scalar(&sub("order"), Some(2.0), "2")?;
-        if order.fract() != 0.0 {
-            return Err(Error::input(
-                FILE,
-                &sub("order"),
-                format!("must be 1 or 2, found {order}"),
-                "use `order 2;` (quadratic) or `order 1;` (tent)",
-            ));
-        }
+        let shape = r.word(&sub("shape"), KernelShape::NAMES, Some("quadratic"))?;
+        let shape = KernelShape::from_name(&shape).expect("checked against the names");
         let vf_props = VoidFractionProps {
             a,
             max_cells_per_particle: max_cells.max(1.0) as usize,
             sub_samples: sub_samples.max(1.0) as usize,
-            order: order.max(0.0) as usize,
+            shape,
         };
         let void_fraction = void_fraction::new_model(&vf_name, &vf_props).map_err(|e| {
             Error::input(

@@ -11,7 +11,7 @@
 //! | `centre` | `centre.rs` | the whole volume to the cell holding the centre |
 //! | `divided` | `divided.rs` | split over the cells holding a lattice of sample points |
 //! | `porousSphere` (`bigParticle`) | `porous_sphere.rs` | spread over the cells whose centres lie in a sphere of diameter a d_p |
-//! | `bSpline` | `b_spline.rs` | spread with B-spline weights of the cell centres (continuous in time) |
+//! | `kernel` | `kernel.rs` | spread with kernel weights of the cell centres (continuous in time) |
 //!
 //! Every model conserves volume: the solid volume mapped onto the mesh is the sum of the
 //! volumes of the particles located in it. Particles whose centre is outside the mesh
@@ -23,16 +23,16 @@
 //! cells at the other side, measuring distances to their images next to the particle, so a
 //! particle on the periodic plane keeps all its volume.
 
-mod b_spline;
 mod centre;
 mod divided;
+mod kernel;
 mod porous_sphere;
 #[cfg(test)]
 mod test_mesh;
 
-pub use b_spline::BSpline;
 pub use centre::Centre;
 pub use divided::Divided;
+pub use kernel::{Kernel, KernelShape};
 pub use porous_sphere::PorousSphere;
 
 use std::f64::consts::PI;
@@ -367,32 +367,27 @@ pub struct VoidFractionProps {
     /// Divided: sample points per particle diameter of the cubic sample lattice (>= 1);
     /// see [`Divided`] for the number of samples.
     pub sub_samples: usize,
-    /// B-spline: the order of the kernel, 1 (tent) or 2 (quadratic).
-    pub order: usize,
+    /// Kernel: the 1-D shape.
+    pub shape: KernelShape,
 }
 
 impl Default for VoidFractionProps {
     /// a = 1, at most 1000 cells per particle (CFDEMcoupling's tutorials), 4 samples per
     /// diameter (32 sample points, close to the 29 of CFDEMcoupling's divided model), the
-    /// quadratic B-spline.
+    /// quadratic kernel (the steadiest pressure of the three shapes under an entering bed,
+    /// docs/coupling.md).
     fn default() -> Self {
         VoidFractionProps {
             a: 1.0,
             max_cells_per_particle: 1000,
             sub_samples: 4,
-            order: 2,
+            shape: KernelShape::Quadratic,
         }
     }
 }
 
 /// The names [`new_model`] accepts.
-pub const MODEL_NAMES: &[&str] = &[
-    "centre",
-    "divided",
-    "porousSphere",
-    "bigParticle",
-    "bSpline",
-];
+pub const MODEL_NAMES: &[&str] = &["centre", "divided", "porousSphere", "bigParticle", "kernel"];
 
 /// Why a porosity model cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -450,16 +445,7 @@ pub fn new_model(
             at_least_one("a", props.a)?;
             Box::new(PorousSphere::new(props.a, props.max_cells_per_particle))
         }
-        "bSpline" => {
-            if !(1..=2).contains(&props.order) {
-                return Err(VoidFractionError::BadSetting {
-                    setting: "order",
-                    value: props.order as f64,
-                    requirement: "1 (tent) or 2 (quadratic)",
-                });
-            }
-            Box::new(BSpline::new(props.order, props.max_cells_per_particle))
-        }
+        "kernel" => Box::new(Kernel::new(props.shape, props.max_cells_per_particle)),
         _ => {
             return Err(VoidFractionError::UnknownModel {
                 name: name.to_string(),
@@ -609,7 +595,7 @@ mod tests {
             ("divided", "divided"),
             ("porousSphere", "porousSphere"),
             ("bigParticle", "porousSphere"),
-            ("bSpline", "bSpline"),
+            ("kernel", "kernel"),
         ] {
             assert_eq!(new_model(name, &props).unwrap().name(), built);
         }
@@ -661,14 +647,6 @@ mod tests {
                 "divided"
             ),
             "max_cells_per_particle"
-        );
-        assert_eq!(
-            bad(VoidFractionProps { order: 3, ..props }, "bSpline"),
-            "order"
-        );
-        assert_eq!(
-            bad(VoidFractionProps { order: 0, ..props }, "bSpline"),
-            "order"
         );
         // A setting of another model does not matter.
         assert_eq!(
