@@ -1,5 +1,6 @@
 //! `cfdemSolverVOF`: runs in an OpenFOAM case folder like any OpenFOAM solver
-//! (`cfdemSolverVOF [-case DIR]`); `cfdemSolverVOF study SPEC.toml` runs a parameter study.
+//! (`cfdemSolverVOF [-case DIR]`); `cfdemSolverVOF study SPEC.toml` runs a parameter study;
+//! `cfdemSolverVOF check [-case DIR]` runs the preflight check of a coupled case alone.
 
 use std::process::ExitCode;
 
@@ -22,6 +23,23 @@ fn main() -> ExitCode {
     if flag == Some("study") {
         // Parameter studies: `cfdemSolverVOF study SPEC.toml [options]`
         return ExitCode::from(cfdem_vof::study::main(&args[1..]));
+    }
+    if flag == Some("check") {
+        // The preflight check alone: `cfdemSolverVOF check [-case DIR]`
+        let mut rest = vec![args[0].clone()];
+        rest.extend(args[2..].iter().cloned());
+        return match cfdem_vof::solver::check(&rest) {
+            Ok(true) => ExitCode::SUCCESS,
+            Ok(false) => ExitCode::from(2),
+            Err(e) => {
+                cfdem_vof::foam::flush();
+                eprintln!(
+                    "\n--> cfdemSolverVOF check: error:\n    {}\n",
+                    e.to_string().replace('\n', "\n    ")
+                );
+                ExitCode::FAILURE
+            }
+        };
     }
     if args
         .iter()

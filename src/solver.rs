@@ -42,6 +42,33 @@ fn progress_bar(start: f64, end: f64) -> Option<ProgressBar> {
     Some(pb)
 }
 
+/// `cfdemSolverVOF check [-case DIR]`: the preflight check of a coupled case alone (the
+/// table a coupled run prints before its first step); nothing is written. `Ok(false)` when
+/// the check refuses the case.
+pub fn check(args: &[String]) -> Result<bool> {
+    let mut case = Case::open(args)?;
+    let Some(mut props) = CouplingProperties::read(&mut case)? else {
+        println!("No constant/couplingProperties: a pure VOF case, no coupling to check.");
+        return Ok(true);
+    };
+    let topo = crate::coupling::cycle::topology(case.mesh());
+    let scene = crate::coupling::preflight::scene(&mut case, &props)?;
+    let report = crate::coupling::preflight::assess(
+        &scene,
+        &mut props,
+        &topo,
+        &crate::coupling::cycle::FoamLocator(&case),
+    );
+    print!("{}", report.text());
+    match report.refusal() {
+        Some(e) => {
+            println!("\nrefused:\n    {}", e.to_string().replace('\n', "\n    "));
+            Ok(false)
+        }
+        None => Ok(true),
+    }
+}
+
 /// Run the solver on the case named by OpenFOAM-style arguments (`args[0]` = program name).
 pub fn run(args: &[String]) -> Result<()> {
     println!("{}\n", banner());

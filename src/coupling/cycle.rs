@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use super::dem::{check_script, preflight, run_init, Dem, ParticleData};
 use super::fluid_velocity::{Kernel, Sample};
 use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
+use super::health::ParticleHealth;
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
 use super::timers::{Phase, Timers};
@@ -23,7 +24,7 @@ use crate::foam::{Case, CouplingFields, Mesh};
 use crate::vof::Porosity;
 
 /// Locates points with OpenFOAM's fvMesh::findCell.
-struct FoamLocator<'a>(&'a Case);
+pub struct FoamLocator<'a>(pub &'a Case);
 
 impl CellLocator for FoamLocator<'_> {
     fn find_cell(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
@@ -82,6 +83,8 @@ pub struct Coupling {
     limited_total: usize,
     track: Option<BufWriter<File>>,
     lost_total: usize,
+    /// Speed bound, non-finite values and particles dropped by LIGGGHTS.
+    health: ParticleHealth,
     /// The script can insert particles during the run.
     has_insertion: bool,
     /// DEM steps are skipped: no particles and none to come (LIGGGHTS stops on a run
@@ -165,7 +168,7 @@ impl Coupling {
     /// Set up the coupling of a case with constant/couplingProperties: check the DEM
     /// script and the time steps, start LIGGGHTS, map the initial particles. Nothing is
     /// written to the case's time directories.
-    pub fn new(case: &mut Case, props: CouplingProperties) -> Result<Coupling> {
+    pub fn new(case: &mut Case, mut props: CouplingProperties) -> Result<Coupling> {
         let case_dir = PathBuf::from(case.path());
         let script = case_dir.join(&props.liggghts_script);
         let info = check_script(&script)?;
@@ -199,6 +202,19 @@ impl Coupling {
             let init = case_dir.join(init);
             println!("LIGGGHTS: running the init script {}", init.display());
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
+        }
+        let topo = topology(case.mesh());
+        let scene = super::preflight::scene(case, &props)?;
+        let report = super::preflight::assess(&scene, &mut props, &topo, &FoamLocator(case));
+        print!("{}", report.text());
+        if let Some(e) = report.refusal() {
+            if props.refuse {
+                return Err(e);
+            }
+            println!(
+                "preflightCheck warn: running although refused:\n    {}",
+                e.to_string().replace('\n', "\n    ")
+            );
         }
         preflight(&script, &screen)?;
         let dem = Dem::open(&script, &screen, info.implicit_drag)?;
@@ -238,14 +254,9 @@ impl Coupling {
                 ));
             }
         }
+        let g = crate::probes::surface_elevation::gravity(case)?;
+        let health = ParticleHealth::new(g, extent_along(mesh, g));
         let n = mesh.n_cells;
-        let topo = MeshTopology::new(
-            mesh.cell_centres.to_vec(),
-            mesh.cell_volumes.to_vec(),
-            &mesh.owner[..mesh.n_internal_faces],
-            mesh.neighbour,
-        )
-        .with_periodic(&periodic_faces(mesh));
         let diffusion = if props.smoothing.is_active() {
             DiffusionMesh::from_mesh(mesh)
         } else {
@@ -272,6 +283,7 @@ impl Coupling {
             limited_total: 0,
             track: None,
             lost_total: 0,
+            health,
             has_insertion: info.has_insertion,
             dem_idle: false,
             start_time: t.value,
@@ -420,6 +432,30 @@ impl Coupling {
 
     fn couple(&mut self, case: &mut Case) -> Result<()> {
         self.dem.particles(&mut self.particles)?;
+        let u_max = case
+            .u()
+            .iter()
+            .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
+            .fold(0.0, f64::max);
+        let dropped = self.health.check(
+            &self.particles.id,
+            &self.particles.x,
+            &self.particles.v,
+            u_max,
+            self.props.lost_particles == LostParticles::Stop,
+        )?;
+        if !dropped.is_empty() {
+            self.props.fluid_velocity.forget(&dropped);
+            for id in &dropped {
+                self.last_cell.remove(id);
+            }
+            println!(
+                "Particles: LIGGGHTS dropped {} (ids {:?}; {} in total): they left its box",
+                dropped.len(),
+                dropped,
+                self.health.dropped_total
+            );
+        }
         self.locate(case)?;
         let lost: Vec<i32> = self
             .located
@@ -586,6 +622,7 @@ impl Coupling {
                 self.lost_total
             );
             self.dem.remove(&lost)?;
+            self.health.forget(&lost);
             self.props.fluid_velocity.forget(&lost);
             for id in &lost {
                 self.last_cell.remove(id);
@@ -694,6 +731,34 @@ impl Coupling {
         );
         index.write().map_err(|e| to_err(index.path(), e))?;
         Ok(())
+    }
+}
+
+/// The void fraction models' view of the mesh: cells, faces and cyclic pairs.
+pub fn topology(mesh: &Mesh) -> MeshTopology {
+    MeshTopology::new(
+        mesh.cell_centres.to_vec(),
+        mesh.cell_volumes.to_vec(),
+        &mesh.owner[..mesh.n_internal_faces],
+        mesh.neighbour,
+    )
+    .with_periodic(&periodic_faces(mesh))
+}
+
+/// The mesh's extent along `g` (the largest minus the smallest face-centre height).
+pub fn extent_along(mesh: &crate::foam::Mesh, g: [f64; 3]) -> f64 {
+    let (lo, hi) = mesh
+        .face_centres
+        .iter()
+        .map(|x| x[0] * g[0] + x[1] * g[1] + x[2] * g[2])
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
+            (lo.min(h), hi.max(h))
+        });
+    let mag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+    if mag > 0.0 && hi > lo {
+        (hi - lo) / mag
+    } else {
+        0.0
     }
 }
 

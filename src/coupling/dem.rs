@@ -39,7 +39,7 @@ fn display(p: &Path) -> String {
 
 /// Text checks of the script: readable, with the coupling fixes.
 pub fn check_script(path: &Path) -> Result<ScriptInfo> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
+    let commands = super::dem_script::read(path).map_err(|e| {
         Error::input(
             &display(path),
             "liggghtsScript",
@@ -52,22 +52,14 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
     let mut has_force_fix = false;
     let mut has_insertion = false;
     let mut implicit_drag = false;
-    for line in text.lines() {
-        let words: Vec<&str> = line
-            .split('#')
-            .next()
-            .unwrap_or("")
-            .split_whitespace()
-            .collect();
-        if words.first() != Some(&"fix") || words.len() < 4 {
+    for c in &commands {
+        if c.words[0] != "fix" || c.words.len() < 4 {
             continue;
         }
-        match words[3] {
+        match c.words[3].as_str() {
             "couple/cfd" => {
                 has_cfd_fix = true;
-                if let Some(i) = words.iter().position(|w| *w == "couple_every") {
-                    couple_every = words.get(i + 1).and_then(|w| w.parse().ok());
-                }
+                couple_every = c.after("couple_every").and_then(|w| w.parse().ok());
             }
             "couple/cfd/force" => has_force_fix = true,
             "couple/cfd/force/implicit" => {

@@ -3,8 +3,11 @@
 
 pub mod cycle;
 pub mod dem;
+pub mod dem_script;
 pub mod fluid_velocity;
 pub mod forces;
+pub mod health;
+pub mod preflight;
 pub mod properties;
 pub mod smoothing;
 pub mod timers;

@@ -66,6 +66,9 @@ pub struct CouplingProperties {
     pub smoothing: Box<dyn SmoothingModel>,
     /// useDDTvoidfraction: the pressure equation has the source d(eps_f)/dt.
     pub use_ddt_voidfraction: bool,
+    /// preflightCheck: `on` (default) stops a run that the preflight check refuses; `warn`
+    /// prints the refusal and runs (for the stability studies that measure the limits).
+    pub refuse: bool,
 }
 
 const VOID_FRACTION_MODELS: &[&str] = void_fraction::MODEL_NAMES;
@@ -84,6 +87,7 @@ fn valid_keys() -> Vec<String> {
         "lostParticles",
         "smoothingModel",
         "useDDTvoidfraction",
+        "preflightCheck",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -382,7 +386,9 @@ impl CouplingProperties {
                 )
             })?,
         };
+        let refuse = r.word("preflightCheck", &["on", "warn"], Some("on"))? == "on";
         Ok(Some(CouplingProperties {
+            refuse,
             coupling_interval,
             void_fraction_name: vf_name,
             void_fraction,

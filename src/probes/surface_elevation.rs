@@ -149,29 +149,30 @@ fn at_line(file: &str, line: i32) -> String {
     }
 }
 
-/// The upward unit vector -g/|g| from constant/g (read as a file: OpenFOAM's dictionary
-/// reader refuses its class uniformDimensionedVectorField).
-fn up_direction(case: &Case) -> Result<[f64; 3]> {
+/// The gravity vector of constant/g (read as a file: OpenFOAM's dictionary reader refuses
+/// its class uniformDimensionedVectorField).
+pub fn gravity(case: &Case) -> Result<[f64; 3]> {
     let path = PathBuf::from(case.path()).join(G_FILE);
-    let g = match crate::post::foamfile::read_entry(&path, "value") {
-        Ok(Some(crate::post::foamfile::Value::Vector(g))) => g,
-        Ok(_) => {
-            return Err(Error::input(
-                G_FILE,
-                "value",
-                "expected a vector entry `value (gx gy gz);`: the surface elevation is measured along -g",
-                "write e.g. `value (0 0 -9.81);`",
-            ))
-        }
-        Err(e) => {
-            return Err(Error::input(
-                G_FILE,
-                "value",
-                format!("cannot read the gravity: {e}"),
-                "give constant/g a `value (gx gy gz);` entry",
-            ))
-        }
-    };
+    match crate::post::foamfile::read_entry(&path, "value") {
+        Ok(Some(crate::post::foamfile::Value::Vector(g))) => Ok(g),
+        Ok(_) => Err(Error::input(
+            G_FILE,
+            "value",
+            "expected a vector entry `value (gx gy gz);`",
+            "write e.g. `value (0 0 -9.81);`",
+        )),
+        Err(e) => Err(Error::input(
+            G_FILE,
+            "value",
+            format!("cannot read the gravity: {e}"),
+            "give constant/g a `value (gx gy gz);` entry",
+        )),
+    }
+}
+
+/// The upward unit vector -g/|g| from constant/g.
+fn up_direction(case: &Case) -> Result<[f64; 3]> {
+    let g = gravity(case)?;
     let mag = dot(g, g).sqrt();
     if mag == 0.0 {
         return Err(Error::input(

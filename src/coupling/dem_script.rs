@@ -1,0 +1,180 @@
+//! A LIGGGHTS input script read as LIGGGHTS reads it, for the checks made before the script
+//! is handed over: `#` comments (outside quotes), `&` at the end of a line continuing it,
+//! and the variables of `variable NAME equal|string|index VALUE` substituted as `${NAME}` and
+//! `$X` (one-letter names) in the lines after their definition. `equal` variables holding a
+//! formula are substituted as their text (the checks that need a number parse it and skip
+//! what is not a number).
+
+use std::collections::HashMap;
+use std::path::Path;
+
+/// One command of the script: its words and the line it starts on (1-based).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Command {
+    /// The words after substitution; the first is the command's name.
+    pub words: Vec<String>,
+    /// The line of the script where the command starts.
+    pub line: usize,
+}
+
+impl Command {
+    /// The word after `key` (`... key value ...`), if any.
+    pub fn after(&self, key: &str) -> Option<&str> {
+        let i = self.words.iter().position(|w| w == key)?;
+        self.words.get(i + 1).map(String::as_str)
+    }
+
+    /// The word after `key` as a number.
+    pub fn number_after(&self, key: &str) -> Option<f64> {
+        self.after(key).and_then(|w| w.parse().ok())
+    }
+}
+
+/// The commands of `text`.
+pub fn parse(text: &str) -> Vec<Command> {
+    let mut vars: HashMap<String, String> = HashMap::new();
+    let mut out = Vec::new();
+    let mut pending = String::new();
+    let mut start = 0;
+    for (i, raw) in text.lines().enumerate() {
+        if pending.is_empty() {
+            start = i + 1;
+        }
+        let line = strip_comment(raw);
+        let trimmed = line.trim_end();
+        if let Some(body) = trimmed.strip_suffix('&') {
+            pending.push_str(body);
+            pending.push(' ');
+            continue;
+        }
+        pending.push_str(trimmed);
+        let full = substitute(&std::mem::take(&mut pending), &vars);
+        let words = split_words(&full);
+        if words.is_empty() {
+            continue;
+        }
+        if words[0] == "variable" && words.len() >= 4 {
+            // LIGGGHTS: `index` keeps its first definition, `equal` and `string` are replaced
+            let value = words[3..].join(" ");
+            match words[2].as_str() {
+                "index" => {
+                    vars.entry(words[1].clone()).or_insert(value);
+                }
+                "equal" | "string" => {
+                    vars.insert(words[1].clone(), value);
+                }
+                _ => {}
+            }
+        }
+        out.push(Command { words, line: start });
+    }
+    out
+}
+
+/// The commands of the script at `path`.
+pub fn read(path: &Path) -> std::io::Result<Vec<Command>> {
+    Ok(parse(&std::fs::read_to_string(path)?))
+}
+
+/// The line without its `#` comment (a `#` inside quotes is kept).
+fn strip_comment(line: &str) -> &str {
+    let mut quote = None;
+    for (i, c) in line.char_indices() {
+        match (c, quote) {
+            ('"' | '\'', None) => quote = Some(c),
+            (q, Some(open)) if q == open => quote = None,
+            ('#', None) => return &line[..i],
+            _ => {}
+        }
+    }
+    line
+}
+
+/// `${NAME}` and `$X` replaced by the variables' values (unknown ones are left as they are).
+fn substitute(line: &str, vars: &HashMap<String, String>) -> String {
+    let mut out = String::with_capacity(line.len());
+    let mut rest = line;
+    while let Some(i) = rest.find('$') {
+        out.push_str(&rest[..i]);
+        let after = &rest[i + 1..];
+        if let Some(body) = after.strip_prefix('{') {
+            if let Some(end) = body.find('}') {
+                match vars.get(&body[..end]) {
+                    Some(v) => out.push_str(v),
+                    None => out.push_str(&rest[i..i + end + 3]),
+                }
+                rest = &body[end + 1..];
+                continue;
+            }
+        } else if let Some(c) = after.chars().next() {
+            if let Some(v) = vars.get(&c.to_string()) {
+                out.push_str(v);
+                rest = &after[c.len_utf8()..];
+                continue;
+            }
+        }
+        out.push('$');
+        rest = after;
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Whitespace-separated words; a quoted word keeps its spaces (without the quotes).
+fn split_words(line: &str) -> Vec<String> {
+    let mut words = Vec::new();
+    let mut chars = line.chars().peekable();
+    while let Some(&c) = chars.peek() {
+        if c.is_whitespace() {
+            chars.next();
+            continue;
+        }
+        let mut w = String::new();
+        if c == '"' || c == '\'' {
+            chars.next();
+            for d in chars.by_ref() {
+                if d == c {
+                    break;
+                }
+                w.push(d);
+            }
+        } else {
+            while let Some(&d) = chars.peek() {
+                if d.is_whitespace() {
+                    break;
+                }
+                w.push(d);
+                chars.next();
+            }
+        }
+        words.push(w);
+    }
+    words
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse;
+
+    #[test]
+    fn comments_continuations_and_variables() {
+        let text = "variable rhop equal 2500   # density\n\
+                    variable d string 0.002\n\
+                    variable x index 7\n\
+                    fix pts all particletemplate/sphere 1 atom_type 1 &\n\
+                    \x20   density constant ${rhop} radius constant ${d} # the grain\n\
+                    print \"a # not a comment\"\n\
+                    set atom 1 diameter $x density ${unknown}\n";
+        let c = parse(text);
+        assert_eq!(c.len(), 6);
+        assert_eq!(c[3].line, 4);
+        assert_eq!(c[3].words[3], "particletemplate/sphere");
+        assert_eq!(c[3].number_after("constant"), Some(2500.0));
+        assert_eq!(c[3].after("radius"), Some("constant"));
+        assert_eq!(c[3].words.last().map(String::as_str), Some("0.002"));
+        assert_eq!(c[4].words, ["print", "a # not a comment"]);
+        assert_eq!(c[5].number_after("diameter"), Some(7.0));
+        assert_eq!(c[5].after("density"), Some("${unknown}"));
+        assert_eq!(c[5].line, 7);
+    }
+}

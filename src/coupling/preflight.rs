@@ -1,0 +1,621 @@
+//! The preflight check of a coupled case (`cfdemSolverVOF check [-case DIR]`, and at the
+//! start of every coupled run): for each grain type of the DEM script in each fluid phase,
+//! the numbers that decide whether the coupling is stable and accurate, judged against the
+//! measured limits (docs/stability.md): OK, a warning with the expected error, or a refusal
+//! before the first step with the fix.
+//!
+//! The grain types come from the script as LIGGGHTS reads it ([`super::dem_script`]):
+//! `particletemplate/sphere` (density and radius `constant`), `set ... diameter D density
+//! R`, and the atoms of `read_data` files (atom style granular: id type diameter density x y
+//! z). Materials from `property/global youngsModulus|poissonsRatio peratomtype`, the DEM
+//! step from `timestep`, entry speeds from `vel constant` of insertions and `velocity ...
+//! set`.
+
+use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
+
+use super::dem_script::{self, Command};
+use super::forces::{FluidAtParticle, ParticleState};
+use super::properties::{CouplingProperties, FILE};
+use super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle};
+use crate::error::{Error, Result};
+use crate::foam::Case;
+
+/// Explicit drag in the DEM (`couple/cfd/force`): LIGGGHTS applies the CFD step's drag,
+/// K (u - v_p), unchanged for couplingInterval DEM steps, so a grain's slip is updated as
+/// forward Euler, s' = s (1 - deltaT / tau) with tau = m / K: it oscillates from deltaT =
+/// tau and grows from deltaT = 2 tau. Refused from this ratio (docs/stability.md, the
+/// stabilityDrag study, measures the boundary).
+pub const EXPLICIT_DRAG_REFUSE: f64 = 2.0;
+/// ... and a warning from this one (the slip overshoots and rings).
+pub const EXPLICIT_DRAG_WARN: f64 = 1.0;
+/// DEM steps per Hertz contact below which the rebound error exceeds 0.5 % (settling3,
+/// docs/tradeoffs.md "DEM step": 42 steps -0.45 %, 17 steps -1.14 %, 3.4 steps -1.21 %,
+/// all of them ran).
+pub const CONTACT_STEPS_WARN: f64 = 40.0;
+/// SR below which the settling velocity is off by more than 0.5 % without the porous sphere
+/// (srSweep: water within 0.5 % of SR 5 from SR 3; docs/tradeoffs.md).
+pub const SR_WARN: f64 = 3.0;
+
+/// One grain type of the DEM script.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GrainType {
+    /// Where it is defined (command and file).
+    pub source: String,
+    /// LIGGGHTS atom type.
+    pub atom_type: usize,
+    /// Diameter, m.
+    pub diameter: f64,
+    /// Density, kg/m3.
+    pub density: f64,
+}
+
+/// What the checks need from the DEM script.
+#[derive(Debug, Clone, Default)]
+pub struct DemScene {
+    /// The grain types (distinct diameter, density and atom type).
+    pub grains: Vec<GrainType>,
+    /// Young's modulus per atom type (index 0 = type 1).
+    pub youngs: Vec<f64>,
+    /// Poisson's ratio per atom type.
+    pub poisson: Vec<f64>,
+    /// The DEM step.
+    pub timestep: Option<f64>,
+    /// The largest speed a grain is given when it is created or inserted.
+    pub entry_speed: f64,
+    /// The drag is implicit in every DEM step (`couple/cfd/force/implicit`).
+    pub implicit_drag: bool,
+    /// What could not be read (printed with the report).
+    pub notes: Vec<String>,
+}
+
+/// The grain types and materials of the script at `path` (read_data files relative to
+/// `data_dir`).
+pub fn dem_scene(path: &Path, data_dir: &Path) -> Result<DemScene> {
+    let commands = dem_script::read(path).map_err(|e| {
+        Error::input(
+            &path.display().to_string(),
+            "liggghtsScript",
+            format!("cannot read the LIGGGHTS script: {e}"),
+            "set `liggghtsScript` in constant/couplingProperties to the DEM input",
+        )
+    })?;
+    let mut scene = DemScene::default();
+    let name = path.display().to_string();
+    for c in &commands {
+        let w = |i: usize| c.words.get(i).map(String::as_str).unwrap_or("");
+        match w(0) {
+            "timestep" => scene.timestep = w(1).parse().ok(),
+            "velocity" if w(2) == "set" => {
+                let v: Vec<f64> = (3..6).filter_map(|i| w(i).parse().ok()).collect();
+                scene.entry_speed = scene.entry_speed.max(norm(&v));
+            }
+            "set" => {
+                if let (Some(d), Some(rho)) =
+                    (c.number_after("diameter"), c.number_after("density"))
+                {
+                    let atom_type = if w(1) == "type" {
+                        w(2).parse().unwrap_or(1)
+                    } else {
+                        1
+                    };
+                    push_grain(&mut scene, &name, c, atom_type, d, rho);
+                }
+            }
+            "read_data" => read_data(&mut scene, &data_dir.join(w(1)), w(1)),
+            "fix" => match w(3) {
+                "particletemplate/sphere" => {
+                    let atom_type = c.number_after("atom_type").unwrap_or(1.0) as usize;
+                    let rho = constant_after(c, "density");
+                    let r = constant_after(c, "radius");
+                    match (rho, r) {
+                        (Some(rho), Some(r)) => push_grain(&mut scene, &name, c, atom_type, 2.0 * r, rho),
+                        _ => scene.notes.push(format!(
+                            "{name}:{}: particletemplate `{}` has no `constant` density and radius: not checked",
+                            c.line,
+                            w(1)
+                        )),
+                    }
+                }
+                "property/global" => {
+                    let values = || -> Vec<f64> {
+                        c.words[6..].iter().filter_map(|x| x.parse().ok()).collect()
+                    };
+                    match (w(4), w(5)) {
+                        ("youngsModulus", "peratomtype") => scene.youngs = values(),
+                        ("poissonsRatio", "peratomtype") => scene.poisson = values(),
+                        _ => {}
+                    }
+                }
+                "couple/cfd/force/implicit" => scene.implicit_drag = true,
+                style if style.starts_with("insert/") && c.after("vel") == Some("constant") => {
+                    let i = c.words.iter().position(|x| x == "vel").unwrap_or(0);
+                    let v: Vec<f64> = (i + 2..i + 5).filter_map(|k| w(k).parse().ok()).collect();
+                    scene.entry_speed = scene.entry_speed.max(norm(&v));
+                }
+                _ => {}
+            },
+            _ => {}
+        }
+    }
+    Ok(scene)
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// The number after `key constant`.
+fn constant_after(c: &Command, key: &str) -> Option<f64> {
+    let i = c.words.iter().position(|w| w == key)?;
+    (c.words.get(i + 1)? == "constant").then_some(())?;
+    c.words.get(i + 2)?.parse().ok()
+}
+
+fn push_grain(scene: &mut DemScene, file: &str, c: &Command, atom_type: usize, d: f64, rho: f64) {
+    let g = GrainType {
+        source: format!(
+            "{file}:{} `{}`",
+            c.line,
+            c.words[..c.words.len().min(3)].join(" ")
+        ),
+        atom_type,
+        diameter: d,
+        density: rho,
+    };
+    let known = scene
+        .grains
+        .iter()
+        .any(|x| x.atom_type == g.atom_type && x.diameter == g.diameter && x.density == g.density);
+    if !known {
+        scene.grains.push(g);
+    }
+}
+
+/// The grains of a LIGGGHTS data file (atom style granular).
+fn read_data(scene: &mut DemScene, path: &Path, shown: &str) {
+    let Ok(text) = std::fs::read_to_string(path) else {
+        scene.notes.push(format!(
+            "read_data {shown}: not there yet (written by the init script?): its grains are not checked"
+        ));
+        return;
+    };
+    let mut in_atoms = false;
+    for line in text.lines() {
+        let t = line.split('#').next().unwrap_or("").trim();
+        if t.is_empty() {
+            continue;
+        }
+        if t.starts_with(|c: char| c.is_ascii_alphabetic()) {
+            in_atoms = t.starts_with("Atoms");
+            continue;
+        }
+        if !in_atoms {
+            continue;
+        }
+        let v: Vec<f64> = t
+            .split_whitespace()
+            .filter_map(|x| x.parse().ok())
+            .collect();
+        if v.len() >= 7 {
+            let command = Command {
+                words: vec!["read_data".into(), shown.into()],
+                line: 0,
+            };
+            push_grain(scene, shown, &command, v[1] as usize, v[2], v[3]);
+        }
+    }
+}
+
+/// A fluid phase of transportProperties.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Phase {
+    /// Its name.
+    pub name: String,
+    /// Density, kg/m3.
+    pub rho: f64,
+    /// Dynamic viscosity, Pa s.
+    pub mu: f64,
+}
+
+/// A check's result.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// Inside the measured map.
+    Ok,
+    /// Runs, with this expected error.
+    Warn(String),
+    /// Outside the map: the problem and the fix.
+    Refuse(String, String),
+}
+
+/// A check: its name, the file and key a refusal names, and the verdict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// The check's name (drag, mapping, contact).
+    pub name: &'static str,
+    /// The file the fix goes into.
+    pub file: String,
+    /// The key or command there.
+    pub key: &'static str,
+    /// The verdict.
+    pub verdict: Verdict,
+}
+
+/// The numbers of one grain type in one phase.
+#[derive(Debug, Clone)]
+pub struct Row {
+    /// The grain type.
+    pub grain: GrainType,
+    /// The phase.
+    pub phase: String,
+    /// Cell size over diameter, smallest and largest cell.
+    pub sr: (f64, f64),
+    /// Terminal velocity (isolated grain, the run's drag law), m/s.
+    pub v_t: f64,
+    /// Reynolds number at the terminal velocity.
+    pub re: f64,
+    /// Stokes response time rho_p d^2 / (18 mu), s.
+    pub tau_stokes: f64,
+    /// The drag law's response time m / K at the terminal velocity, s.
+    pub tau: f64,
+    /// tau / deltaT.
+    pub stokes_number: f64,
+    /// rho_p / rho_f.
+    pub density_ratio: f64,
+    /// DEM steps per Hertz contact at the impact speed.
+    pub contact_steps: Option<f64>,
+    /// The largest solid fraction one grain gives a cell (smallest cell).
+    pub fill: f64,
+    /// The checks.
+    pub verdicts: Vec<Check>,
+}
+
+/// The report of a case.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// One row per grain type and phase.
+    pub rows: Vec<Row>,
+    /// The CFD step and the DEM step.
+    pub delta_t: f64,
+    /// The DEM step.
+    pub dem_dt: Option<f64>,
+    /// The estimate of the CFD Courant number: free fall over the mesh height.
+    pub courant: f64,
+    /// What could not be checked.
+    pub notes: Vec<String>,
+}
+
+/// Everything the assessment needs, read from the case.
+pub struct Scene {
+    /// The DEM side.
+    pub dem: DemScene,
+    /// The fluid phases.
+    pub phases: Vec<Phase>,
+    /// The CFD step.
+    pub delta_t: f64,
+    /// The DEM script, as named in the messages.
+    pub script: String,
+    /// |g|.
+    pub g: f64,
+    /// The mesh's height along g.
+    pub height: f64,
+    /// Smallest and largest cell size V^(1/3).
+    pub h: (f64, f64),
+}
+
+/// Reads the scene of `case`.
+pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
+    let dir = PathBuf::from(case.path());
+    let script = dir.join(&props.liggghts_script);
+    // LIGGGHTS runs in the case directory: read_data paths are relative to it
+    let dem = dem_scene(&script, &dir)?;
+    let mut phases = Vec::new();
+    const TP: &str = "constant/transportProperties";
+    case.read_dict(TP)?;
+    for name in [case.alpha1_name(), case.alpha2_name()] {
+        let phase = name.trim_start_matches("alpha.").to_string();
+        let number = |key: &str| -> Result<f64> {
+            let entry = case.dict_entry(TP, &format!("{phase}/{key}"))?;
+            entry
+                .and_then(|(t, _)| {
+                    t.split_whitespace()
+                        .last()
+                        .and_then(|x| x.trim_end_matches(';').parse().ok())
+                })
+                .ok_or_else(|| {
+                    Error::input(
+                        TP,
+                        &format!("{phase}/{key}"),
+                        "missing or not a number",
+                        "give the phase its `rho` and `nu`",
+                    )
+                })
+        };
+        let (rho, nu) = (number("rho")?, number("nu")?);
+        phases.push(Phase {
+            name: phase,
+            rho,
+            mu: rho * nu,
+        });
+    }
+    let gv = crate::probes::surface_elevation::gravity(case)?;
+    let g = norm(&gv);
+    let mesh = case.mesh();
+    let height = super::cycle::extent_along(mesh, gv);
+    let h = mesh
+        .cell_volumes
+        .iter()
+        .map(|v| v.cbrt())
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
+            (lo.min(x), hi.max(x))
+        });
+    Ok(Scene {
+        dem,
+        phases,
+        delta_t: case.time()?.delta_t,
+        script: props.liggghts_script.display().to_string(),
+        g,
+        height,
+        h,
+    })
+}
+
+/// The terminal velocity of `grain` in `phase` under `g` with the run's drag law (isolated,
+/// eps_f = 1), by bisection of K(v) v = |rho_p - rho_f| Vp g; and K there.
+fn terminal(props: &CouplingProperties, grain: &GrainType, phase: &Phase, g: f64) -> (f64, f64) {
+    let state = |v: f64| ParticleState {
+        v: [0.0, 0.0, -v],
+        diameter: grain.diameter,
+    };
+    let fluid = FluidAtParticle {
+        u: [0.0; 3],
+        eps: 1.0,
+        rho: phase.rho,
+        mu: phase.mu,
+        grad_p: [0.0; 3],
+    };
+    let k_at = |v: f64| props.forces.evaluate(&fluid, &state(v)).k;
+    let vp = PI / 6.0 * grain.diameter.powi(3);
+    let weight = (grain.density - phase.rho).abs() * vp * g;
+    let (mut lo, mut hi) = (0.0, 1.0);
+    while k_at(hi) * hi < weight && hi < 1e6 {
+        hi *= 2.0;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if k_at(mid) * mid < weight {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let v = 0.5 * (lo + hi);
+    (v, k_at(v.max(1e-12)))
+}
+
+/// Judges the scene.
+pub fn assess(
+    scene: &Scene,
+    props: &mut CouplingProperties,
+    topo: &MeshTopology,
+    locator: &dyn CellLocator,
+) -> Report {
+    let mut report = Report {
+        delta_t: scene.delta_t,
+        dem_dt: scene.dem.timestep,
+        courant: (2.0 * scene.g * scene.height).sqrt() * scene.delta_t / scene.h.0,
+        notes: scene.dem.notes.clone(),
+        ..Report::default()
+    };
+    if scene.dem.grains.is_empty() {
+        report
+            .notes
+            .push("no grain types found in the DEM script: nothing to check".into());
+    }
+    let smallest = (0..topo.n_cells()).min_by(|&a, &b| topo.volumes[a].total_cmp(&topo.volumes[b]));
+    for grain in &scene.dem.grains {
+        // The largest solid fraction one grain gives a cell, at the smallest cell's centre.
+        let fill = smallest.map_or(0.0, |c| {
+            let p = Particle {
+                position: topo.centres[c],
+                radius: 0.5 * grain.diameter,
+                cell: Some(c),
+            };
+            let mut m = Mapping::new();
+            props.void_fraction.map(topo, locator, &[p], &mut m);
+            m.solid_volume
+                .iter()
+                .zip(&topo.volumes)
+                .map(|(s, v)| s / v)
+                .fold(0.0, f64::max)
+        });
+        for phase in &scene.phases {
+            let (v_t, k) = terminal(props, grain, phase, scene.g);
+            let m = grain.density * PI / 6.0 * grain.diameter.powi(3);
+            let tau = m / k;
+            let tau_stokes = grain.density * grain.diameter.powi(2) / (18.0 * phase.mu);
+            let sr = (scene.h.0 / grain.diameter, scene.h.1 / grain.diameter);
+            let t = grain.atom_type.saturating_sub(1);
+            let contact_steps = match (
+                scene.dem.youngs.get(t),
+                scene.dem.poisson.get(t),
+                scene.dem.timestep,
+            ) {
+                (Some(&e), Some(&nu), Some(dt)) => {
+                    let fall = (2.0 * scene.g * scene.height).sqrt();
+                    let v = fall.min(v_t).max(scene.dem.entry_speed).max(1e-6);
+                    let (m_eff, r_eff, e_eff) =
+                        (0.5 * m, 0.25 * grain.diameter, e / (2.0 * (1.0 - nu * nu)));
+                    let t_c = 2.87 * (m_eff * m_eff / (r_eff * e_eff * e_eff * v)).powf(0.2);
+                    Some(t_c / dt)
+                }
+                _ => None,
+            };
+            let mut verdicts = Vec::new();
+            let ratio = scene.delta_t / tau;
+            let check = |name, file: &str, key, verdict| Check {
+                name,
+                file: file.to_string(),
+                key,
+                verdict,
+            };
+            verdicts.push(check(
+                "drag",
+                &scene.script,
+                "fix couple/cfd/force",
+                if scene.dem.implicit_drag {
+                    Verdict::Ok
+                } else if ratio >= EXPLICIT_DRAG_REFUSE {
+                    Verdict::Refuse(
+                        format!(
+                            "deltaT = {:.3} tau_p: the explicit DEM drag of `couple/cfd/force` grows the grain's slip by |1 - deltaT/tau_p| = {:.2} per CFD step (unstable from deltaT = 2 tau_p)",
+                            ratio,
+                            (1.0 - ratio).abs()
+                        ),
+                        format!(
+                            "use `fix ... couple/cfd/force/implicit` in the DEM script (implicit drag in every DEM step), or deltaT below {:.3e} s",
+                            EXPLICIT_DRAG_WARN * tau
+                        ),
+                    )
+                } else if ratio >= EXPLICIT_DRAG_WARN {
+                    Verdict::Warn(format!(
+                        "deltaT = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step); `couple/cfd/force/implicit` avoids it",
+                        1.0 - ratio
+                    ))
+                } else {
+                    Verdict::Ok
+                },
+            ));
+            let room = 1.0 - props.alpha_min;
+            verdicts.push(check(
+                "mapping",
+                FILE,
+                "voidFractionModel",
+                if fill > room {
+                    Verdict::Refuse(
+                        format!(
+                            "one grain fills {:.3} of the smallest cell with voidFractionModel {}, above 1 - alphaMin = {room:.3}: its volume is clipped away",
+                            fill, props.void_fraction_name
+                        ),
+                        format!(
+                            "use `voidFractionModel porousSphere;` with `a` of at least {:.2} (or `kernel`), or coarser cells (SR {:.2} now)",
+                            (fill / room).cbrt().max(1.0) * 1.2,
+                            sr.0
+                        ),
+                    )
+                } else if sr.0 < SR_WARN * (1.0 - 1e-9) && !matches!(props.void_fraction_name.as_str(), "porousSphere" | "bigParticle") {
+                    Verdict::Warn(format!(
+                        "SR {:.2} < {SR_WARN}: the settling velocity is off by more than 0.5 % (srSweep: +2.6 % at SR 4 in oil, +46 % at SR 1; the porous sphere a = 4 brings SR 1 to 0.5 %)",
+                        sr.0
+                    ))
+                } else {
+                    Verdict::Ok
+                },
+            ));
+            verdicts.push(check(
+                "contact",
+                &scene.script,
+                "timestep",
+                match contact_steps {
+                    Some(n) if n < CONTACT_STEPS_WARN => Verdict::Warn(format!(
+                        "{n:.1} DEM steps per Hertz contact (< {CONTACT_STEPS_WARN}): rebound heights off by 0.5-2 % (settling3: 17 steps -1.1 %, 3.4 steps -1.2 %)"
+                    )),
+                    _ => Verdict::Ok,
+                },
+            ));
+            report.rows.push(Row {
+                grain: grain.clone(),
+                phase: phase.name.clone(),
+                sr,
+                v_t,
+                re: phase.rho * v_t * grain.diameter / phase.mu,
+                tau_stokes,
+                tau,
+                stokes_number: tau / scene.delta_t,
+                density_ratio: grain.density / phase.rho,
+                contact_steps,
+                fill,
+                verdicts,
+            });
+        }
+    }
+    report
+}
+
+impl Report {
+    /// The table and the verdicts, as printed in the log.
+    pub fn text(&self) -> String {
+        let mut s = format!(
+            "Preflight check (docs/stability.md): deltaT {:e} s, DEM step {}, Courant number of a free fall over the mesh {:.3}\n",
+            self.delta_t,
+            self.dem_dt.map_or("?".to_string(), |d| format!("{d:e} s")),
+            self.courant
+        );
+        s += &format!(
+            "  {:<4} {:>10} {:>8} {:<8} {:>11} {:>10} {:>10} {:>10} {:>9} {:>8} {:>9} {:>7}  verdict\n",
+            "type", "d m", "rho_p", "phase", "SR", "v_t m/s", "Re_p", "tau_p s", "tau/dt", "rho_p/rho", "steps/hit", "fill"
+        );
+        for r in &self.rows {
+            let worst = r
+                .verdicts
+                .iter()
+                .map(|c| match c.verdict {
+                    Verdict::Ok => 0,
+                    Verdict::Warn(_) => 1,
+                    Verdict::Refuse(..) => 2,
+                })
+                .max()
+                .unwrap_or(0);
+            s += &format!(
+                "  {:<4} {:>10.4e} {:>8.1} {:<8} {:>5.2}-{:<5.2} {:>10.4e} {:>10.4e} {:>10.3e} {:>9.3e} {:>8.4} {:>9} {:>7.4}  {}\n",
+                r.grain.atom_type,
+                r.grain.diameter,
+                r.grain.density,
+                r.phase,
+                r.sr.0,
+                r.sr.1,
+                r.v_t,
+                r.re,
+                r.tau,
+                r.stokes_number,
+                r.density_ratio,
+                r.contact_steps.map_or("?".to_string(), |n| format!("{n:.1}")),
+                r.fill,
+                ["OK", "warning", "REFUSED"][worst]
+            );
+            for c in &r.verdicts {
+                let name = c.name;
+                match &c.verdict {
+                    Verdict::Ok => {}
+                    Verdict::Warn(w) => s += &format!("      warning ({name}): {w}\n"),
+                    Verdict::Refuse(p, fix) => {
+                        s += &format!("      REFUSED ({name}): {p}\n        fix: {fix}\n")
+                    }
+                }
+            }
+        }
+        for n in &self.notes {
+            s += &format!("  note: {n}\n");
+        }
+        s
+    }
+
+    /// The first refusal as an error, if any.
+    pub fn refusal(&self) -> Option<Error> {
+        self.rows.iter().find_map(|r| {
+            r.verdicts.iter().find_map(|c| match &c.verdict {
+                Verdict::Refuse(problem, fix) => Some(Error::input(
+                    &c.file,
+                    c.key,
+                    format!(
+                        "refused by the preflight check: grain type {} (d {:e} m, rho_p {}, from {}) in {}: {problem}",
+                        r.grain.atom_type, r.grain.diameter, r.grain.density, r.grain.source, r.phase
+                    ),
+                    fix.clone(),
+                )),
+                _ => None,
+            })
+        })
+    }
+}

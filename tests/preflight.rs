@@ -1,0 +1,201 @@
+//! The preflight check (`cfdemSolverVOF check`, and at the start of every coupled run) and the
+//! run-time guard of the particles (src/coupling/preflight.rs, src/coupling/health.rs).
+//!
+//! - Every shipped coupled tutorial and study template passes the check (no false refusal).
+//! - The new user's 50 um sand grain in water (issue 10: tau_p = 0.35 deltaT with the
+//!   explicit DEM drag `couple/cfd/force`, which went unstable and still ended "done") is
+//!   refused before the first step, naming `couple/cfd/force/implicit`; with that fix it
+//!   runs and settles at the check's terminal velocity (within 2 %: the check solves the
+//!   isolated grain's balance with the run's drag law; the grain at SR 40 hardly disturbs
+//!   its cell).
+//! - With `preflightCheck warn` the refused run goes on, and the run-time guard stops it
+//!   (exit 1) once the grain moves faster than any physical bound, instead of ending "done".
+//! - A grain larger than its cell (SR 0.3, centre model) is refused: its volume would be
+//!   clipped at alphaMin.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::*;
+
+/// The time directories other than 0 in `case`.
+fn written_times(case: &Path) -> Vec<String> {
+    std::fs::read_dir(case)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| n.parse::<f64>().is_ok() && n != "0")
+        .collect()
+}
+
+/// settlingSmall with a 50 um sand grain (rho_p 2650) and deltaT 1e-3 s (couplingInterval
+/// 500 x 2e-6 s), `lostParticles stop`, the DEM force fix `force_fix`.
+fn sand_grain(dir: &Path, force_fix: &str) -> PathBuf {
+    prepare_settling_small(
+        dir,
+        &[
+            (
+                "DEM/in.liggghts_run",
+                "set             atom 1 diameter 0.0005 density 1500",
+                "set             atom 1 diameter 0.00005 density 2650",
+            ),
+            (
+                "DEM/in.liggghts_run",
+                "couple_every 100",
+                "couple_every 500",
+            ),
+            (
+                "DEM/in.liggghts_run",
+                "fix cfd2 all couple/cfd/force",
+                &format!("fix cfd2 all {force_fix}"),
+            ),
+            (
+                "CFD/system/controlDict",
+                "deltaT          0.0002;",
+                "deltaT          0.001;",
+            ),
+            (
+                "CFD/constant/couplingProperties",
+                "couplingInterval    100;",
+                "couplingInterval    500;\nlostParticles stop;",
+            ),
+        ],
+    )
+}
+
+#[test]
+fn explicit_dem_drag_of_a_fast_grain_is_refused_before_the_first_step() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = sand_grain(tmp.path(), "couple/cfd/force");
+    let check = run_in(&cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&check.stdout);
+    println!("{text}");
+    assert_eq!(check.status.code(), Some(2), "check refuses: exit 2");
+    assert!(text.contains("REFUSED (drag)"), "{text}");
+    let out = run_in(&cfd, &solver(), &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!stderr.contains("panicked"));
+    for e in [
+        "refused by the preflight check",
+        "in.liggghts_run",
+        "fix couple/cfd/force",
+        "couple/cfd/force/implicit",
+        "unstable from deltaT = 2 tau_p",
+    ] {
+        assert!(stderr.contains(e), "names `{e}`: {stderr}");
+    }
+    assert!(written_times(&cfd).is_empty(), "no time directory written");
+
+    // Run anyway: the guard stops it when the grain outruns every physical bound.
+    edit(
+        &cfd,
+        "constant/couplingProperties",
+        "lostParticles stop;",
+        "lostParticles stop;\npreflightCheck warn;",
+    );
+    let out = run_in(&cfd, &solver(), &[]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "the unstable run does not end done"
+    );
+    assert!(stderr.contains("above the physical bound"), "{stderr}");
+    assert!(!stderr.contains("panicked"));
+}
+
+#[test]
+fn implicit_dem_drag_settles_at_the_checks_terminal_velocity() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = sand_grain(tmp.path(), "couple/cfd/force/implicit");
+    let check = run_in(&cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&check.stdout);
+    assert_eq!(check.status.code(), Some(0), "{text}");
+    // the water row: type, d, rho_p, phase, SR, v_t
+    let v_t: f64 = text
+        .lines()
+        .find(|l| l.contains(" water "))
+        .and_then(|l| l.split_whitespace().nth(5))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no water row in {text}"));
+    run_ok(&cfd, solver().to_str().unwrap(), &[]);
+    let (names, rows) = table(&cfd.join("postProcessing/particles/0/particleTrack.dat"));
+    let vz = names.iter().position(|n| n == "vz").unwrap();
+    let last = -rows[rows.len() - 1][vz];
+    println!("v_t: check {v_t:e}, run {last:e}");
+    assert!((last / v_t - 1.0).abs() < 0.02, "{last} vs {v_t}");
+}
+
+#[test]
+fn a_grain_larger_than_its_cell_is_refused_with_the_centre_model() {
+    let tmp = tempfile::tempdir().unwrap();
+    // cells of 2 mm, a grain of 6.7 mm: SR 0.3
+    let cfd = prepare_settling_small(
+        tmp.path(),
+        &[(
+            "DEM/in.liggghts_run",
+            "set             atom 1 diameter 0.0005 density 1500",
+            "set             atom 1 diameter 0.0067 density 1500",
+        )],
+    );
+    let out = run_in(&cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{text}");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text.contains("REFUSED (mapping)"), "{text}");
+    assert!(text.contains("voidFractionModel"), "{text}");
+    assert!(text.contains("porousSphere"), "names the fix: {text}");
+}
+
+/// Every shipped coupled case: copied, meshed, checked; none refused.
+#[test]
+fn no_shipped_tutorial_is_refused() {
+    let cases = [
+        "settling1",
+        "settling2",
+        "settling3",
+        "pouring1",
+        "pouring2",
+        "pouringMultiSize",
+        "pouringRefined",
+        "heldParticle",
+        "ergun",
+        "denseBedEntry",
+        "studies/settlingSR",
+        "studies/couette",
+        "studies/staticPacking",
+    ];
+    let tmp = tempfile::tempdir().unwrap();
+    for name in cases {
+        let dir = tmp.path().join(name.replace('/', "_"));
+        copy_dir(&repo(&format!("tutorials/{name}")), &dir);
+        let cfd = dir.join("CFD");
+        for entry in std::fs::read_dir(&cfd).unwrap().flatten() {
+            let n = entry.file_name().into_string().unwrap();
+            if n.parse::<f64>().is_ok() && n != "0" {
+                std::fs::remove_dir_all(entry.path()).unwrap();
+            }
+        }
+        run_ok(&cfd, "blockMesh", &[]);
+        let orig = cfd.join("0/alpha.water.orig");
+        if orig.exists() {
+            std::fs::copy(&orig, cfd.join("0/alpha.water")).unwrap();
+        }
+        let out = run_in(&cfd, &solver(), &["check"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        println!(
+            "{name}:\n{}",
+            text.lines()
+                .filter(|l| !l.starts_with("DIC") && !l.starts_with("time step"))
+                .collect::<Vec<_>>()
+                .join("\n")
+        );
+        assert_eq!(out.status.code(), Some(0), "{name}: {text}\n{stderr}");
+        assert!(!text.contains("REFUSED"), "{name}");
+        assert!(text.contains("Preflight check"), "{name}");
+    }
+}
