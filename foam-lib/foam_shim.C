@@ -19,6 +19,7 @@
 #include "gravityMeshObject.H"
 #include "alphaContactAngleTwoPhaseFvPatchScalarField.H"
 #include "cyclicFvPatch.H"
+#include "IFstream.H"
 
 #include <map>
 #include <memory>
@@ -184,7 +185,6 @@ struct FoamCase
     volVectorField* fExplicit = nullptr;
     bool couplingActive = true;
     bool useDDTvoidfraction = true;
-    std::map<std::string, std::unique_ptr<IOdictionary>> dicts;
 
     // fvPatch::delta() of the coupled patches (empty for the others)
     List<vectorField> patchDelta;
@@ -932,11 +932,17 @@ int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell)
 
 namespace
 {
-// The case file rel_path ("constant/x" or "system/x") as a cached IOdictionary.
-const IOdictionary* caseDict(const FoamCase* c, const std::string& relPath)
+// Dictionary files read by foam_dict_read, by path, for the life of the process.
+std::map<std::string, std::unique_ptr<dictionary>> dictFiles;
+
+const dictionary& dictFile(const char* path)
 {
-    auto it = c->dicts.find(relPath);
-    return it == c->dicts.end() ? nullptr : it->second.get();
+    auto it = dictFiles.find(path);
+    if (it == dictFiles.end())
+    {
+        FatalErrorInFunction << path << " has not been read" << exit(FatalError);
+    }
+    return *it->second;
 }
 
 // The dictionary at a '/'-separated path inside d (nullptr if absent or not a dictionary).
@@ -958,44 +964,42 @@ const dictionary* subDictAt(const dictionary& d, const std::string& path)
 }
 } // namespace
 
-int foam_dict_read(FoamCase* c, const char* rel_path)
+int foam_dict_read(const char* path)
 {
+    FatalError.throwExceptions();
+    FatalIOError.throwExceptions();
     int missing = 0;
     int rc = guarded([&]()
     {
-        const std::string rel(rel_path);
-        if (c->dicts.count(rel)) return;
-        const std::string::size_type slash = rel.rfind('/');
-        const word instance(slash == std::string::npos ? word("constant") : word(rel.substr(0, slash)));
-        const word name(slash == std::string::npos ? rel : rel.substr(slash + 1));
-        IOobject io(name, instance, *c->mesh, IOobject::MUST_READ, IOobject::NO_WRITE, false);
-        if (!io.typeHeaderOk<IOdictionary>(false))
+        if (dictFiles.count(path)) return;
+        const fileName name(path);
+        if (!isFile(name))
         {
             missing = 1;
             return;
         }
-        c->dicts[rel].reset(new IOdictionary(io));
+        IFstream is(name);
+        if (!is.good())
+        {
+            FatalIOErrorInFunction(is) << "cannot open " << name << exit(FatalIOError);
+        }
+        dictFiles[path].reset(new dictionary(is, true));
     });
     return rc ? -1 : missing;
 }
 
-int foam_dict_entry(const FoamCase* c, const char* rel_path, const char* key_path,
-                    char* buf, int buf_len, int* line)
+int foam_dict_entry(const char* path, const char* key_path, char* buf, int buf_len, int* line)
 {
     int found = 1;
     *line = -1;
     int rc = guarded([&]()
     {
-        const IOdictionary* d = caseDict(c, rel_path);
-        if (!d)
-        {
-            FatalErrorInFunction << rel_path << " has not been read" << exit(FatalError);
-        }
-        const std::string path(key_path);
-        const std::string::size_type slash = path.rfind('/');
+        const dictionary& d = dictFile(path);
+        const std::string keyPath(key_path);
+        const std::string::size_type slash = keyPath.rfind('/');
         const dictionary* parent =
-            slash == std::string::npos ? d : subDictAt(*d, path.substr(0, slash));
-        const std::string key = slash == std::string::npos ? path : path.substr(slash + 1);
+            slash == std::string::npos ? &d : subDictAt(d, keyPath.substr(0, slash));
+        const std::string key = slash == std::string::npos ? keyPath : keyPath.substr(slash + 1);
         if (!parent) return;
         const entry* e = parent->findEntry(word(key), keyType::REGEX);
         if (!e) return;
@@ -1006,17 +1010,11 @@ int foam_dict_entry(const FoamCase* c, const char* rel_path, const char* key_pat
     return rc ? -1 : found;
 }
 
-int foam_dict_keys(const FoamCase* c, const char* rel_path, const char* dict_path,
-                   char* buf, int buf_len)
+int foam_dict_keys(const char* path, const char* dict_path, char* buf, int buf_len)
 {
     return guarded([&]()
     {
-        const IOdictionary* d = caseDict(c, rel_path);
-        if (!d)
-        {
-            FatalErrorInFunction << rel_path << " has not been read" << exit(FatalError);
-        }
-        const dictionary* sub = subDictAt(*d, dict_path);
+        const dictionary* sub = subDictAt(dictFile(path), dict_path);
         std::string keys;
         if (sub)
         {

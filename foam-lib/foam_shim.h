@@ -194,19 +194,18 @@ int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p);
 /* The cell holding point x (3 values), searched from `hint` (or -1); *cell = -1 outside. */
 int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell);
 
-/* ---- Dictionaries of the case, read with OpenFOAM's parser ----------------------------
- * rel_path: a file of the case, e.g. "constant/couplingProperties" (read once, cached).
+/* ---- Dictionary files, read with OpenFOAM's parser (no case needed) -------------------
+ * path: a dictionary file, e.g. "<case>/constant/couplingProperties" (read once, cached for
+ * the process; a FoamFile header is an ordinary sub-dictionary entry).
  * foam_dict_read: 0 read, 1 no such file, -1 error (syntax: see foam_last_error).
  * key_path: entry names separated by '/', e.g. "porousSphereProps/a".
  * foam_dict_entry: 0 found (tokens as text; a sub-dictionary gives "{dictionary}"),
  * 1 not found, -1 error. *line = the entry's line in the file (or -1).
  * foam_dict_keys: the keys of the dictionary at dict_path ("" = top level), separated by
  * spaces, sub-dictionaries marked with a trailing '/'. */
-int foam_dict_read(FoamCase* c, const char* rel_path);
-int foam_dict_entry(const FoamCase* c, const char* rel_path, const char* key_path,
-                    char* buf, int buf_len, int* line);
-int foam_dict_keys(const FoamCase* c, const char* rel_path, const char* dict_path,
-                   char* buf, int buf_len);
+int foam_dict_read(const char* path);
+int foam_dict_entry(const char* path, const char* key_path, char* buf, int buf_len, int* line);
+int foam_dict_keys(const char* path, const char* dict_path, char* buf, int buf_len);
 
 /* Flush OpenFOAM's Info stream (Rust and C++ share stdout). */
 void foam_flush(void);

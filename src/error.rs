@@ -7,7 +7,7 @@ use crate::foam::FoamError;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// OpenFOAM stopped with a FatalError/FatalIOError.
-    #[error("OpenFOAM: {}", with_hint(&.0.message))]
+    #[error("{}", with_hint(&.0.message))]
     Foam(#[from] FoamError),
     /// A setting of the case that cannot be used.
     #[error("{file}: `{key}`: {problem}\n    fix: {fix}")]
@@ -43,17 +43,132 @@ impl Error {
     }
 }
 
-/// OpenFOAM's message with a fix, unless the message already gives one.
+/// OpenFOAM's message, led by the file and the key it is about when OpenFOAM names them,
+/// with a fix unless the message already gives one.
 fn with_hint(message: &str) -> String {
-    if message.contains("fix:") {
-        message.to_string()
+    let (text, place) = split_place(message);
+    let text = &collapse_lists(text);
+    let (file, key, line) = match &place {
+        Some((scoped, line)) => {
+            let (file, key) = resolve_scoped(scoped);
+            let key = key
+                .or_else(|| missing_key(text))
+                .or_else(|| line.and_then(|l| field_part(&file, l)));
+            (Some(file), key, *line)
+        }
+        None => (None, missing_key(text), None),
+    };
+    let fix = if message.contains("fix:") {
+        String::new()
     } else {
-        format!("{message}\n    fix: {}", foam_hint(message))
+        format!(
+            "\n    fix: {}",
+            foam_hint(text, key.as_deref(), file.is_some())
+        )
+    };
+    let head = match (&file, &key) {
+        (Some(f), Some(k)) => format!("{f}: `{k}`"),
+        (Some(f), None) => f.clone(),
+        (None, Some(k)) => format!("`{k}`"),
+        (None, None) => return format!("OpenFOAM: {text}{fix}"),
+    };
+    let line = line.map(|l| format!(" (line {l})")).unwrap_or_default();
+    format!("{head}{line}: OpenFOAM: {text}{fix}")
+}
+
+/// Split the shim's `file: <name> at line <n>` line off OpenFOAM's message.
+fn split_place(message: &str) -> (&str, Option<(String, Option<u32>)>) {
+    let Some(i) = message.rfind("\n    file: ") else {
+        return (message, None);
+    };
+    let place = message[i..].trim().trim_start_matches("file: ");
+    let (name, line) = match place.rsplit_once(" at line ") {
+        Some((n, l)) => (n, l.trim().parse().ok()),
+        None => (place, None),
+    };
+    (message[..i].trim_end(), Some((name.to_string(), line)))
+}
+
+/// OpenFOAM names an entry by the file and the dictionary path joined with dots
+/// (`0/U.boundaryField.leftWall`): split it into the file that exists and the key path
+/// (`boundaryField/leftWall`).
+fn resolve_scoped(scoped: &str) -> (String, Option<String>) {
+    let mut file = scoped;
+    let mut key: Vec<&str> = Vec::new();
+    while !std::path::Path::new(file).is_file() {
+        match file.rsplit_once('.') {
+            Some((f, k)) if !k.contains('/') => {
+                key.push(k);
+                file = f;
+            }
+            _ => return (scoped.to_string(), None),
+        }
+    }
+    key.reverse();
+    (file.to_string(), (!key.is_empty()).then(|| key.join("/")))
+}
+
+/// The part of a field file (`internalField` or `boundaryField`) holding `line`, for
+/// OpenFOAM's messages about the values of a list, which name only the file.
+fn field_part(file: &str, line: u32) -> Option<String> {
+    let text = std::fs::read_to_string(file).ok()?;
+    let starts = |key: &str| {
+        text.lines()
+            .position(|l| l.trim_start().starts_with(key))
+            .map(|i| i as u32 + 1)
+    };
+    let internal = starts("internalField")?;
+    let boundary = starts("boundaryField").unwrap_or(u32::MAX);
+    if line >= boundary {
+        Some("boundaryField".into())
+    } else {
+        (line >= internal).then(|| "internalField".into())
     }
 }
 
-/// A fix for the common OpenFOAM start-up errors.
-fn foam_hint(message: &str) -> String {
+/// OpenFOAM writes lists as a count, then one item per line in parentheses: put them on
+/// one line, `(a b c)`.
+fn collapse_lists(text: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < lines.len() {
+        let counted = lines[i].trim().parse::<usize>().is_ok()
+            && lines.get(i + 1).map(|l| l.trim()) == Some("(");
+        let end = lines[i..].iter().position(|l| l.trim() == ")");
+        match (counted, end) {
+            (true, Some(end)) => {
+                let items: Vec<&str> = lines[i + 2..i + end].iter().map(|l| l.trim()).collect();
+                let joined = format!("({})", items.join(" "));
+                match out.last_mut() {
+                    Some(prev) if prev.trim().is_empty() => *prev = joined,
+                    _ => out.push(joined),
+                }
+                i += end + 1;
+            }
+            _ => {
+                out.push(lines[i].to_string());
+                i += 1;
+            }
+        }
+    }
+    out.join("\n")
+}
+
+/// The entry of an OpenFOAM "Entry 'x' not found" or "keyword x is undefined" message.
+fn missing_key(text: &str) -> Option<String> {
+    if let Some(rest) = text.split("Entry '").nth(1) {
+        return rest.split('\'').next().map(str::to_string);
+    }
+    let rest = text.split("keyword ").nth(1)?;
+    let (key, tail) = rest.split_once(' ')?;
+    tail.starts_with("is undefined").then(|| key.to_string())
+}
+
+/// A fix for the common OpenFOAM start-up errors (`key`: the entry concerned, if known;
+/// `has_file`: OpenFOAM named the file).
+fn foam_hint(message: &str, key: Option<&str>, has_file: bool) -> String {
+    let entry = key.map_or_else(|| "the entry".to_string(), |k| format!("`{k}`"));
     if message.contains("cannot open case directory") {
         "run cfdemSolverVOF inside an OpenFOAM case folder, or pass `-case <folder>`".into()
     } else if let Some(rest) = message.split("cannot find file \"").nth(1) {
@@ -68,10 +183,25 @@ fn foam_hint(message: &str) -> String {
         "a boundary condition or function object of the case needs this field, which \
          cfdemSolverVOF does not provide: replace that condition (see the OpenFOAM message)"
             .into()
-    } else if message.contains("file:") {
+    } else if message.contains("is not equal to the given value of") {
+        "the field must have one value per cell (face) of the mesh: write it for this mesh \
+         (setFields, mapFields), or use `uniform <value>`"
+            .into()
+    } else if message.contains("Cannot find patchField entry for") {
+        "give every patch of constant/polyMesh/boundary an entry in boundaryField".into()
+    } else if message.contains("Unknown patchField type") {
+        "use one of the boundary condition types OpenFOAM lists above".into()
+    } else if message.contains("is not in enumeration") {
+        format!("set {entry} to one of the words OpenFOAM lists above")
+    } else if message.contains("reading header") {
+        "start the file with a `FoamFile { version 2.0; format ascii; class <class>; object <name>; }` header"
+            .into()
+    } else if message.contains("expected scalar") || message.contains("read beyond EOF") {
+        format!("give {entry} a value of the right type: a finite number (OpenFOAM reads no nan or inf)")
+    } else if message.contains("Entry '") || message.contains("is undefined") {
+        format!("add {entry} to the dictionary named above (a syntax error before it, such as a missing `;`, can hide it)")
+    } else if has_file {
         "correct the entry at the file and line named above".into()
-    } else if message.contains("keyword") && message.contains("undefined") {
-        "add the missing keyword to the dictionary named above".into()
     } else {
         "see OpenFOAM's message above".into()
     }

@@ -12,11 +12,8 @@ fn main() -> ExitCode {
     );
     if flag == Some(pre) || flag == Some(init) {
         // Child process of the LIGGGHTS script check or init run: run the script, exit.
-        let (script, screen) = (
-            args.get(2).cloned().unwrap_or_default(),
-            args.get(3).cloned().unwrap_or_default(),
-        );
-        let code = cfdem_vof::coupling::dem::run_child_body(&script, &screen, flag == Some(init));
+        let script = args.get(2).cloned().unwrap_or_default();
+        let code = cfdem_vof::coupling::dem::run_child_body(&script, flag == Some(init));
         std::process::exit(code);
     }
     if flag == Some("study") {

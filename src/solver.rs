@@ -14,6 +14,7 @@ use crate::courant::{
 };
 use crate::error::Result;
 use crate::foam::{self, Case};
+use crate::input;
 use crate::probes::SurfaceElevation;
 use crate::vof::{AlphaEqn, Porosity};
 
@@ -45,7 +46,16 @@ fn progress_bar(start: f64, end: f64) -> Option<ProgressBar> {
 /// Run the solver on the case named by OpenFOAM-style arguments (`args[0]` = program name).
 pub fn run(args: &[String]) -> Result<()> {
     println!("{}\n", banner());
+    input::check_dictionaries(args)?;
     let mut case = Case::open(args)?;
+    let start_time = case.time_name();
+    let start_time = if start_time.is_empty() {
+        format!("{}", case.time()?.value)
+    } else {
+        start_time
+    };
+    input::check_fields(&mut case, &start_time)?;
+    input::check_writable(std::path::Path::new(&case.path()))?;
     let mut vof = AlphaEqn::new(&mut case)?;
     let mut tc = TimeControls::read(&case)?;
     let mut timers = Timers::default();
@@ -57,12 +67,6 @@ pub fn run(args: &[String]) -> Result<()> {
     };
     // system/surfaceElevation: free-surface elevation probes and volumes, every step.
     let mut elevation = SurfaceElevation::new(&mut case)?;
-    let start_time = case.time_name();
-    let start_time = if start_time.is_empty() {
-        format!("{}", case.time()?.value)
-    } else {
-        start_time
-    };
     let mesh = case.mesh().clone();
     let eps: Vec<f64> = case.voidfraction_mut().to_vec();
 

@@ -194,6 +194,15 @@ pub fn library_from_env() -> PathBuf {
     }
 }
 
+/// Loads the library [`Liggghts::open`] would use (`$LIGGGHTS_LIB` or
+/// [`DEFAULT_LIBRARY`]) without creating an instance, so that a missing
+/// library can be reported before anything runs; returns its name.
+pub fn load_library() -> Result<PathBuf> {
+    let library = library_from_env();
+    ffi::load(&library)?;
+    Ok(library)
+}
+
 /// What identifies the loaded LIGGGHTS library.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Version {

@@ -280,8 +280,9 @@ impl Coupling {
             smoothing_work: Vec::new(),
             smoothing_time: std::time::Duration::ZERO,
         };
-        // Initial particles: all must be inside the mesh.
+        // Initial particles: sound, and all inside the mesh.
         c.dem.particles(&mut c.particles)?;
+        super::dem::check_particles(&c.particles, &script)?;
         c.locate(case)?;
         if let Some(i) = c.located.iter().position(|p| p.cell.is_none()) {
             return Err(Error::input(

@@ -98,6 +98,14 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
 /// LIGGGHTS error cannot take the solver down; on failure report LIGGGHTS' message and the
 /// line of the script it stopped at.
 pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
+    liggghts_bridge::load_library().map_err(|e| {
+        Error::input(
+            &liggghts_bridge::library_from_env().display().to_string(),
+            liggghts_bridge::LIBRARY_ENV,
+            format!("LIGGGHTS, which a case with constant/couplingProperties needs, cannot be loaded: {e}"),
+            liggghts_bridge::INSTALL_HINT,
+        )
+    })?;
     run_child(PREFLIGHT_FLAG, script, screen)
 }
 
@@ -122,17 +130,20 @@ fn run_child(flag: &str, script: &Path, screen: &Path) -> Result<()> {
     let out = Command::new(exe)
         .arg(flag)
         .arg(script)
-        .arg(screen)
         .output()
         .map_err(|e| Error::Usage(format!("cannot run the LIGGGHTS check: {e}")))?;
+    std::fs::write(screen, &out.stdout).map_err(|e| {
+        Error::Usage(format!(
+            "cannot write LIGGGHTS' output to {}: {e}",
+            screen.display()
+        ))
+    })?;
     if out.status.success() {
         return Ok(());
     }
     // LIGGGHTS may leave stray bytes after its last line when it exits on an error: read
-    // the screen file leniently.
-    let log = std::fs::read(screen)
-        .map(|b| String::from_utf8_lossy(&b).into_owned())
-        .unwrap_or_default();
+    // its output leniently.
+    let log = String::from_utf8_lossy(&out.stdout);
     let err_line = log
         .lines()
         .find(|l| l.starts_with("ERROR"))
@@ -147,29 +158,47 @@ fn run_child(flag: &str, script: &Path, screen: &Path) -> Result<()> {
             )
         });
     // With -echo screen LIGGGHTS echoes each command before it runs it: the last echoed
-    // command before ERROR is the one that failed.
+    // command before ERROR is the one that failed (`run 0`, which sets up the fixes after
+    // the script, is the solver's own).
     let script_text = std::fs::read_to_string(script).unwrap_or_default();
-    let before: Vec<&str> = log
+    let last = log
         .lines()
         .take_while(|l| !l.starts_with("ERROR"))
-        .collect();
-    let failed = before
-        .iter()
-        .rev()
-        .find_map(|l| {
-            script_text
-                .lines()
-                .enumerate()
-                .find(|(_, s)| !s.trim().is_empty() && s.trim() == l.trim())
-        })
-        .map(|(i, s)| format!(" at line {}: `{}`", i + 1, s.trim()))
+        .filter(|l| !l.trim().is_empty())
+        .last()
+        .map(str::trim);
+    let failed = match last {
+        Some("run 0") => " in the set-up run (`run 0`) after the script".to_string(),
+        Some(l) => script_text
+            .lines()
+            .enumerate()
+            .filter(|(_, s)| s.trim() == l)
+            .last()
+            .map(|(i, s)| format!(" at line {}: `{}`", i + 1, s.trim()))
+            .unwrap_or_default(),
+        None => String::new(),
+    };
+    let hint = liggghts_hint(&err_line)
+        .map(|h| format!("{h}; "))
         .unwrap_or_default();
     Err(Error::input(
         &display(script),
         "LIGGGHTS",
         format!("LIGGGHTS stopped{failed}: {err_line}"),
-        format!("correct the script (LIGGGHTS' output: {})", display(screen)),
+        format!(
+            "{hint}correct the script (LIGGGHTS' output: {})",
+            display(screen)
+        ),
     ))
+}
+
+/// What a LIGGGHTS error that does not name its cause usually means.
+fn liggghts_hint(error: &str) -> Option<&'static str> {
+    if error.contains("requires extended particles") {
+        Some("a particle has radius 0: give every particle a positive diameter (`set ... diameter <d>`)")
+    } else {
+        None
+    }
 }
 
 /// Run the script and set up the coupling fixes with `run 0`, unless the script leaves no
@@ -185,10 +214,27 @@ fn load(lmp: &mut Liggghts, script: &Path) -> liggghts_bridge::Result<()> {
     Ok(())
 }
 
+/// Make the C library's stdout unbuffered. LIGGGHTS reports some errors (`ERROR on proc
+/// 0: ...`) through a buffered screen stream and then calls MPI_Abort, which ends the
+/// process without flushing it: written unbuffered to stdout, the message reaches the
+/// parent.
+fn unbuffered_stdout() {
+    extern "C" {
+        static mut stdout: *mut libc::FILE;
+    }
+    // SAFETY: glibc's `stdout` stream is valid for the life of the process; setvbuf before
+    // any output on it (the child has written nothing yet) is allowed.
+    unsafe {
+        libc::setvbuf(stdout, std::ptr::null_mut(), libc::_IONBF, 0);
+    }
+}
+
 /// Body of the child processes of [`preflight`] (`init == false`: the script plus
-/// `run 0`) and [`run_init`] (`init == true`: the script as it is); returns the exit code.
-pub fn run_child_body(script: &str, screen: &str, init: bool) -> i32 {
-    let args = ["-screen", screen, "-log", "none", "-echo", "screen"];
+/// `run 0`) and [`run_init`] (`init == true`: the script as it is), LIGGGHTS' screen on
+/// stdout; returns the exit code.
+pub fn run_child_body(script: &str, init: bool) -> i32 {
+    unbuffered_stdout();
+    let args = ["-log", "none", "-echo", "screen"];
     match Liggghts::open(&args).and_then(|mut l| {
         if init {
             l.file(script)
@@ -202,6 +248,55 @@ pub fn run_child_body(script: &str, screen: &str, init: bool) -> i32 {
             1
         }
     }
+}
+
+/// Overlaps deeper than this fraction of the smaller radius are refused at the start: a
+/// settled packing overlaps by far less, and LIGGGHTS would push such particles apart
+/// with unphysical speeds in the first steps.
+pub const MAX_INITIAL_OVERLAP: f64 = 0.1;
+
+/// Check the particles the script creates: positive finite radii, no two overlapping by
+/// more than [`MAX_INITIAL_OVERLAP`] (pairs found on a grid of the largest diameter).
+pub fn check_particles(p: &ParticleData, script: &Path) -> Result<()> {
+    let bad =
+        |key: &str, problem: String, fix: &str| Error::input(&display(script), key, problem, fix);
+    if let Some(i) = p.radius.iter().position(|r| !(r.is_finite() && *r > 0.0)) {
+        return Err(bad(
+            "diameter / radius",
+            format!("particle {} has radius {}", p.id[i], p.radius[i]),
+            "give every particle a positive diameter (`set ... diameter <d>`, or the radius of the particle template)",
+        ));
+    }
+    let cell = 2.0 * p.radius.iter().copied().fold(0.0, f64::max);
+    let key = |x: &[f64; 3]| x.map(|c| (c / cell).floor() as i64);
+    let mut grid: std::collections::HashMap<[i64; 3], Vec<usize>> = Default::default();
+    for (i, x) in p.x.iter().enumerate() {
+        grid.entry(key(x)).or_default().push(i);
+    }
+    for (i, x) in p.x.iter().enumerate() {
+        let k = key(x);
+        for d in 0..27 {
+            let nk = [k[0] + d % 3 - 1, k[1] + (d / 3) % 3 - 1, k[2] + d / 9 - 1];
+            for &j in grid.get(&nk).into_iter().flatten().filter(|&&j| j > i) {
+                let dist = (0..3)
+                    .map(|c| (x[c] - p.x[j][c]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                let overlap = p.radius[i] + p.radius[j] - dist;
+                if overlap > MAX_INITIAL_OVERLAP * p.radius[i].min(p.radius[j]) {
+                    return Err(bad(
+                        "create_atoms / insertion",
+                        format!(
+                            "particles {} and {} overlap by {overlap:e} m (centres {dist:e} m apart, radii {} and {})",
+                            p.id[i], p.id[j], p.radius[i], p.radius[j]
+                        ),
+                        "place the particles at least a diameter apart (or insert them with an insertion fix, which avoids overlaps)",
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A running LIGGGHTS instance with the coupling fixes.

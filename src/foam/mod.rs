@@ -306,6 +306,83 @@ pub struct LduSystem<'a> {
     pub boundary_coeffs: &'a [f64],
 }
 
+/// Call a shim lookup that fills a text buffer: 0 found, 1 not found, else an error.
+fn lookup(f: impl FnOnce(*mut c_char, c_int) -> c_int) -> Result<Option<String>> {
+    let mut buf = vec![0 as c_char; 16384];
+    match f(buf.as_mut_ptr(), buf.len() as c_int) {
+        0 => Ok(Some(cstr(buf.as_ptr()))),
+        1 => Ok(None),
+        _ => Err(last_error()),
+    }
+}
+
+/// A dictionary file read with OpenFOAM's own parser (`#include`, `$macro`, regular
+/// expression keys), with or without a case: the solver checks the case's dictionaries
+/// with it before OpenFOAM builds anything from them. Files are read once per process.
+#[derive(Debug, Clone)]
+pub struct DictFile {
+    path: CString,
+}
+
+impl DictFile {
+    /// Read the file; `Ok(None)` if there is no such file, an error for a syntax error.
+    pub fn read(path: &std::path::Path) -> Result<Option<DictFile>> {
+        load()?;
+        let d = DictFile::at(path);
+        // SAFETY: valid string.
+        match unsafe { sh().foam_dict_read(d.path.as_ptr()) } {
+            0 => Ok(Some(d)),
+            1 => Ok(None),
+            _ => Err(last_error()),
+        }
+    }
+
+    /// A file already read by [`DictFile::read`].
+    fn at(path: &std::path::Path) -> DictFile {
+        use std::os::unix::ffi::OsStrExt;
+        DictFile {
+            path: CString::new(path.as_os_str().as_bytes()).expect("path without NUL"),
+        }
+    }
+
+    /// Whether the file starts with a `FoamFile` header dictionary.
+    pub fn has_header(&self) -> bool {
+        matches!(self.entry("FoamFile"), Ok(Some((t, _))) if t == "{dictionary}")
+    }
+
+    /// An entry (`a/b/key` path) as text, and its line in the file; a sub-dictionary reads
+    /// `{dictionary}`.
+    pub fn entry(&self, key_path: &str) -> Result<Option<(String, i32)>> {
+        let k = CString::new(key_path).expect("key without NUL");
+        let mut line: c_int = -1;
+        let text = lookup(|b, n| {
+            // SAFETY: valid strings and buffer.
+            unsafe { sh().foam_dict_entry(self.path.as_ptr(), k.as_ptr(), b, n, &mut line) }
+        })?;
+        Ok(text.map(|t| (t, line)))
+    }
+
+    /// The keys of the dictionary at `dict_path` ("" = top level); sub-dictionaries end
+    /// with '/'.
+    pub fn keys(&self, dict_path: &str) -> Result<Vec<String>> {
+        let d = CString::new(dict_path).expect("path without NUL");
+        let mut buf = vec![0 as c_char; 16384];
+        // SAFETY: valid strings and buffer.
+        check(unsafe {
+            sh().foam_dict_keys(
+                self.path.as_ptr(),
+                d.as_ptr(),
+                buf.as_mut_ptr(),
+                buf.len() as c_int,
+            )
+        })?;
+        Ok(cstr(buf.as_ptr())
+            .split_whitespace()
+            .map(str::to_string)
+            .collect())
+    }
+}
+
 static OPENED: AtomicBool = AtomicBool::new(false);
 
 /// An open OpenFOAM case (interFoam's createFields plus the porosity field).
@@ -659,50 +736,26 @@ impl Case {
     }
 
     /// Read a dictionary file of the case (e.g. `constant/couplingProperties`) with
-    /// OpenFOAM's parser; `Ok(false)` if the file does not exist.
+    /// OpenFOAM's parser; `Ok(false)` if the file does not exist or has no FoamFile header
+    /// (OpenFOAM treats such a file as absent).
     pub fn read_dict(&mut self, rel_path: &str) -> Result<bool> {
-        let p = CString::new(rel_path).expect("path without NUL");
-        // SAFETY: valid string.
-        match unsafe { sh().foam_dict_read(self.ptr(), p.as_ptr()) } {
-            0 => Ok(true),
-            1 => Ok(false),
-            _ => Err(last_error()),
-        }
+        Ok(DictFile::read(&self.file(rel_path))?.is_some_and(|d| d.has_header()))
     }
 
     /// An entry (`a/b/key` path) of a dictionary read by [`Case::read_dict`], as text, and
     /// its line in the file; a sub-dictionary reads `{dictionary}`.
     pub fn dict_entry(&self, rel_path: &str, key_path: &str) -> Result<Option<(String, i32)>> {
-        let p = CString::new(rel_path).expect("path without NUL");
-        let k = CString::new(key_path).expect("key without NUL");
-        let mut line: c_int = -1;
-        let text = self.lookup(|b, n| {
-            // SAFETY: valid strings and buffer.
-            unsafe { sh().foam_dict_entry(self.ptr(), p.as_ptr(), k.as_ptr(), b, n, &mut line) }
-        })?;
-        Ok(text.map(|t| (t, line)))
+        DictFile::at(&self.file(rel_path)).entry(key_path)
     }
 
     /// The keys of the dictionary at `dict_path` ("" = top level) of a read dictionary;
     /// sub-dictionaries end with '/'.
     pub fn dict_keys(&self, rel_path: &str, dict_path: &str) -> Result<Vec<String>> {
-        let p = CString::new(rel_path).expect("path without NUL");
-        let d = CString::new(dict_path).expect("path without NUL");
-        let mut buf = vec![0 as c_char; 16384];
-        // SAFETY: valid strings and buffer.
-        check(unsafe {
-            sh().foam_dict_keys(
-                self.ptr(),
-                p.as_ptr(),
-                d.as_ptr(),
-                buf.as_mut_ptr(),
-                buf.len() as c_int,
-            )
-        })?;
-        Ok(cstr(buf.as_ptr())
-            .split_whitespace()
-            .map(str::to_string)
-            .collect())
+        DictFile::at(&self.file(rel_path)).keys(dict_path)
+    }
+
+    fn file(&self, rel_path: &str) -> std::path::PathBuf {
+        std::path::Path::new(&self.path()).join(rel_path)
     }
 
     /// phi on all faces (internal faces, then each patch's faces at their global index).
@@ -734,21 +787,12 @@ impl Case {
         Ok((r1, r2))
     }
 
-    fn lookup(&self, f: impl FnOnce(*mut c_char, c_int) -> c_int) -> Result<Option<String>> {
-        let mut buf = vec![0 as c_char; 4096];
-        match f(buf.as_mut_ptr(), buf.len() as c_int) {
-            0 => Ok(Some(cstr(buf.as_ptr()))),
-            1 => Ok(None),
-            _ => Err(last_error()),
-        }
-    }
-
     /// An entry of the solver dictionary of `field` in system/fvSolution, as text.
     pub fn solver_dict_entry(&self, field: &str, key: &str) -> Result<Option<String>> {
         let f = CString::new(field).expect("field name without NUL");
         let k = CString::new(key).expect("key without NUL");
         // SAFETY: valid strings and buffer.
-        self.lookup(|b, n| unsafe {
+        lookup(|b, n| unsafe {
             sh().foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n)
         })
     }
@@ -757,7 +801,7 @@ impl Case {
     pub fn control_dict_entry(&self, key: &str) -> Result<Option<String>> {
         let k = CString::new(key).expect("key without NUL");
         // SAFETY: valid strings and buffer.
-        self.lookup(|b, n| unsafe { sh().foam_control_dict_entry(self.ptr(), k.as_ptr(), b, n) })
+        lookup(|b, n| unsafe { sh().foam_control_dict_entry(self.ptr(), k.as_ptr(), b, n) })
     }
 
     /// The scheme of `kind` (div, ddt, grad, interpolation, laplacian, snGrad) for `name`.
