@@ -146,6 +146,21 @@ void fillSurfacePatch(surfaceScalarField& f, int patchi, FoamFieldPatch* out)
     out->contact_angle = 0;
 }
 
+// A field read from the case must have the dimensions the equations are written for (a
+// wrong set surfaces later as an unreadable dimension check deep inside an operator).
+template<class FieldType>
+void requireDimensions(const FieldType& f, const dimensionSet& dims)
+{
+    if (f.dimensions() != dims)
+    {
+        FatalErrorInFunction
+            << f.objectPath().c_str() << ": `dimensions`: " << f.dimensions()
+            << " are not the dimensions of " << f.name() << nl
+            << "    fix: write `dimensions " << dims << ";` in " << f.objectPath().c_str()
+            << exit(FatalError);
+    }
+}
+
 } // namespace
 
 
@@ -339,6 +354,8 @@ int foam_open(int argc, char** argv, FoamCase** out)
             mesh
         );
         volVectorField& U = *c->U;
+        requireDimensions(*c->p_rgh, dimPressure);
+        requireDimensions(U, dimVelocity);
 
         Info<< "Reading/calculating face flux field phi\n" << endl;
         c->phi = new surfaceScalarField

@@ -53,6 +53,7 @@ fn with_hint(message: &str) -> String {
             let (file, key) = resolve_scoped(scoped);
             let key = key
                 .or_else(|| missing_key(text))
+                .or_else(|| list_of_size(&file, text))
                 .or_else(|| line.and_then(|l| field_part(&file, l)));
             (Some(file), key, *line)
         }
@@ -124,6 +125,25 @@ fn field_part(file: &str, line: u32) -> Option<String> {
     } else {
         (line >= internal).then(|| "internalField".into())
     }
+}
+
+/// The field entry whose list has the size of OpenFOAM's "size N is not equal to the
+/// given value of M" (a list's size, not the line, tells which entry it is).
+fn list_of_size(file: &str, text: &str) -> Option<String> {
+    let size = text.split("size ").nth(1)?.split_whitespace().next()?;
+    let content = std::fs::read_to_string(file).ok()?;
+    let internal = content.split("internalField").nth(1)?;
+    let head = internal.split('(').next()?;
+    Some(
+        if head
+            .split_whitespace()
+            .any(|t| t == size || t.ends_with(&format!(">{size}")))
+        {
+            "internalField".into()
+        } else {
+            "boundaryField".into()
+        },
+    )
 }
 
 /// OpenFOAM writes lists as a count, then one item per line in parentheses: put them on

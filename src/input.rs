@@ -44,7 +44,12 @@ impl Checked {
     /// Read `rel` of `case` (`None` if there is no such file: OpenFOAM names the missing
     /// file itself); the file must have a FoamFile header.
     fn read(case: &Path, rel: &str, class: &str) -> Result<Option<Checked>> {
-        let Some(dict) = DictFile::read(&case.join(rel))? else {
+        let path = if case == Path::new(".") {
+            PathBuf::from(rel)
+        } else {
+            case.join(rel)
+        };
+        let Some(dict) = DictFile::read(&path)? else {
             return Ok(None);
         };
         if !dict.has_header() {

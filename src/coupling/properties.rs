@@ -162,8 +162,20 @@ impl Reader<'_> {
         }
     }
 
-    /// Keys of a sub-dictionary must be among `valid`.
+    /// Keys of a sub-dictionary must be among `valid`; the entry, if there, must be a
+    /// dictionary.
     fn check_keys(&self, dict: &str, valid: &[&str]) -> Result<()> {
+        if let Some((text, line)) = self.entry(dict)?.filter(|(t, _)| t != "{dictionary}") {
+            return Err(self.bad(
+                dict,
+                line,
+                format!("expected a dictionary, found `{}`", text.trim()),
+                format!(
+                    "write `{dict} {{ ... }}` with keys among: {}",
+                    valid.join(", ")
+                ),
+            ));
+        }
         for k in self.case.dict_keys(FILE, dict)? {
             let k = k.trim_end_matches('/');
             if !valid.contains(&k) {
