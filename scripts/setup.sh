@@ -12,6 +12,21 @@ PKGS=(openfoam libopenfoam openfoam-examples liggghts libliggghts3 libliggghts-d
       libclang-dev clang dpkg-dev python3 fonts-dejavu-core)
 
 log() { printf '[setup] %s\n' "$*"; }
+
+# Rust: a cargo at least as new as the crate's rust-version (Cargo.toml).
+RUST_MIN="$(sed -n 's/^rust-version *= *"\(.*\)"/\1/p' "$(dirname "$0")/../Cargo.toml" | head -n 1)"
+RUST_FIX="install Rust $RUST_MIN or newer with rustup (https://rustup.rs: \`rustup toolchain install stable\`); Debian 12's cargo package is too old"
+if ! command -v cargo >/dev/null 2>&1; then
+    log "error: cargo not found: cfdemSolverVOF is built with Rust (Cargo.toml: rust-version $RUST_MIN)"
+    log "fix: $RUST_FIX, then open a new shell (or \`. ~/.cargo/env\`)"
+    exit 1
+fi
+RUST_HAVE="$(cargo --version | awk '{print $2}')"
+if [ "$(printf '%s\n%s\n' "$RUST_MIN" "$RUST_HAVE" | sort -V | head -n 1)" != "$RUST_MIN" ]; then
+    log "error: cargo $RUST_HAVE ($(command -v cargo)) is older than the crate's rust-version $RUST_MIN (Cargo.toml)"
+    log "fix: $RUST_FIX (or \`rustup update stable\`)"
+    exit 1
+fi
 SUDO=""
 if [ "$(id -u)" != 0 ]; then
     if command -v sudo >/dev/null 2>&1; then SUDO="sudo"; else

@@ -409,15 +409,14 @@ pub fn check_fields(case: &mut Case, time: &str) -> Result<()> {
 /// Check that the case folder can be written (the time directories go there), before
 /// the first time step rather than at the first write time.
 pub fn check_writable(case: &Path) -> Result<()> {
-    tempfile::Builder::new()
-        .prefix(".cfdemSolverVOF-write-test")
-        .tempfile_in(case)
-        .map(drop)
+    let probe = case.join(format!(".cfdemSolverVOF-write-test-{}", std::process::id()));
+    std::fs::File::create(&probe)
+        .and_then(|_| std::fs::remove_file(&probe))
         .map_err(|e| {
             Error::input(
                 &case.display().to_string(),
                 "case folder",
-                format!("the case folder cannot be written ({e}), so no time directory could be"),
+                format!("the case folder cannot be written, so no time directory could be: {e}"),
                 "run in a writable copy of the case (cp -r), or make it writable (chmod -R u+w)",
             )
         })

@@ -45,6 +45,10 @@ enum Run {
     Env(&'static str, &'static str),
     /// With the case folder mounted read-only (user and mount namespaces, `unshare -rm`).
     ReadOnly,
+    /// scripts/setup.sh (not the solver) with `cargo` taken from this folder of the test's
+    /// temporary directory, before the system's PATH without ~/.cargo/bin: `None` for no
+    /// cargo, else a fake one reporting this version.
+    Setup(Option<&'static str>),
 }
 
 struct Bad {
@@ -330,6 +334,20 @@ fn corpus() -> Vec<Bad> {
               Write("DEM/in.liggghts_init", "atom_style granular\nunits si\nregion domain block 0 0.01 0 0.01 0 0.06 units box\ncreate_box 1 domain\ncreate_atoms 1 single 0.005 0.005 0.045 units box\nset atom 1 diameter 0 density 1500\nfix integr all nve/sphere\nrun 10\n")],
             &["in.liggghts_init", "ERROR", "requires extended particles"]),
         Bad {
+            name: "setup: no cargo",
+            base: DamBreak,
+            changes: &[],
+            run: Run::Setup(None),
+            expect: &["cargo not found", "rust-version", "rustup"],
+        },
+        Bad {
+            name: "setup: cargo older than rust-version",
+            base: DamBreak,
+            changes: &[],
+            run: Run::Setup(Some("1.70.0")),
+            expect: &["cargo 1.70.0", "rust-version", "rustup update"],
+        },
+        Bad {
             name: "libliggghts missing",
             base: Settling,
             changes: &[],
@@ -424,6 +442,22 @@ fn run_case(bad: &Bad, root: &Path) -> Outcome {
             .arg(solver());
             c
         }
+        Run::Setup(version) => {
+            let bin = root.join("bin");
+            std::fs::create_dir_all(&bin).unwrap();
+            if let Some(v) = version {
+                let fake = bin.join("cargo");
+                std::fs::write(&fake, format!("#!/bin/sh\necho 'cargo {v} (fake)'\n")).unwrap();
+                use std::os::unix::fs::PermissionsExt;
+                std::fs::set_permissions(&fake, std::fs::Permissions::from_mode(0o755)).unwrap();
+            }
+            let mut c = Command::new("bash");
+            c.arg(repo("scripts/setup.sh")).env(
+                "PATH",
+                format!("{}:/usr/sbin:/usr/bin:/sbin:/bin", bin.display()),
+            );
+            c
+        }
         _ => Command::new(solver()),
     };
     if let Run::Env(k, v) = bad.run {
@@ -434,7 +468,16 @@ fn run_case(bad: &Bad, root: &Path) -> Outcome {
         .env("WM_PROJECT_DIR", "/usr/share/openfoam")
         .output()
         .unwrap();
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    let marker = match bad.run {
+        Run::Setup(_) => "[setup] error:",
+        _ => "--> cfdemSolverVOF: error:",
+    };
+    // the solver reports on stderr, setup.sh logs to stdout
+    let stderr = String::from_utf8_lossy(match bad.run {
+        Run::Setup(_) => &out.stdout,
+        _ => &out.stderr,
+    })
+    .to_string();
     let mut problems = Vec::new();
     if out.status.success() || out.status.code().is_none() {
         problems.push(format!("exit status {}", out.status));
@@ -450,7 +493,7 @@ fn run_case(bad: &Bad, root: &Path) -> Outcome {
             problems.push(format!("`{sign}` in the output"));
         }
     }
-    if stderr.matches("--> cfdemSolverVOF: error:").count() != 1 {
+    if stderr.matches(marker).count() != 1 {
         problems.push("not exactly one error".into());
     }
     if !stderr.contains("fix:") {
@@ -465,12 +508,13 @@ fn run_case(bad: &Bad, root: &Path) -> Outcome {
         problems.push("a time directory was written or changed".into());
     }
     let message = stderr
-        .split("--> cfdemSolverVOF: error:")
+        .split(marker)
         .nth(1)
         .and_then(|m| m.lines().map(str::trim).find(|l| !l.is_empty()))
         .unwrap_or("")
+        .replace(&format!("{}/", case.display()), "")
         .replace(&format!("{}/", root.display()), "")
-        .replace(&format!("{}/", case.display()), "");
+        .replace(&case.display().to_string(), "<case>");
     if !problems.is_empty() {
         problems.push(format!("stderr:\n{stderr}"));
     }
