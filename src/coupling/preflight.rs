@@ -67,6 +67,8 @@ pub struct DemScene {
     pub implicit_drag: bool,
     /// What could not be read (printed with the report).
     pub notes: Vec<String>,
+    /// The first grain type with a diameter or density that is not a positive number.
+    pub invalid: Option<String>,
 }
 
 /// The grain types and materials of the script at `path` (read_data files relative to
@@ -138,6 +140,14 @@ pub fn dem_scene(path: &Path, data_dir: &Path) -> Result<DemScene> {
             _ => {}
         }
     }
+    if let Some(problem) = &scene.invalid {
+        return Err(Error::input(
+            &name,
+            "diameter",
+            problem.clone(),
+            "give every grain a positive diameter (set ... diameter D, particletemplate radius constant R) and density",
+        ));
+    }
     Ok(scene)
 }
 
@@ -153,12 +163,20 @@ fn constant_after(c: &Command, key: &str) -> Option<f64> {
 }
 
 fn push_grain(scene: &mut DemScene, file: &str, c: &Command, atom_type: usize, d: f64, rho: f64) {
+    let source = format!(
+        "{file}:{} `{}`",
+        c.line,
+        c.words[..c.words.len().min(3)].join(" ")
+    );
+    if !(d > 0.0 && d.is_finite() && rho > 0.0 && rho.is_finite()) {
+        scene.invalid.get_or_insert(format!(
+            "{source}: a grain of diameter {d} (radius {}) and density {rho}: both must be positive numbers",
+            0.5 * d
+        ));
+        return;
+    }
     let g = GrainType {
-        source: format!(
-            "{file}:{} `{}`",
-            c.line,
-            c.words[..c.words.len().min(3)].join(" ")
-        ),
+        source,
         atom_type,
         diameter: d,
         density: rho,
@@ -433,7 +451,7 @@ pub fn assess(
         for phase in &scene.phases {
             let (v_t, k) = terminal(props, grain, phase, scene.g);
             let m = grain.density * PI / 6.0 * grain.diameter.powi(3);
-            let tau = m / k;
+            let tau = if k > 0.0 { m / k } else { f64::INFINITY };
             let tau_stokes = grain.density * grain.diameter.powi(2) / (18.0 * phase.mu);
             let sr = (scene.h.0 / grain.diameter, scene.h.1 / grain.diameter);
             let t = grain.atom_type.saturating_sub(1);
@@ -442,7 +460,9 @@ pub fn assess(
                 scene.dem.poisson.get(t),
                 scene.dem.timestep,
             ) {
-                (Some(&e), Some(&nu), Some(dt)) => {
+                (Some(&e), Some(&nu), Some(dt))
+                    if e > 0.0 && (0.0..1.0).contains(&nu) && dt > 0.0 =>
+                {
                     let fall = (2.0 * scene.g * scene.height).sqrt();
                     let v = fall.min(v_t).max(scene.dem.entry_speed).max(1e-6);
                     let (m_eff, r_eff, e_eff) =
