@@ -21,9 +21,35 @@ pub enum Error {
         /// How to fix it.
         fix: String,
     },
+    /// Several settings of one file that cannot be used, reported together.
+    #[error("{file}: {} settings cannot be used:{}", .issues.len(), list_issues(.issues))]
+    Inputs {
+        /// The file (relative to the case) holding the settings.
+        file: String,
+        /// Each setting, what is wrong with it and the fix.
+        issues: Vec<Issue>,
+    },
     /// The command line cannot be used.
     #[error("{0}")]
     Usage(String),
+}
+
+/// One setting of [`Error::Inputs`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Issue {
+    /// The dictionary key (path) of the setting.
+    pub key: String,
+    /// What is wrong.
+    pub problem: String,
+    /// How to fix it.
+    pub fix: String,
+}
+
+fn list_issues(issues: &[Issue]) -> String {
+    issues
+        .iter()
+        .map(|i| format!("\n    `{}`: {}\n        fix: {}", i.key, i.problem, i.fix))
+        .collect()
 }
 
 impl Error {

@@ -80,6 +80,9 @@ pub struct Coupling {
     exchange_velocity: Vec<[f64; 3]>,
     /// Particles whose disturbance correction was limited, over the run.
     limited_total: usize,
+    /// Per particle id: the slip u_f - u_p of the previous coupling step (kept only when a
+    /// force model uses the slip rate, virtualMassForce).
+    slip_history: HashMap<i32, [f64; 3]>,
     track: Option<BufWriter<File>>,
     lost_total: usize,
     /// The script can insert particles during the run.
@@ -270,6 +273,7 @@ impl Coupling {
             self_velocity: Vec::new(),
             exchange_velocity: Vec::new(),
             limited_total: 0,
+            slip_history: HashMap::new(),
             track: None,
             lost_total: 0,
             has_insertion: info.has_insertion,
@@ -469,6 +473,7 @@ impl Coupling {
                 rho: 0.0,
                 mu: 0.0,
                 grad_p: [0.0; 3],
+                ddt_slip: [0.0; 3],
             };
             for &(c, wc) in w {
                 for k in 0..3 {
@@ -500,6 +505,12 @@ impl Coupling {
                     u_s = model.disturbance(&sample, k);
                     for d in 0..3 {
                         f.u[d] += u_s[d];
+                    }
+                }
+                if self.props.forces.uses_slip_rate() {
+                    let slip: [f64; 3] = std::array::from_fn(|d| f.u[d] - v[d]);
+                    if let Some(old) = self.slip_history.insert(self.particles.id[i], slip) {
+                        f.ddt_slip = std::array::from_fn(|d| (slip[d] - old[d]) / dt);
                     }
                 }
                 let state = ParticleState {
@@ -589,6 +600,7 @@ impl Coupling {
             self.props.fluid_velocity.forget(&lost);
             for id in &lost {
                 self.last_cell.remove(id);
+                self.slip_history.remove(id);
             }
         }
         if self.props.mom_couple != MomCouple::Off {

@@ -1,15 +1,21 @@
 //! constant/couplingProperties: one model per family, each with its `<model>Props`
-//! sub-dictionary, as CFDEMcoupling users know it. Read with OpenFOAM's parser through the
-//! shim; an unknown key or model name is an error that lists the valid ones.
+//! sub-dictionary, as CFDEMcoupling users know it; CFDEMcoupling-PUBLIC's and -PFM's own keys
+//! are mapped or accepted with a log line ([`super::cfdem`], docs/cfdem.md). Read with
+//! OpenFOAM's parser through the shim; all unknown keys are reported in one error, and an
+//! unknown model name is an error that names the nearest model we have.
 
 use std::path::PathBuf;
 
+use super::cfdem::{self, Notes};
 use super::fluid_velocity::{self, FluidVelocityModel};
-use super::forces::{DiFeliceModel, ForceProps, ForceSet, GidaspowDrag, MODEL_NAMES};
+use super::forces::{
+    DiFeliceModel, ForceProps, ForceSet, ForceSetError, GidaspowDrag, VirtualMassForce, DRAG_NAMES,
+    MODEL_NAMES,
+};
 use super::smoothing::{self, ConstDiffSmoothingProps, SmoothingError, SmoothingModel};
 use super::void_fraction::{self, VoidFractionModel, VoidFractionProps};
 use crate::dict::{parse_label, parse_scalar, parse_switch};
-use crate::error::{Error, Result};
+use crate::error::{Error, Issue, Result};
 use crate::foam::Case;
 
 /// The file, relative to the CFD case.
@@ -70,33 +76,8 @@ pub struct CouplingProperties {
 
 const VOID_FRACTION_MODELS: &[&str] = &["centre", "divided", "porousSphere", "bigParticle"];
 const FORCE_MODELS: &[&str] = &MODEL_NAMES;
-
-/// Top-level keys the file may hold.
-fn valid_keys() -> Vec<String> {
-    let mut keys: Vec<String> = [
-        "couplingInterval",
-        "voidFractionModel",
-        "forceModels",
-        "momCoupleModel",
-        "fluidVelocityModel",
-        "liggghtsScript",
-        "liggghtsInitScript",
-        "lostParticles",
-        "smoothingModel",
-        "useDDTvoidfraction",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    keys.extend(
-        VOID_FRACTION_MODELS
-            .iter()
-            .chain(FORCE_MODELS)
-            .chain(&smoothing::MODEL_NAMES[1..])
-            .map(|m| format!("{m}Props")),
-    );
-    keys
-}
+/// CFDEM's momentum coupling models (momCoupleModels).
+const MOM_COUPLE_MODELS: &[&str] = &["implicitCouple", "explicitCouple", "noCouple"];
 
 struct Reader<'a> {
     case: &'a Case,
@@ -105,6 +86,13 @@ struct Reader<'a> {
 impl Reader<'_> {
     fn entry(&self, key: &str) -> Result<Option<(String, i32)>> {
         Ok(self.case.dict_entry(FILE, key)?)
+    }
+
+    /// The entry's text without surrounding blanks and quotes.
+    fn text(&self, key: &str) -> Result<Option<String>> {
+        Ok(self
+            .entry(key)?
+            .map(|(t, _)| t.trim().trim_matches('"').to_string()))
     }
 
     fn bad(&self, key: &str, line: i32, problem: String, fix: String) -> Error {
@@ -127,6 +115,8 @@ impl Reader<'_> {
         })
     }
 
+    /// A model name of `valid`; an unknown one is refused naming the nearest model we have
+    /// (and why, for CFDEM's models of the family `key`).
     fn word(&self, key: &str, valid: &[&str], default: Option<&str>) -> Result<String> {
         let (text, line) = match (self.entry(key)?, default) {
             (Some(e), _) => e,
@@ -141,7 +131,7 @@ impl Reader<'_> {
                 key,
                 line,
                 format!("unknown {key} `{w}`"),
-                format!("use one of: {}", valid.join(", ")),
+                cfdem::missing_model(key, &w, valid),
             ))
         }
     }
@@ -162,25 +152,215 @@ impl Reader<'_> {
         }
     }
 
-    /// Keys of a sub-dictionary must be among `valid`.
-    fn check_keys(&self, dict: &str, valid: &[&str]) -> Result<()> {
-        for k in self.case.dict_keys(FILE, dict)? {
-            let k = k.trim_end_matches('/');
-            if !valid.contains(&k) {
-                return Err(Error::input(
-                    FILE,
-                    &format!("{dict}/{k}"),
-                    format!("unknown key `{k}`"),
-                    format!("valid keys of {dict}: {}", valid.join(", ")),
-                ));
+    /// The words of a list entry such as `forceModels (a b);`.
+    fn list(&self, key: &str) -> Result<Option<(Vec<String>, i32)>> {
+        Ok(self.entry(key)?.map(|(t, line)| {
+            let words = t
+                .trim()
+                .trim_start_matches(|c: char| c.is_ascii_digit())
+                .trim_start_matches('(')
+                .trim_end_matches(')')
+                .split_whitespace()
+                .map(|w| w.trim_matches('"').to_string())
+                .collect();
+            (words, line)
+        }))
+    }
+
+    /// Keys of the sub-dictionary `dict`.
+    fn sub_keys(&self, dict: &str) -> Result<Vec<String>> {
+        Ok(self
+            .case
+            .dict_keys(FILE, dict)?
+            .into_iter()
+            .map(|k| k.trim_end_matches('/').to_string())
+            .collect())
+    }
+}
+
+/// The models a file selects, by family, as written (read before any check, to tell the
+/// `<model>Props` of selected models from those of others).
+struct Selection {
+    models: Vec<(String, Family)>,
+    explicit_drag: bool,
+}
+
+/// What kind of model a `<model>Props` belongs to, for its keys' rules.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Family {
+    VoidFraction,
+    Force,
+    Infra,
+}
+
+impl Selection {
+    fn read(r: &Reader<'_>) -> Result<Selection> {
+        let mut models = Vec::new();
+        if let Some(vf) = r.text("voidFractionModel")? {
+            models.push((vf, Family::VoidFraction));
+        }
+        for f in r.list("forceModels")?.map(|l| l.0).unwrap_or_default() {
+            models.push((f, Family::Force));
+        }
+        let couples = r.list("momCoupleModels")?.map(|l| l.0).unwrap_or_default();
+        let explicit_drag = (couples.iter().any(|c| c == "explicitCouple")
+            && !couples.iter().any(|c| c == "implicitCouple"))
+            || r.text("momCoupleModel")?.as_deref() == Some("explicit");
+        for c in couples {
+            models.push((c, Family::Infra));
+        }
+        for key in cfdem::INFRA_KEYS
+            .iter()
+            .map(|k| k.key)
+            .chain(["smoothingModel"])
+        {
+            if let Some(m) = r.text(key)? {
+                models.push((m, Family::Infra));
             }
         }
+        Ok(Selection {
+            models,
+            explicit_drag,
+        })
+    }
+
+    fn family(&self, model: &str) -> Option<Family> {
+        self.models
+            .iter()
+            .find(|(m, _)| m == model)
+            .map(|(_, f)| *f)
+    }
+
+    /// The rule of `key` in the Props of the selected `model`.
+    fn rule(&self, model: &str, family: Family, key: &str) -> Option<cfdem::Rule> {
+        match family {
+            Family::VoidFraction => cfdem::void_fraction_rule(key),
+            Family::Force if cfdem::DIAGNOSTICS.contains(&model) => {
+                Some(cfdem::Rule::NoEffect(cfdem::DIAGNOSTIC_NOTE))
+            }
+            Family::Force => {
+                let is_drag = DRAG_NAMES.contains(&model);
+                cfdem::force_rule(model, key)
+                    .or_else(|| cfdem::common_rule(key, is_drag, self.explicit_drag))
+            }
+            Family::Infra => cfdem::infra_props_rule(model, key),
+        }
+    }
+}
+
+/// Whether a switch entry is on; present without a value is on (CFDEM-PFM's `found`).
+fn switch_on(text: &str) -> Option<bool> {
+    let t = text.trim();
+    if t.is_empty() {
+        Some(true)
+    } else {
+        parse_switch(t)
+    }
+}
+
+/// Check every key of the file: the keys of ours and of CFDEM's infrastructure, and the
+/// `<model>Props` of the selected models key by key; the Props of models that are not
+/// selected are ignored (as CFDEM ignores them). All unknown keys and all Props settings this
+/// solver cannot follow are reported in one error.
+fn check_keys(r: &Reader<'_>, sel: &Selection, notes: &mut Notes) -> Result<()> {
+    let mut issues = Vec::new();
+    for key in r.sub_keys("")? {
+        let known = key == "FoamFile"
+            || key == "momCoupleModels"
+            || cfdem::OUR_KEYS.iter().any(|(k, _)| *k == key)
+            || cfdem::infra_key(&key).is_some();
+        if known {
+            continue;
+        }
+        let Some(model) = key.strip_suffix("Props") else {
+            issues.push(Issue {
+                key: key.clone(),
+                problem: format!("unknown key `{key}`"),
+                fix: cfdem::unknown_key_fix(&key),
+            });
+            continue;
+        };
+        let Some(family) = sel.family(model) else {
+            let selected: Vec<&str> = sel.models.iter().map(|(m, _)| m.as_str()).collect();
+            let near = cfdem::nearest(model, &selected);
+            let ours: Vec<&str> = VOID_FRACTION_MODELS
+                .iter()
+                .chain(FORCE_MODELS)
+                .chain(MOM_COUPLE_MODELS)
+                .chain(smoothing::MODEL_NAMES)
+                .copied()
+                .collect();
+            let typo = !cfdem::is_model(model, &ours) && cfdem::edit_distance(model, near) <= 2;
+            if !near.is_empty() && typo {
+                issues.push(Issue {
+                    key: key.clone(),
+                    problem: format!("`{model}` is not a selected model"),
+                    fix: format!(
+                        "the selected model is `{near}`: name the sub-dictionary `{near}Props`"
+                    ),
+                });
+            } else {
+                notes.add(
+                    &key,
+                    format!("ignored: `{model}` is not selected (CFDEM ignores it too)"),
+                );
+            }
+            continue;
+        };
+        for sub in r.sub_keys(&key)? {
+            let path = format!("{key}/{sub}");
+            let text = r.text(&path)?.unwrap_or_default();
+            match sel.rule(model, family, &sub) {
+                None => issues.push(Issue {
+                    problem: format!("unknown key `{sub}`"),
+                    fix: format!(
+                        "valid keys of {key}: {}",
+                        cfdem::valid_keys(|k| sel.rule(model, family, k)).join(", ")
+                    ),
+                    key: path,
+                }),
+                Some(cfdem::Rule::Ours) => {}
+                Some(cfdem::Rule::NoEffect(why)) => notes.add(&path, format!("no effect: {why}")),
+                Some(cfdem::Rule::Field(ours)) if text == ours => {
+                    notes.add(&path, format!("no effect: the field is {ours}"))
+                }
+                Some(cfdem::Rule::Field(ours)) => issues.push(Issue {
+                    problem: format!("the field `{text}`: this solver's field is `{ours}`"),
+                    fix: format!("write `{sub} \"{ours}\";` or remove it"),
+                    key: path,
+                }),
+                Some(cfdem::Rule::Off(on)) => match switch_on(&text) {
+                    Some(false) => notes.add(&path, "off: no effect"),
+                    _ => issues.push(Issue {
+                        problem: format!("`{text}` is not off: {on}"),
+                        fix: format!("write `{sub} false;` or remove it"),
+                        key: path,
+                    }),
+                },
+                Some(cfdem::Rule::Number(v, other)) => match parse_scalar(&text) {
+                    Some(x) if x == v => notes.add(&path, format!("{x}: no effect")),
+                    _ => issues.push(Issue {
+                        problem: format!("`{text}`: only {v} is supported ({other})"),
+                        fix: format!("write `{sub} {v};` or remove it"),
+                        key: path,
+                    }),
+                },
+            }
+        }
+    }
+    if issues.is_empty() {
         Ok(())
+    } else {
+        Err(Error::Inputs {
+            file: FILE.to_string(),
+            issues,
+        })
     }
 }
 
 impl CouplingProperties {
-    /// Read constant/couplingProperties; `Ok(None)` if the case has none (pure VOF).
+    /// Read constant/couplingProperties; `Ok(None)` if the case has none (pure VOF). The
+    /// treatment of each CFDEM key is printed to the log once the file is accepted.
     pub fn read(case: &mut Case) -> Result<Option<CouplingProperties>> {
         if !case.read_dict(FILE)? {
             // OpenFOAM treats a dictionary without a FoamFile header as absent.
@@ -195,18 +375,27 @@ impl CouplingProperties {
             return Ok(None);
         }
         let r = Reader { case };
-        let valid = valid_keys();
-        for k in case.dict_keys(FILE, "")? {
-            let k = k.trim_end_matches('/');
-            if k != "FoamFile" && !valid.iter().any(|v| v == k) {
-                return Err(Error::input(
-                    FILE,
-                    k,
-                    format!("unknown key `{k}`"),
-                    format!("valid keys: {}", valid.join(", ")),
-                ));
+        let mut notes = Notes::default();
+        let sel = Selection::read(&r)?;
+        check_keys(&r, &sel, &mut notes)?;
+        for key in cfdem::INFRA_KEYS {
+            if let Some(value) = r.text(key.key)? {
+                match cfdem::infra_value(key, &value) {
+                    Ok(treatment) if value.is_empty() => notes.add(key.key, treatment),
+                    Ok(treatment) => notes.add(key.key, format!("{value}: {treatment}")),
+                    Err(fix) => {
+                        return Err(Error::input(
+                            FILE,
+                            key.key,
+                            format!("`{value}` cannot be used here"),
+                            fix,
+                        ))
+                    }
+                }
             }
         }
+        // CFDEM's required keys: the file was written for CFDEMcoupling.
+        let cfdem_style = r.entry("modelType")?.is_some() || r.entry("momCoupleModels")?.is_some();
 
         let (ci, line) = r.required("couplingInterval", "100")?;
         let coupling_interval = parse_label(&ci).filter(|n| *n >= 1).ok_or_else(|| {
@@ -218,99 +407,9 @@ impl CouplingProperties {
             )
         })? as usize;
 
-        let vf_name = r.word("voidFractionModel", VOID_FRACTION_MODELS, None)?;
-        let props_dict = format!("{vf_name}Props");
-        r.check_keys(
-            &props_dict,
-            &["alphaMin", "a", "maxCellsPerParticle", "subSamples"],
-        )?;
-        let sub = |k: &str| format!("{props_dict}/{k}");
-        let alpha_min = r.scalar(&sub("alphaMin"), Some(0.3), "0.3")?;
-        if !(0.0..1.0).contains(&alpha_min) {
-            return Err(Error::input(
-                FILE,
-                &sub("alphaMin"),
-                "must be in [0, 1)",
-                "use e.g. `alphaMin 0.3;`",
-            ));
-        }
-        let a = r.scalar(&sub("a"), Some(1.0), "4")?;
-        let max_cells = r.scalar(&sub("maxCellsPerParticle"), Some(1000.0), "1000")?;
-        let sub_samples = r.scalar(&sub("subSamples"), Some(4.0), "4")?;
-        let vf_props = VoidFractionProps {
-            a,
-            max_cells_per_particle: max_cells.max(1.0) as usize,
-            sub_samples: sub_samples.max(1.0) as usize,
-        };
-        let void_fraction = void_fraction::new_model(&vf_name, &vf_props).map_err(|e| {
-            Error::input(
-                FILE,
-                &props_dict,
-                e.to_string(),
-                "correct the setting".to_string(),
-            )
-        })?;
-
-        let (fm, line) = r.required("forceModels", "(DiFeliceDrag gradPForce)")?;
-        let force_names: Vec<String> = fm
-            .trim()
-            .trim_start_matches(|c: char| c.is_ascii_digit())
-            .trim_start_matches('(')
-            .trim_end_matches(')')
-            .split_whitespace()
-            .map(str::to_string)
-            .collect();
-        for f in &force_names {
-            if !FORCE_MODELS.contains(&f.as_str()) {
-                return Err(r.bad(
-                    "forceModels",
-                    line,
-                    format!("unknown force model `{f}`"),
-                    format!("use some of: {}", FORCE_MODELS.join(", ")),
-                ));
-            }
-        }
-        r.check_keys("DiFeliceDragProps", &["model"])?;
-        let di_felice_model = match r
-            .word("DiFeliceDragProps/model", &["A", "B"], Some("A"))?
-            .as_str()
-        {
-            "B" => DiFeliceModel::B,
-            _ => DiFeliceModel::A,
-        };
-        r.check_keys("GidaspowDragProps", &["phi"])?;
-        let phi = r.scalar("GidaspowDragProps/phi", Some(1.0), "1")?;
-        if !(phi > 0.0 && phi.is_finite()) {
-            return Err(Error::input(
-                FILE,
-                "GidaspowDragProps/phi",
-                format!("the drag factor must be > 0, found {phi}"),
-                "use `phi 1;` (no correction)",
-            ));
-        }
-        let names: Vec<&str> = force_names.iter().map(String::as_str).collect();
-        let props = ForceProps {
-            di_felice_model,
-            gidaspow: GidaspowDrag { phi },
-        };
-        let forces = ForceSet::new(&names, &props).map_err(|e| {
-            r.bad(
-                "forceModels",
-                line,
-                e.to_string(),
-                "select exactly one drag model (DiFeliceDrag, SchillerNaumannDrag or GidaspowDrag)"
-                    .into(),
-            )
-        })?;
-
-        let mom_couple = match r
-            .word("momCoupleModel", &["implicit", "explicit", "off"], None)?
-            .as_str()
-        {
-            "explicit" => MomCouple::Explicit,
-            "off" => MomCouple::Off,
-            _ => MomCouple::Implicit,
-        };
+        let (vf_name, void_fraction, alpha_min) = read_void_fraction(&r, &mut notes)?;
+        let (force_names, forces) = read_forces(&r, &mut notes)?;
+        let mom_couple = read_mom_couple(&r, &mut notes)?;
         let fv_name = r.word(
             "fluidVelocityModel",
             &fluid_velocity::MODEL_NAMES,
@@ -346,13 +445,8 @@ impl CouplingProperties {
                  (DiFeliceDrag, SchillerNaumannDrag)",
             ));
         }
-        let (script, _) = match r.entry("liggghtsScript")? {
-            Some(e) => e,
-            None => ("\"../DEM/in.liggghts_run\"".to_string(), -1),
-        };
-        let liggghts_init_script = r
-            .entry("liggghtsInitScript")?
-            .map(|(t, _)| PathBuf::from(t.trim().trim_matches('"')));
+        let liggghts_script = read_script(&r, &mut notes)?;
+        let liggghts_init_script = r.text("liggghtsInitScript")?.map(PathBuf::from);
         let lost_particles = match r
             .word("lostParticles", &["remove", "stop"], Some("remove"))?
             .as_str()
@@ -361,18 +455,10 @@ impl CouplingProperties {
             _ => LostParticles::Remove,
         };
         let (smoothing_name, smoothing) = read_smoothing(&r)?;
-        let use_ddt_voidfraction = match r.entry("useDDTvoidfraction")? {
-            None => true,
-            Some((t, line)) => parse_switch(&t).ok_or_else(|| {
-                r.bad(
-                    "useDDTvoidfraction",
-                    line,
-                    format!("expected a switch, found `{}`", t.trim()),
-                    "write `useDDTvoidfraction on;` (the default) or `useDDTvoidfraction off;`"
-                        .into(),
-                )
-            })?,
-        };
+        let use_ddt_voidfraction = read_use_ddt(&r, cfdem_style, &mut notes)?;
+        for line in notes.lines() {
+            println!("couplingProperties: {line}");
+        }
         Ok(Some(CouplingProperties {
             coupling_interval,
             void_fraction_name: vf_name,
@@ -382,7 +468,7 @@ impl CouplingProperties {
             force_names,
             mom_couple,
             fluid_velocity,
-            liggghts_script: PathBuf::from(script.trim().trim_matches('"')),
+            liggghts_script,
             liggghts_init_script,
             lost_particles,
             smoothing_name,
@@ -392,11 +478,356 @@ impl CouplingProperties {
     }
 }
 
+/// voidFractionModel and its Props: the name, the model, alphaMin. CFDEM's bigParticle
+/// `porosity` (the volume factor of the sphere) is our `a = porosity^(1/3)`.
+fn read_void_fraction(
+    r: &Reader<'_>,
+    notes: &mut Notes,
+) -> Result<(String, Box<dyn VoidFractionModel>, f64)> {
+    let vf_name = r.word("voidFractionModel", VOID_FRACTION_MODELS, None)?;
+    let props_dict = format!("{vf_name}Props");
+    let sub = |k: &str| format!("{props_dict}/{k}");
+    let alpha_min = r.scalar(&sub("alphaMin"), Some(0.3), "0.3")?;
+    if !(0.0..1.0).contains(&alpha_min) {
+        return Err(Error::input(
+            FILE,
+            &sub("alphaMin"),
+            "must be in [0, 1)",
+            "use e.g. `alphaMin 0.3;`",
+        ));
+    }
+    let mut a = r.scalar(&sub("a"), Some(1.0), "4")?;
+    if let Some((_, line)) = r.entry(&sub("porosity"))? {
+        let porosity = r.scalar(&sub("porosity"), None, "64")?;
+        let sphere = matches!(vf_name.as_str(), "porousSphere" | "bigParticle");
+        let a_cfdem = porosity.cbrt();
+        let given = r.entry(&sub("a"))?.is_some();
+        if !sphere && porosity != 1.0 {
+            return Err(r.bad(
+                &sub("porosity"),
+                line,
+                format!("CFDEM's porosity scales the sphere of bigParticle; `{vf_name}` has none"),
+                "remove it, or use `voidFractionModel bigParticle;`".into(),
+            ));
+        }
+        if given && (a - a_cfdem).abs() > 1e-9 * a {
+            return Err(r.bad(
+                &sub("porosity"),
+                line,
+                format!("porosity {porosity} means a = porosity^(1/3) = {a_cfdem}, but `a` is {a}"),
+                "give one of them (a: the diameter of the sphere over d_p)".into(),
+            ));
+        }
+        if sphere {
+            a = a_cfdem;
+        }
+        notes.add(
+            &sub("porosity"),
+            format!("mapped: the sphere's diameter factor a = porosity^(1/3) = {a}"),
+        );
+    }
+    let max_cells = r.scalar(&sub("maxCellsPerParticle"), Some(1000.0), "1000")?;
+    let sub_samples = r.scalar(&sub("subSamples"), Some(4.0), "4")?;
+    let vf_props = VoidFractionProps {
+        a,
+        max_cells_per_particle: max_cells.max(1.0) as usize,
+        sub_samples: sub_samples.max(1.0) as usize,
+    };
+    let void_fraction = void_fraction::new_model(&vf_name, &vf_props).map_err(|e| {
+        Error::input(
+            FILE,
+            &props_dict,
+            e.to_string(),
+            "correct the setting".to_string(),
+        )
+    })?;
+    Ok((vf_name, void_fraction, alpha_min))
+}
+
+/// forceModels and the Props of the selected models. CFDEM's diagnostics are skipped with a
+/// note; CFDEM models we do not have are refused naming the nearest one.
+fn read_forces(r: &Reader<'_>, notes: &mut Notes) -> Result<(Vec<String>, ForceSet)> {
+    r.required("forceModels", "(DiFeliceDrag gradPForce)")?;
+    let (listed, line) = r.list("forceModels")?.unwrap_or_default();
+    let mut force_names = Vec::new();
+    for f in listed {
+        if cfdem::DIAGNOSTICS.contains(&f.as_str()) {
+            notes.add(&format!("forceModels/{f}"), cfdem::DIAGNOSTIC_NOTE);
+        } else if FORCE_MODELS.contains(&f.as_str()) {
+            force_names.push(f);
+        } else {
+            return Err(r.bad(
+                "forceModels",
+                line,
+                format!("unknown force model `{f}`"),
+                cfdem::missing_model("forceModels", &f, FORCE_MODELS),
+            ));
+        }
+    }
+    let selected = |m: &str| force_names.iter().any(|f| f == m);
+    let mut props = ForceProps::default();
+    if selected("DiFeliceDrag") {
+        props.di_felice_model = match r
+            .word("DiFeliceDragProps/model", &["A", "B"], Some("A"))?
+            .as_str()
+        {
+            "B" => DiFeliceModel::B,
+            _ => DiFeliceModel::A,
+        };
+    }
+    if selected("GidaspowDrag") {
+        let phi = r.scalar("GidaspowDragProps/phi", Some(1.0), "1")?;
+        if !(phi > 0.0 && phi.is_finite()) {
+            return Err(Error::input(
+                FILE,
+                "GidaspowDragProps/phi",
+                format!("the drag factor must be > 0, found {phi}"),
+                "use `phi 1;` (no correction)",
+            ));
+        }
+        props.gidaspow = GidaspowDrag { phi };
+    }
+    if selected("virtualMassForce") {
+        let c_add = r.scalar("virtualMassForceProps/Cadd", Some(0.5), "0.5")?;
+        if c_add.is_nan() || c_add < 0.0 {
+            return Err(Error::input(
+                FILE,
+                "virtualMassForceProps/Cadd",
+                format!("the added-mass coefficient must be >= 0, found {c_add}"),
+                "use `Cadd 0.5;` (a sphere)",
+            ));
+        }
+        props.virtual_mass = VirtualMassForce { c_add };
+    }
+    if let Some(subs) = r.list("KochHillDragProps/forceSubModels")? {
+        if selected("KochHillDrag") && subs.0.iter().any(|s| s != "ImEx") {
+            return Err(r.bad(
+                "KochHillDragProps/forceSubModels",
+                subs.1,
+                format!(
+                    "force sub-models ({}) are not implemented",
+                    subs.0.join(" ")
+                ),
+                "use `forceSubModels (ImEx);` (CFDEM's default) or remove it".into(),
+            ));
+        }
+    }
+    if selected("Archimedes") {
+        props.gravity = gravity(r.case)?;
+    }
+    let names: Vec<&str> = force_names.iter().map(String::as_str).collect();
+    let forces = ForceSet::new(&names, &props).map_err(|e| {
+        let fix = match e {
+            ForceSetError::DoubleBuoyancy => {
+                "remove Archimedes: gradPForce is the buoyancy and the dynamic pressure gradient \
+                 together (CFDEM's model type A; CFDEM warns about this pair too)"
+                    .to_string()
+            }
+            _ => format!("select exactly one drag model ({})", DRAG_NAMES.join(", ")),
+        };
+        r.bad("forceModels", line, e.to_string(), fix)
+    })?;
+    Ok((force_names, forces))
+}
+
+/// The gravity of constant/g, for Archimedes.
+fn gravity(case: &Case) -> Result<[f64; 3]> {
+    const G_FILE: &str = "constant/g";
+    let path = PathBuf::from(case.path()).join(G_FILE);
+    match crate::post::foamfile::read_entry(&path, "value") {
+        Ok(Some(crate::post::foamfile::Value::Vector(g))) => Ok(g),
+        other => Err(Error::input(
+            G_FILE,
+            "value",
+            format!(
+                "Archimedes needs the gravity: {}",
+                other
+                    .err()
+                    .map_or("no vector entry `value`".into(), |e| e.to_string())
+            ),
+            "give constant/g a `value (gx gy gz);` entry",
+        )),
+    }
+}
+
+/// momCoupleModel (ours) or CFDEM's momCoupleModels list; both given must agree.
+fn read_mom_couple(r: &Reader<'_>, notes: &mut Notes) -> Result<MomCouple> {
+    let ours = match r.entry("momCoupleModel")? {
+        None => None,
+        Some(_) => Some(
+            match r
+                .word("momCoupleModel", &["implicit", "explicit", "off"], None)?
+                .as_str()
+            {
+                "explicit" => MomCouple::Explicit,
+                "off" => MomCouple::Off,
+                _ => MomCouple::Implicit,
+            },
+        ),
+    };
+    let Some((list, line)) = r.list("momCoupleModels")? else {
+        return ours.ok_or_else(|| {
+            Error::input(
+                FILE,
+                "momCoupleModel",
+                "required entry is missing",
+                "add `momCoupleModel implicit;` (or CFDEM's `momCoupleModels (implicitCouple);`)",
+            )
+        });
+    };
+    if let Some(m) = list
+        .iter()
+        .find(|m| !MOM_COUPLE_MODELS.contains(&m.as_str()))
+    {
+        return Err(r.bad(
+            "momCoupleModels",
+            line,
+            format!("unknown momentum coupling model `{m}`"),
+            cfdem::missing_model("momCoupleModels", m, MOM_COUPLE_MODELS),
+        ));
+    }
+    let has = |m: &str| list.iter().any(|l| l == m);
+    let (cfdem, treatment) = match (
+        has("implicitCouple"),
+        has("explicitCouple"),
+        has("noCouple"),
+    ) {
+        (true, false, false) => (MomCouple::Implicit, "mapped: momCoupleModel implicit"),
+        (false, true, false) => (MomCouple::Explicit, "mapped: momCoupleModel explicit"),
+        (false, false, true) => (MomCouple::Off, "mapped: momCoupleModel off (one-way)"),
+        (true, true, false) => (
+            MomCouple::Implicit,
+            "mapped: momCoupleModel implicit; explicitCouple would carry the forces with \
+             treatForceExplicit true, which are refused here, so it carries nothing",
+        ),
+        _ => {
+            return Err(r.bad(
+                "momCoupleModels",
+                line,
+                format!("the combination ({}) cannot be used", list.join(" ")),
+                "use `momCoupleModels (implicitCouple);`, `(explicitCouple)` or `(noCouple)`"
+                    .into(),
+            ))
+        }
+    };
+    if let Some(o) = ours.filter(|o| *o != cfdem) {
+        return Err(r.bad(
+            "momCoupleModels",
+            line,
+            format!(
+                "({}) means momCoupleModel {cfdem:?}, but momCoupleModel is {o:?}",
+                list.join(" ")
+            ),
+            "keep one of momCoupleModel and momCoupleModels".into(),
+        ));
+    }
+    notes.add(
+        "momCoupleModels",
+        format!("({}): {treatment}", list.join(" ")),
+    );
+    Ok(cfdem)
+}
+
+/// liggghtsScript, or the liggghtsPath of CFDEM's selected dataExchangeModel Props; both
+/// given must name the same script.
+fn read_script(r: &Reader<'_>, notes: &mut Notes) -> Result<PathBuf> {
+    let ours = r.text("liggghtsScript")?.map(PathBuf::from);
+    let key = r
+        .text("dataExchangeModel")?
+        .map(|m| format!("{m}Props/liggghtsPath"));
+    let cfdem = match &key {
+        Some(k) => r.text(k)?.map(PathBuf::from),
+        None => None,
+    };
+    let clean = |p: &PathBuf| -> PathBuf { p.components().collect() };
+    match (ours, cfdem, key) {
+        (Some(o), Some(c), Some(k)) => {
+            if clean(&o) != clean(&c) {
+                return Err(Error::input(
+                    FILE,
+                    &k,
+                    format!(
+                        "`{}` differs from liggghtsScript `{}`",
+                        c.display(),
+                        o.display()
+                    ),
+                    "name the DEM script once: keep liggghtsScript or liggghtsPath",
+                ));
+            }
+            notes.add(&k, "the same script as liggghtsScript");
+            Ok(o)
+        }
+        (None, Some(c), Some(k)) => {
+            notes.add(&k, format!("mapped: liggghtsScript \"{}\"", c.display()));
+            Ok(c)
+        }
+        (Some(o), _, _) => Ok(o),
+        _ => Ok(PathBuf::from("../DEM/in.liggghts_run")),
+    }
+}
+
+/// useDDTvoidfraction: ours (a switch, default on), CFDEM-PFM's (present = on) and
+/// CFDEM-PUBLIC's (`b` = fvc::ddt(eps_f), our source; `a` refused).
+fn read_use_ddt(r: &Reader<'_>, cfdem_style: bool, notes: &mut Notes) -> Result<bool> {
+    const KEY: &str = "useDDTvoidfraction";
+    let Some((text, line)) = r.entry(KEY)? else {
+        if cfdem_style {
+            notes.add(
+                KEY,
+                "absent: on (this solver's default); CFDEM's default is off: add \
+                 `useDDTvoidfraction off;` for CFDEM's behaviour",
+            );
+        }
+        return Ok(true);
+    };
+    let t = text.trim();
+    match t {
+        "" => {
+            notes.add(
+                KEY,
+                "present without a value: on, as CFDEM-PFM reads it (the source d(eps_f)/dt)",
+            );
+            Ok(true)
+        }
+        "b" => {
+            notes.add(KEY, "b: on, the source fvc::ddt(eps_f) (CFDEM-PUBLIC's b)");
+            Ok(true)
+        }
+        "a" => Err(r.bad(
+            KEY,
+            line,
+            "CFDEM-PUBLIC's `a` (the divergence of the particles' volume flux) is not implemented"
+                .into(),
+            "write `useDDTvoidfraction b;` (or on): the source fvc::ddt(eps_f)".into(),
+        )),
+        _ => {
+            let on = parse_switch(t).ok_or_else(|| {
+                r.bad(
+                    KEY,
+                    line,
+                    format!("expected a switch, found `{t}`"),
+                    "write `useDDTvoidfraction on;` (the default) or `useDDTvoidfraction off;`"
+                        .into(),
+                )
+            })?;
+            if cfdem_style && !on {
+                notes.add(
+                    KEY,
+                    format!(
+                        "{t}: off, as CFDEM-PUBLIC reads it (CFDEM-PFM switches the source on \
+                         whenever the key is present)"
+                    ),
+                );
+            }
+            Ok(on)
+        }
+    }
+}
+
 /// smoothingModel (default off) and constDiffSmoothingProps.
 fn read_smoothing(r: &Reader<'_>) -> Result<(String, Box<dyn SmoothingModel>)> {
     const PROPS: &str = "constDiffSmoothingProps";
     let name = r.word("smoothingModel", smoothing::MODEL_NAMES, Some("off"))?;
-    r.check_keys(PROPS, &["lowerLimit", "upperLimit", "smoothingLength"])?;
     let mut props = ConstDiffSmoothingProps::default();
     if name == "constDiffSmoothing" {
         let key = |k: &str| format!("{PROPS}/{k}");

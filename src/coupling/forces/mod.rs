@@ -16,21 +16,37 @@
 //! | `DiFeliceDrag` | [`DiFeliceDrag`] | Di Felice (1994) drag with the voidage function (model.md eqs 15-18) |
 //! | `SchillerNaumannDrag` | [`SchillerNaumannDrag`] | single-particle Schiller-Naumann drag |
 //! | `GidaspowDrag` | [`GidaspowDrag`] | Gidaspow: Ergun for eps < 0.8, Wen & Yu above |
+//! | `KochHillDrag` | [`KochHillDrag`] | Koch & Hill (2001) drag of dense arrays |
+//! | `BeetstraDrag` | [`BeetstraDrag`] | Beetstra, van der Hoef & Kuipers (2007) drag of monodisperse arrays |
 //! | `gradPForce` | [`GradPForce`] | pressure-gradient force `-Vp grad p` (buoyancy included) |
+//! | `Archimedes` | [`Archimedes`] | buoyancy alone `-rho_f Vp g` (not with gradPForce: [`ForceSetError::DoubleBuoyancy`]) |
+//! | `virtualMassForce` | [`VirtualMassForce`] | added mass `C_add rho_f Vp d(u_f - u_p)/dt` |
+//!
+//! CFDEMcoupling's `viscForce` and `surfaceTensionForce` are not here: they need the
+//! divergence of the fluid's viscous stress and the interface's surface-tension force
+//! density at the cells, which the OpenFOAM shim does not export (docs/cfdem.md).
 //!
 //! [`settling`] holds the single-particle settling reference solutions (terminal velocity and
 //! the velocity history) used by the sedimentation tutorials.
 
+mod archimedes;
+mod beetstra;
 mod di_felice;
 mod gidaspow;
 mod grad_p;
+mod koch_hill;
 mod schiller_naumann;
 pub mod settling;
+mod virtual_mass;
 
+pub use archimedes::Archimedes;
+pub use beetstra::BeetstraDrag;
 pub use di_felice::DiFeliceDrag;
 pub use gidaspow::GidaspowDrag;
 pub use grad_p::GradPForce;
+pub use koch_hill::KochHillDrag;
 pub use schiller_naumann::SchillerNaumannDrag;
+pub use virtual_mass::VirtualMassForce;
 
 /// The fluid state seen by one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,6 +61,10 @@ pub struct FluidAtParticle {
     pub mu: f64,
     /// Gradient of the full pressure p (not p_rgh) at the particle, Pa/m.
     pub grad_p: [f64; 3],
+    /// Rate of change of the slip `u_f - u_p` seen by the particle, m/s2: the change since
+    /// the previous coupling step over the CFD time step (zero at the particle's first
+    /// step, and unless a selected model [`uses_slip_rate`](ForceModel::uses_slip_rate)).
+    pub ddt_slip: [f64; 3],
 }
 
 /// The state of one (spherical) particle.
@@ -95,6 +115,10 @@ pub trait ForceModel: std::fmt::Debug + Send + Sync {
     fn uses_filtered_velocity(&self) -> bool {
         false
     }
+    /// Whether the model needs [`FluidAtParticle::ddt_slip`] (a history of the slip).
+    fn uses_slip_rate(&self) -> bool {
+        false
+    }
 }
 
 /// The variant of the Di Felice voidage correction (CFDEMcoupling's model A and B).
@@ -114,14 +138,31 @@ pub struct ForceProps {
     pub di_felice_model: DiFeliceModel,
     /// `GidaspowDragProps`: the model (its factor `phi`).
     pub gidaspow: GidaspowDrag,
+    /// `virtualMassForceProps`: the model (its `Cadd`).
+    pub virtual_mass: VirtualMassForce,
+    /// Gravity (constant/g), m/s2, for `Archimedes`.
+    pub gravity: [f64; 3],
 }
 
 /// The names [`new_model`] accepts.
-pub const MODEL_NAMES: [&str; 4] = [
+pub const MODEL_NAMES: [&str; 8] = [
     "DiFeliceDrag",
     "SchillerNaumannDrag",
     "GidaspowDrag",
+    "KochHillDrag",
+    "BeetstraDrag",
     "gradPForce",
+    "Archimedes",
+    "virtualMassForce",
+];
+
+/// The drag models among [`MODEL_NAMES`].
+pub const DRAG_NAMES: [&str; 5] = [
+    "DiFeliceDrag",
+    "SchillerNaumannDrag",
+    "GidaspowDrag",
+    "KochHillDrag",
+    "BeetstraDrag",
 ];
 
 /// A force model name that [`new_model`] does not know.
@@ -140,7 +181,11 @@ pub fn new_model(name: &str, props: &ForceProps) -> Result<Box<dyn ForceModel>, 
         })),
         "SchillerNaumannDrag" => Ok(Box::new(SchillerNaumannDrag)),
         "GidaspowDrag" => Ok(Box::new(props.gidaspow)),
+        "KochHillDrag" => Ok(Box::new(KochHillDrag)),
+        "BeetstraDrag" => Ok(Box::new(BeetstraDrag)),
         "gradPForce" => Ok(Box::new(GradPForce)),
+        "Archimedes" => Ok(Box::new(Archimedes { g: props.gravity })),
+        "virtualMassForce" => Ok(Box::new(props.virtual_mass)),
         _ => Err(UnknownModel {
             name: name.to_string(),
         }),
@@ -155,15 +200,22 @@ pub enum ForceSetError {
     Unknown(#[from] UnknownModel),
     /// Not exactly one drag model was selected.
     #[error(
-        "exactly one drag model must be selected, found {}: [{}] (drag models: DiFeliceDrag, \
-         SchillerNaumannDrag, GidaspowDrag)",
+        "exactly one drag model must be selected, found {}: [{}] (drag models: {})",
         .drags.len(),
-        .drags.join(", ")
+        .drags.join(", "),
+        DRAG_NAMES.join(", ")
     )]
     DragCount {
         /// The drag models selected.
         drags: Vec<&'static str>,
     },
+    /// Archimedes and gradPForce together: the buoyancy counted twice.
+    #[error(
+        "Archimedes and gradPForce together count the buoyancy twice: this solver's pressure \
+         includes the hydrostatic part (p = p_rgh + rho g.x), so gradPForce's -Vp grad p already \
+         holds Archimedes' -rho_f Vp g"
+    )]
+    DoubleBuoyancy,
 }
 
 /// The force models of a run: exactly one drag model plus optional others.
@@ -189,11 +241,19 @@ impl ForceSet {
             .filter(|m| m.is_drag())
             .map(|m| m.name())
             .collect();
-        if drags.len() == 1 {
-            Ok(Self { models })
-        } else {
-            Err(ForceSetError::DragCount { drags })
+        if drags.len() != 1 {
+            return Err(ForceSetError::DragCount { drags });
         }
+        let has = |name: &str| models.iter().any(|m| m.name() == name);
+        if has("Archimedes") && has("gradPForce") {
+            return Err(ForceSetError::DoubleBuoyancy);
+        }
+        Ok(Self { models })
+    }
+
+    /// Whether a model needs [`FluidAtParticle::ddt_slip`].
+    pub fn uses_slip_rate(&self) -> bool {
+        self.models.iter().any(|m| m.uses_slip_rate())
     }
 
     /// The models, in selection order.
@@ -276,6 +336,7 @@ mod tests {
             rho: 1000.0,
             mu: 1e-3,
             grad_p: [0.0; 3],
+            ddt_slip: [0.0; 3],
         };
         (fluid, ParticleState { v, diameter: 1e-3 })
     }
@@ -310,6 +371,41 @@ mod tests {
             ForceSet::new(&["DiFeliceDrag", "virtualMass"], &props),
             Err(ForceSetError::Unknown(_))
         ));
+        let drags = ForceSet::new(&["KochHillDrag", "BeetstraDrag"], &props).unwrap_err();
+        assert!(drags.to_string().contains("BeetstraDrag"), "{drags}");
+    }
+
+    /// gradPForce holds the buoyancy here (p includes rho g.x): with Archimedes it would be
+    /// counted twice. Either alone is accepted; only virtualMassForce needs the slip history.
+    #[test]
+    fn archimedes_and_grad_p_are_refused_together() {
+        let props = ForceProps::default();
+        assert_eq!(
+            ForceSet::new(&["KochHillDrag", "Archimedes", "gradPForce"], &props).unwrap_err(),
+            ForceSetError::DoubleBuoyancy
+        );
+        let a = ForceSet::new(&["DiFeliceDrag", "Archimedes"], &props).unwrap();
+        assert!(!a.uses_slip_rate());
+        let vm = ForceSet::new(&["DiFeliceDrag", "gradPForce", "virtualMassForce"], &props);
+        assert!(vm.unwrap().uses_slip_rate());
+    }
+
+    /// Hydrostatic water (grad p = rho g) at rest: gradPForce alone and Archimedes alone
+    /// give the same buoyancy rho Vp |g| (d = 1 mm: 1000 * 5.235987756e-10 * 9.81 =
+    /// 5.136503989e-6 N), so the pair would give twice that.
+    #[test]
+    fn archimedes_is_the_hydrostatic_grad_p_force() {
+        let props = ForceProps {
+            gravity: [0.0, 0.0, -9.81],
+            ..ForceProps::default()
+        };
+        let (mut fluid, p) = water([0.0; 3]);
+        fluid.grad_p = [0.0, 0.0, -9810.0];
+        let grad_p = ForceSet::new(&["SchillerNaumannDrag", "gradPForce"], &props).unwrap();
+        let archimedes = ForceSet::new(&["SchillerNaumannDrag", "Archimedes"], &props).unwrap();
+        let (a, b) = (grad_p.evaluate(&fluid, &p), archimedes.evaluate(&fluid, &p));
+        assert!(close(a.other[2], 5.136503989e-6, 1e-9), "{:?}", a.other);
+        assert!(close(b.other[2], a.other[2], 1e-12), "{:?}", b.other);
     }
 
     #[test]
