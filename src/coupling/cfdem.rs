@@ -516,6 +516,44 @@ pub fn is_model(name: &str, ours: &[&str]) -> bool {
         })
 }
 
+/// Top-level keys of CFDEM's cfdemCloud that this solver does not implement, with what
+/// they do in CFDEM.
+const CFDEM_UNSUPPORTED: &[(&str, &str)] = &[
+    (
+        "imExSplitFactor",
+        "the split of the drag between implicit and explicit exchange",
+    ),
+    (
+        "treatVoidCellsAsExplicitForce",
+        "explicit drag in cells without particles' volume",
+    ),
+    ("solveFlow", "switching the fluid solution off"),
+    ("limitDEMForces", "a cap on the fluid force on a particle"),
+    (
+        "phaseInForcesTime",
+        "ramping the fluid forces up over a time",
+    ),
+    ("otherForceModels", "force models acting on the fluid only"),
+    ("allowAdjustTimeStep", "an adjustable time step"),
+    (
+        "multiphase",
+        "the multiphase turbulence sources of cfdemSolverMultiphase",
+    ),
+    (
+        "getParticleDensities",
+        "particle densities from the DEM for the force models",
+    ),
+    (
+        "getParticleTypes",
+        "particle types from the DEM for the force models",
+    ),
+    (
+        "checkPeriodicCells",
+        "a periodic-cell check of the void fraction models",
+    ),
+    ("solveScalarTransport", "scalar transport"),
+];
+
 /// Our keys with their CFDEM equivalents, for the fix of an unknown key.
 pub const OUR_KEYS: &[(&str, &str)] = &[
     ("couplingInterval", "couplingInterval"),
@@ -539,10 +577,20 @@ pub const OUR_KEYS: &[(&str, &str)] = &[
 /// The fix for an unknown top-level key: the nearest valid key (ours or CFDEM's) with its
 /// CFDEM equivalent.
 pub fn unknown_key_fix(key: &str) -> String {
+    if let Some((_, what)) = CFDEM_UNSUPPORTED.iter().find(|(k, _)| *k == key) {
+        return format!(
+            "remove it: CFDEM's `{key}` ({what}) is not implemented here (docs/cfdem.md)"
+        );
+    }
     let mut valid: Vec<&str> = OUR_KEYS.iter().map(|(k, _)| *k).collect();
     valid.extend(INFRA_KEYS.iter().map(|k| k.key));
     valid.push("momCoupleModels");
     let near = nearest(key, &valid);
+    if edit_distance(&key.to_lowercase(), &near.to_lowercase()) > key.len() / 2 {
+        return "remove it: no key of that name is read here; every key and what it does \
+                here: docs/cfdem.md"
+            .to_string();
+    }
     let cfdem = OUR_KEYS
         .iter()
         .find(|(k, _)| *k == near)
