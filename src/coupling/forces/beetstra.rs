@@ -1,7 +1,7 @@
 //! Beetstra-van der Hoef-Kuipers drag for monodisperse arrays, CFDEMcoupling's
 //! `BeetstraDrag`.
 
-use super::{DragLaw, FluidAtParticle};
+use super::{solid_fraction, DragLaw, FluidAtParticle};
 use std::f64::consts::PI;
 
 /// Beetstra drag (R. Beetstra, M. A. van der Hoef & J. A. M. Kuipers, *Drag force of
@@ -30,12 +30,8 @@ impl DragLaw for BeetstraDrag {
     const FILTERED_VELOCITY: bool = true;
 
     fn k(&self, fluid: &FluidAtParticle, d: f64, mag_du: f64) -> f64 {
+        let phi = solid_fraction(fluid, d);
         let FluidAtParticle { eps, rho, mu, .. } = *fluid;
-        debug_assert!(
-            eps > 0.0 && d > 0.0 && mu > 0.0,
-            "eps, d and mu must be > 0"
-        );
-        let phi = (1.0 - eps).max(0.0);
         let re = eps * rho * d * mag_du / mu;
         let a = 0.5 * (1.0 + 4.0 * phi);
         // Re (1/eps + 3 eps phi + 8.4 Re^-0.343) / (1 + 10^(3 phi) Re^-a), times Re^a / Re^a
@@ -54,19 +50,11 @@ impl DragLaw for BeetstraDrag {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::close;
-    use super::super::{ForceModel, ParticleForce, ParticleState};
+    use super::super::tests::{close, drag_on_grain, water_at};
     use super::*;
 
     fn fluid(eps: f64) -> FluidAtParticle {
-        FluidAtParticle {
-            u: [0.0; 3],
-            eps,
-            rho: 1000.0,
-            mu: 1e-3,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
-        }
+        water_at(eps, 0.0)
     }
 
     /// d = 0.002 m, water (rho 1000, mu 1e-3); 3 pi mu d = 1.884955592e-5.
@@ -81,15 +69,9 @@ mod tests {
     #[test]
     fn beetstra_hand_computed() {
         for (eps, du, k) in [(0.6, 0.05, 2.675520e-4), (1.0, 0.1, 1.621236e-4)] {
-            let p = ParticleState {
-                v: [0.0, -du, 0.0],
-                diameter: 0.002,
-            };
-            let mut out = ParticleForce::default();
-            BeetstraDrag.add(&fluid(eps), &p, &mut out);
-            assert!(close(out.k, k, 1e-6), "eps {eps}: K = {}", out.k);
-            assert!(close(out.drag[1], k * du, 1e-6));
-            assert_eq!(out.other, [0.0; 3]);
+            let (out_k, f) = drag_on_grain(&BeetstraDrag, &water_at(eps, du));
+            assert!(close(out_k, k, 1e-6), "eps {eps}: K = {out_k}");
+            assert!(close(f, k * du, 1e-6));
         }
     }
 

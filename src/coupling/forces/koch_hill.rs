@@ -1,6 +1,6 @@
 //! Koch-Hill drag for dense suspensions and packings, CFDEMcoupling's `KochHillDrag`.
 
-use super::{DragLaw, FluidAtParticle};
+use super::{solid_fraction, DragLaw, FluidAtParticle};
 use std::f64::consts::PI;
 
 /// Solid fraction at which [`KochHillDrag`] switches its Stokes-flow term `F0` from the
@@ -31,12 +31,8 @@ impl DragLaw for KochHillDrag {
     const FILTERED_VELOCITY: bool = true;
 
     fn k(&self, fluid: &FluidAtParticle, d: f64, mag_du: f64) -> f64 {
+        let phi = solid_fraction(fluid, d);
         let FluidAtParticle { eps, rho, mu, .. } = *fluid;
-        debug_assert!(
-            eps > 0.0 && d > 0.0 && mu > 0.0,
-            "eps, d and mu must be > 0"
-        );
-        let phi = (1.0 - eps).max(0.0);
         let f0 = if phi < SWITCH_PHI {
             let phi_ln_phi = if phi > 0.0 { phi * phi.ln() } else { 0.0 };
             (1.0 + 3.0 * (phi / 2.0).sqrt() + 135.0 / 64.0 * phi_ln_phi + 16.14 * phi)
@@ -52,20 +48,8 @@ impl DragLaw for KochHillDrag {
 
 #[cfg(test)]
 mod tests {
-    use super::super::tests::close;
-    use super::super::{ForceModel, ParticleForce, ParticleState};
+    use super::super::tests::{close, drag_on_grain, water_at};
     use super::*;
-
-    fn fluid(eps: f64) -> FluidAtParticle {
-        FluidAtParticle {
-            u: [0.0, 0.0, 0.05],
-            eps,
-            rho: 1000.0,
-            mu: 1e-3,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
-        }
-    }
 
     /// d = 0.002 m, water (rho 1000, mu 1e-3), slip 0.05 m/s; 3 pi mu d = 1.884955592e-5.
     /// eps = 0.7, phi = 0.3 (dilute F0): Re = 0.7 1000 0.002 0.05 / 1e-3 = 70;
@@ -79,23 +63,17 @@ mod tests {
     ///   K = 1.884955592e-5 * 0.25 * 62.8925 = 2.963739e-4 kg/s.
     #[test]
     fn koch_hill_hand_computed() {
-        let p = ParticleState {
-            v: [0.0; 3],
-            diameter: 0.002,
-        };
         for (eps, k) in [(0.7, 1.741049e-4), (0.5, 2.963739e-4)] {
-            let mut out = ParticleForce::default();
-            KochHillDrag.add(&fluid(eps), &p, &mut out);
-            assert!(close(out.k, k, 1e-6), "eps {eps}: K = {}", out.k);
-            assert!(close(out.drag[2], k * 0.05, 1e-6));
-            assert_eq!((out.drag[0], out.other), (0.0, [0.0; 3]));
+            let (out_k, f) = drag_on_grain(&KochHillDrag, &water_at(eps, 0.05));
+            assert!(close(out_k, k, 1e-6), "eps {eps}: K = {out_k}");
+            assert!(close(f, k * 0.05, 1e-6));
         }
     }
 
     /// A single particle in Stokes flow: eps = 1, zero slip, K = 3 pi mu d.
     #[test]
     fn koch_hill_is_stokes_for_a_single_particle() {
-        let k = KochHillDrag.k(&fluid(1.0), 0.002, 0.0);
+        let k = KochHillDrag.k(&water_at(1.0, 0.0), 0.002, 0.0);
         assert!(close(k, 3.0 * PI * 1e-3 * 0.002, 1e-14), "{k}");
     }
 }

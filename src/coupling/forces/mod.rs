@@ -319,6 +319,16 @@ impl<T: DragLaw> ForceModel for T {
     }
 }
 
+/// The solid fraction `phi = 1 - eps` at the particle, for the laws of dense suspensions
+/// (which need `0 < eps`, `d > 0`, `mu > 0`).
+fn solid_fraction(fluid: &FluidAtParticle, d: f64) -> f64 {
+    debug_assert!(
+        fluid.eps > 0.0 && d > 0.0 && fluid.mu > 0.0,
+        "eps, d and mu must be > 0"
+    );
+    (1.0 - fluid.eps).max(0.0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -326,6 +336,32 @@ mod tests {
     /// Whether `a` is within `rel` (relative) of `b`.
     pub(super) fn close(a: f64, b: f64, rel: f64) -> bool {
         (a - b).abs() <= rel * b.abs()
+    }
+
+    /// Water (rho 1000, mu 1e-3) at void fraction `eps` flowing up at `uz` m/s.
+    pub(super) fn water_at(eps: f64, uz: f64) -> FluidAtParticle {
+        FluidAtParticle {
+            u: [0.0, 0.0, uz],
+            eps,
+            rho: 1000.0,
+            mu: 1e-3,
+            grad_p: [0.0; 3],
+            ddt_slip: [0.0; 3],
+        }
+    }
+
+    /// The force of the drag law `law` on a grain of 2 mm at rest in `fluid` (flowing along
+    /// z), checked to be a drag along z only: (K, F_z).
+    pub(super) fn drag_on_grain(law: &dyn ForceModel, fluid: &FluidAtParticle) -> (f64, f64) {
+        let p = ParticleState {
+            v: [0.0; 3],
+            diameter: 0.002,
+        };
+        let mut out = ParticleForce::default();
+        law.add(fluid, &p, &mut out);
+        assert_eq!((out.drag[0], out.drag[1], out.other), (0.0, 0.0, [0.0; 3]));
+        assert!(close(out.drag[2], out.k * fluid.u[2], 1e-14));
+        (out.k, out.drag[2])
     }
 
     /// Water at rest around a 1 mm particle moving with `v`.
