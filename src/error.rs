@@ -22,7 +22,7 @@ pub enum Error {
         fix: String,
     },
     /// Several settings of one file that cannot be used, reported together.
-    #[error("{file}: {} settings cannot be used:{}", .issues.len(), list_issues(.issues))]
+    #[error("{file}: {}", list_issues(.issues))]
     Inputs {
         /// The file (relative to the case) holding the settings.
         file: String,
@@ -45,11 +45,17 @@ pub struct Issue {
     pub fix: String,
 }
 
+/// "N settings cannot be used:" and one entry per issue, each with its fix.
 fn list_issues(issues: &[Issue]) -> String {
-    issues
+    let head = match issues.len() {
+        1 => "1 setting cannot be used:".to_string(),
+        n => format!("{n} settings cannot be used:"),
+    };
+    let items: String = issues
         .iter()
         .map(|i| format!("\n    `{}`: {}\n        fix: {}", i.key, i.problem, i.fix))
-        .collect()
+        .collect();
+    head + &items
 }
 
 impl Error {
