@@ -21,9 +21,41 @@ pub enum Error {
         /// How to fix it.
         fix: String,
     },
+    /// Several settings of one file that cannot be used, reported together.
+    #[error("{file}: {}", list_issues(.issues))]
+    Inputs {
+        /// The file (relative to the case) holding the settings.
+        file: String,
+        /// Each setting, what is wrong with it and the fix.
+        issues: Vec<Issue>,
+    },
     /// The command line cannot be used.
     #[error("{0}")]
     Usage(String),
+}
+
+/// One setting of [`Error::Inputs`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Issue {
+    /// The dictionary key (path) of the setting.
+    pub key: String,
+    /// What is wrong.
+    pub problem: String,
+    /// How to fix it.
+    pub fix: String,
+}
+
+/// "N settings cannot be used:" and one entry per issue, each with its fix.
+fn list_issues(issues: &[Issue]) -> String {
+    let head = match issues.len() {
+        1 => "1 setting cannot be used:".to_string(),
+        n => format!("{n} settings cannot be used:"),
+    };
+    let items: String = issues
+        .iter()
+        .map(|i| format!("\n    `{}`: {}\n        fix: {}", i.key, i.problem, i.fix))
+        .collect();
+    head + &items
 }
 
 impl Error {
