@@ -113,7 +113,16 @@ fn sweep_records_failures_collects_metrics_and_resumes() {
     let variants = csv(&out.join("variants.csv"));
     assert_eq!(
         variants[0],
-        ["variant", "n", "cAlpha", "status", "wall_time", "error"]
+        [
+            "variant",
+            "n",
+            "cAlpha",
+            "status",
+            "wall_time",
+            "error",
+            "class",
+            "reason"
+        ]
     );
     for row in &variants[1..] {
         let expect = if row[1] == "0" { "failed" } else { "done" };
@@ -134,7 +143,10 @@ fn sweep_records_failures_collects_metrics_and_resumes() {
 
     // Metrics: the CSV's values are the probe file's, reduced as declared.
     let rows = csv(&out.join("study.csv"));
-    assert_eq!(rows[0], ["variant", "n", "cAlpha", "metric", "x", "value"]);
+    assert_eq!(
+        rows[0],
+        ["variant", "n", "cAlpha", "metric", "x", "value", "class", "reason"]
+    );
     let value = |variant: &str, metric: &str| -> f64 {
         rows.iter()
             .find(|r| r[0] == variant && r[3] == metric)
@@ -159,10 +171,19 @@ fn sweep_records_failures_collects_metrics_and_resumes() {
     assert_eq!(value("004", "leftRel"), 0.0);
     let rel = value("002", "left") / value("004", "left") - 1.0;
     assert!((value("002", "leftRel") - rel).abs() < 1e-15);
-    assert!(
-        !rows.iter().any(|r| r[0] == "000"),
-        "a failed variant has no metrics"
-    );
+    // a failed variant has no metrics: one row with its class and reason
+    let failed: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == "000").collect();
+    assert_eq!(failed.len(), 1, "{failed:?}");
+    assert_eq!(failed[0][3], "", "no metric");
+    assert_eq!(failed[0][6], "failed");
+    assert!(!failed[0][7].is_empty(), "a reason");
+    // 004's class follows its alpha bounds (this pure-VOF tank's MULES overshoots by 6e-5,
+    // more than the 1e-6 of a "ran" variant)
+    let hi = names.iter().position(|n| n == "alphaMax").unwrap();
+    let over = data.iter().map(|r| r[hi]).fold(f64::NEG_INFINITY, f64::max) - 1.0;
+    let expect = if over > 1e-6 { "failed" } else { "ran" };
+    let v4: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == "004").collect();
+    assert!(v4.iter().all(|r| r[6] == expect), "{over}: {v4:?}");
     assert!(out.join("left.png").is_file());
 
     // Resume: the finished variants are skipped, the failed ones tried again.

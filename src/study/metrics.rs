@@ -444,18 +444,49 @@ pub fn csv(spec: &Spec, variants: &[Variant], rows: &[Row]) -> String {
         out.push(',');
         out.push_str(&cell(&p.name));
     }
-    out.push_str(",metric,x,value\n");
-    for r in rows {
-        let v = &variants[r.variant];
+    out.push_str(",metric,x,value,class,reason\n");
+    let mut classes = std::collections::HashMap::new();
+    let mut class_of = |v: &Variant| -> String {
+        classes
+            .entry(v.index)
+            .or_insert_with(|| {
+                let (c, why) = variant_class(spec, v);
+                format!("{},{}", c.name(), cell(&why))
+            })
+            .clone()
+    };
+    let mut line = |out: &mut String, v: &Variant, rest: &str| {
         out.push_str(&v.name);
         for x in &v.values {
             out.push(',');
             out.push_str(&cell(&x.label()));
         }
+        out.push_str(&format!(",{rest},{}\n", class_of(v)));
+    };
+    for r in rows {
         let x = r.x.map(|x| format!("{x}")).unwrap_or_default();
-        out.push_str(&format!(",{},{x},{}\n", cell(&r.metric), r.value));
+        line(
+            &mut out,
+            &variants[r.variant],
+            &format!("{},{x},{}", cell(&r.metric), r.value),
+        );
+    }
+    // variants without a value still get their class
+    for v in variants {
+        if !rows.iter().any(|r| r.variant == v.index) {
+            line(&mut out, v, ",,");
+        }
     }
     out
+}
+
+/// The class of variant `v` ([`super::class`]) and its reason.
+pub fn variant_class(spec: &Spec, v: &Variant) -> (super::class::Class, String) {
+    let dir = spec.output.join(&v.name);
+    super::class::classify(
+        runner::read_status(&dir).as_ref(),
+        &dir.join(&spec.study.case),
+    )
 }
 
 /// The table of variants: parameters, status, wall time, error.
@@ -465,7 +496,7 @@ pub fn variants_csv(spec: &Spec, variants: &[Variant]) -> String {
         out.push(',');
         out.push_str(&cell(&p.name));
     }
-    out.push_str(",status,wall_time,error\n");
+    out.push_str(",status,wall_time,error,class,reason\n");
     for v in variants {
         let st = runner::read_status(&spec.output.join(&v.name));
         let (state, wall, err) = match &st {
@@ -484,7 +515,13 @@ pub fn variants_csv(spec: &Spec, variants: &[Variant]) -> String {
             out.push(',');
             out.push_str(&cell(&x.label()));
         }
-        out.push_str(&format!(",{state},{wall},{}\n", cell(&err)));
+        let (class, why) = variant_class(spec, v);
+        out.push_str(&format!(
+            ",{state},{wall},{},{},{}\n",
+            cell(&err),
+            class.name(),
+            cell(&why)
+        ));
     }
     out
 }

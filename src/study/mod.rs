@@ -10,6 +10,7 @@
 //! The format is documented in docs/studies.md.
 
 pub mod case;
+pub mod class;
 pub mod keypath;
 pub mod metrics;
 pub mod plot;
