@@ -24,8 +24,9 @@ use crate::foam::Case;
 /// Explicit drag in the DEM (`couple/cfd/force`): LIGGGHTS applies the CFD step's drag,
 /// K (u - v_p), unchanged for couplingInterval DEM steps, so a grain's slip is updated as
 /// forward Euler, s' = s (1 - deltaT / tau) with tau = m / K: it oscillates from deltaT =
-/// tau and grows from deltaT = 2 tau. Refused from this ratio (docs/stability.md, the
-/// stabilityDrag study, measures the boundary).
+/// tau and grows from deltaT = 2 tau. Refused from this ratio: measured (stabilityDragLimit,
+/// docs/stability.md), a 50 um sand grain ran at 1.9 tau and failed at 2.1 tau (its speed
+/// passed the physical bound within 13 steps).
 pub const EXPLICIT_DRAG_REFUSE: f64 = 2.0;
 /// ... and a warning from this one (the slip overshoots and rings).
 pub const EXPLICIT_DRAG_WARN: f64 = 1.0;
@@ -35,6 +36,10 @@ pub const EXPLICIT_DRAG_WARN: f64 = 1.0;
 pub const CONTACT_STEPS_WARN: f64 = 40.0;
 /// SR below which the settling velocity is off by more than 0.5 % without the porous sphere
 /// (srSweep: water within 0.5 % of SR 5 from SR 3; docs/tradeoffs.md).
+///
+/// The mapping refusal (one grain filling more than 1 - alphaMin of a cell) is measured by
+/// stabilitySRLimit (docs/stability.md): at SR 0.5, run anyway, centre kept 17 % of the
+/// grain's volume on the mesh, divided and kernel pushed alpha to 1.0004 and 1.0008.
 pub const SR_WARN: f64 = 3.0;
 
 /// One grain type of the DEM script.
@@ -71,9 +76,9 @@ pub struct DemScene {
     pub invalid: Option<String>,
 }
 
-/// The grain types and materials of the script at `path` (read_data files relative to
-/// `data_dir`).
-pub fn dem_scene(path: &Path, data_dir: &Path) -> Result<DemScene> {
+/// The grain types and materials of the script at `path`, named `shown` in the messages
+/// (read_data files relative to `data_dir`).
+pub fn dem_scene(path: &Path, shown: &str, data_dir: &Path) -> Result<DemScene> {
     let commands = dem_script::read(path).map_err(|e| {
         Error::input(
             &path.display().to_string(),
@@ -83,7 +88,7 @@ pub fn dem_scene(path: &Path, data_dir: &Path) -> Result<DemScene> {
         )
     })?;
     let mut scene = DemScene::default();
-    let name = path.display().to_string();
+    let name = shown.to_string();
     for c in &commands {
         let w = |i: usize| c.words.get(i).map(String::as_str).unwrap_or("");
         match w(0) {
@@ -327,7 +332,7 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
     let dir = PathBuf::from(case.path());
     let script = dir.join(&props.liggghts_script);
     // LIGGGHTS runs in the case directory: read_data paths are relative to it
-    let dem = dem_scene(&script, &dir)?;
+    let dem = dem_scene(&script, &props.liggghts_script.display().to_string(), &dir)?;
     let mut phases = Vec::new();
     const TP: &str = "constant/transportProperties";
     case.read_dict(TP)?;
@@ -502,7 +507,7 @@ pub fn assess(
                     )
                 } else if ratio >= EXPLICIT_DRAG_WARN {
                     Verdict::Warn(format!(
-                        "deltaT = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step); `couple/cfd/force/implicit` avoids it",
+                        "deltaT = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step): the settling velocity was +0.19 % off at deltaT = tau_p, +0.28 % at 1.5 tau_p, +31 % at 1.9 tau_p (stabilityDrag); `couple/cfd/force/implicit` avoids it",
                         1.0 - ratio
                     ))
                 } else {
@@ -521,8 +526,8 @@ pub fn assess(
                             fill, props.void_fraction_name
                         ),
                         format!(
-                            "use `voidFractionModel porousSphere;` with `a` of at least {:.2} (or `kernel`), or coarser cells (SR {:.2} now)",
-                            (fill / room).cbrt().max(1.0) * 1.2,
+                            "use `voidFractionModel porousSphere;` with `porousSphereProps {{ a 4; }}` (it ran at SR 0.5 with a fill of 0.05: stabilitySR), or cells at least {:.2} times larger (SR {:.2} now)",
+                            (fill / room).cbrt(),
                             sr.0
                         ),
                     )

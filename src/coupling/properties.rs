@@ -72,7 +72,7 @@ pub struct CouplingProperties {
     pub smoothing: Box<dyn SmoothingModel>,
     /// useDDTvoidfraction: the pressure equation has the source d(eps_f)/dt.
     pub use_ddt_voidfraction: bool,
-    /// preflightCheck: `on` (default) stops a run that the preflight check refuses; `warn`
+    /// preflightCheck: `refuse` (default) stops a run that the preflight check refuses; `warn`
     /// prints the refusal and runs (for the stability studies that measure the limits).
     pub refuse: bool,
 }
@@ -470,7 +470,7 @@ impl CouplingProperties {
         };
         let (smoothing_name, smoothing) = read_smoothing(&r)?;
         let use_ddt_voidfraction = read_use_ddt(&r, cfdem_style, &mut notes)?;
-        let refuse = r.word("preflightCheck", &["on", "warn"], Some("on"))? == "on";
+        let refuse = r.word("preflightCheck", &["refuse", "warn"], Some("refuse"))? == "refuse";
         for line in notes.lines() {
             println!("couplingProperties: {line}");
         }

@@ -1,5 +1,7 @@
 //! The PNG plots of a study: metrics against a parameter (one line per combination of the
-//! `lines` parameters), or profiles (`x = "x"`, one line per variant).
+//! `lines` parameters), profiles (`x = "x"`, one line per variant), or the class map
+//! (`y = ["class"]`: each variant a marker at its x and its row of `lines` values, coloured
+//! ran / refused / failed).
 
 use super::metrics::Row;
 use super::spec::{value_label, Plot, Spec};
@@ -82,9 +84,116 @@ fn lines(
     out
 }
 
+/// The class map: x the parameter, one row per combination of the `lines` parameters.
+fn draw_classes(spec: &Spec, p: &Plot, variants: &[Variant]) -> Result<(), String> {
+    use super::class::Class;
+    let index = |name: &str| spec.parameters.iter().position(|(q, _)| q.name == name);
+    let xi = index(&p.x).ok_or_else(|| format!("{}: no parameter {}", p.file, p.x))?;
+    let mut row_names: Vec<String> = Vec::new();
+    let mut points = Vec::new();
+    for v in variants {
+        let Some(x) = v.values[xi].as_f64() else {
+            continue;
+        };
+        let name = p
+            .lines
+            .iter()
+            .filter_map(|n| index(n).map(|i| v.values[i].label()))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let row = match row_names.iter().position(|r| *r == name) {
+            Some(r) => r,
+            None => {
+                row_names.push(name);
+                row_names.len() - 1
+            }
+        };
+        let (class, _) = super::metrics::variant_class(spec, v);
+        points.push((if p.logx { x.log10() } else { x }, row, class));
+    }
+    if points.is_empty() {
+        return Err(format!("{}: no variant with a numeric {}", p.file, p.x));
+    }
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+            (a.min(q.0), b.max(q.0))
+        });
+    let pad = if hi > lo { 0.06 * (hi - lo) } else { 0.5 };
+    let path = spec.output.join(&p.file);
+    let root =
+        BitMapBackend::new(&path, (1000, 160 + 60 * row_names.len() as u32)).into_drawing_area();
+    root.fill(&WHITE).map_err(erase)?;
+    let n = row_names.len();
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            p.title
+                .clone()
+                .unwrap_or_else(|| format!("ran / refused / failed against {}", p.x)),
+            (FAMILY, 22),
+        )
+        .margin(20)
+        .x_label_area_size(50)
+        .y_label_area_size(260)
+        .build_cartesian_2d(lo - pad..hi + pad, -0.5..n as f64 - 0.5)
+        .map_err(erase)?;
+    let names = row_names.clone();
+    chart
+        .configure_mesh()
+        .x_desc(if p.logx {
+            format!("log10 {}", p.x)
+        } else {
+            p.x.clone()
+        })
+        .y_desc(p.lines.join(", "))
+        .y_labels(n)
+        .y_label_formatter(&|y| {
+            let r = y.round();
+            if (y - r).abs() < 1e-6 && r >= 0.0 {
+                names.get(r as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        })
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(erase)?;
+    for (class, colour) in [
+        (Class::Ran, RGBColor(44, 160, 44)),
+        (Class::Refused, RGBColor(255, 127, 14)),
+        (Class::Failed, RGBColor(214, 39, 40)),
+        (Class::Pending, RGBColor(170, 170, 170)),
+    ] {
+        let pts: Vec<(f64, f64)> = points
+            .iter()
+            .filter(|q| q.2 == class)
+            .map(|q| (q.0, q.1 as f64))
+            .collect();
+        if pts.is_empty() {
+            continue;
+        }
+        chart
+            .draw_series(
+                pts.iter()
+                    .map(|&(x, y)| Circle::new((x, y), 9, colour.filled())),
+            )
+            .map_err(erase)?
+            .label(class.name())
+            .legend(key(colour, 6));
+    }
+    legend_box(&mut chart, SeriesLabelPosition::UpperRight)?;
+    root.present()
+        .map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// Draws plot `p` into the study folder.
 pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result<(), String> {
     load_font(None).map_err(erase)?;
+    if p.y.len() == 1 && p.y[0] == "class" {
+        return draw_classes(spec, p, variants);
+    }
     let path = spec.output.join(&p.file);
     let tx = |x: f64| if p.logx { x.log10() } else { x };
     let ty = |y: f64| {

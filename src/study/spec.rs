@@ -613,12 +613,17 @@ fn check_outputs(spec: &Spec) -> Result<()> {
             ));
         }
         for y in &p.y {
-            if !names.contains(&y.as_str()) {
+            // `class`: the stability map (ran / refused / failed of every variant)
+            let class_map = y == "class" && p.y.len() == 1;
+            if !names.contains(&y.as_str()) && !class_map {
                 return Err(Error::input(
                     &file,
                     &format!("{key}.y"),
                     format!("no metric or derived quantity `{y}`"),
-                    format!("name one of: {}", names.join(", ")),
+                    format!(
+                        "name one of: {} (or `class` alone, the map of the variants' classes)",
+                        names.join(", ")
+                    ),
                 ));
             }
         }

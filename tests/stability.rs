@@ -1,0 +1,273 @@
+//! The reduced stability map (docs/stability.md): the corner variants of the shipped
+//! stability studies on their template (tutorials/studies/stability), 0.01 s each, run with
+//! `cfdemSolverVOF study`, and their classes in variants.csv. Each corner's class is the one
+//! the full map measured; the last corner is the explicit DEM drag at 10 tau_p run anyway
+//! (`preflightCheck warn`), which the run-time guard must stop (failed, not ran).
+
+mod common;
+
+use common::*;
+
+/// One corner of the map: the grain, the time step, the models, the fluid, and the class
+/// the full map measured there.
+struct Corner {
+    label: &'static str,
+    dp: f64,
+    rhop: f64,
+    delta_t: &'static str,
+    coupling_interval: u32,
+    force_fix: &'static str,
+    void_fraction: &'static str,
+    rho_f: f64,
+    nu_f: f64,
+    preflight: &'static str,
+    class: &'static str,
+}
+
+const CORNERS: &[Corner] = &[
+    Corner {
+        label: "explicit drag at 0.1 tau_p",
+        dp: 5e-5,
+        rhop: 2650.0,
+        delta_t: "3.6e-5",
+        coupling_interval: 18,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "explicit drag at 10 tau_p",
+        dp: 5e-5,
+        rhop: 2650.0,
+        delta_t: "0.003524",
+        coupling_interval: 1762,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "refused",
+    },
+    Corner {
+        label: "implicit drag at 10 tau_p",
+        dp: 5e-5,
+        rhop: 2650.0,
+        delta_t: "0.003524",
+        coupling_interval: 1762,
+        force_fix: "couple/cfd/force/implicit",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "SR 0.5 centre",
+        dp: 4e-3,
+        rhop: 2650.0,
+        delta_t: "2e-4",
+        coupling_interval: 100,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "refused",
+    },
+    Corner {
+        label: "SR 0.5 porous sphere",
+        dp: 4e-3,
+        rhop: 2650.0,
+        delta_t: "2e-4",
+        coupling_interval: 100,
+        force_fix: "couple/cfd/force",
+        void_fraction: "porousSphere",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "SR 8 kernel",
+        dp: 2.5e-4,
+        rhop: 2650.0,
+        delta_t: "2e-4",
+        coupling_interval: 100,
+        force_fix: "couple/cfd/force",
+        void_fraction: "kernel",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "a grain in air (ratio 2000)",
+        dp: 5e-4,
+        rhop: 2400.0,
+        delta_t: "2e-4",
+        coupling_interval: 100,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1.2,
+        nu_f: 1.5e-5,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "ratio 1.01",
+        dp: 5e-4,
+        rhop: 1010.0,
+        delta_t: "2e-4",
+        coupling_interval: 100,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "Re_p 1367 (nu 5e-8)",
+        dp: 5e-4,
+        rhop: 2650.0,
+        delta_t: "2e-4",
+        coupling_interval: 100,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 5e-8,
+        preflight: "refuse",
+        class: "ran",
+    },
+    Corner {
+        label: "explicit drag at 10 tau_p run anyway",
+        dp: 5e-5,
+        rhop: 2650.0,
+        delta_t: "0.003524",
+        coupling_interval: 1762,
+        force_fix: "couple/cfd/force",
+        void_fraction: "centre",
+        rho_f: 1000.0,
+        nu_f: 1e-6,
+        preflight: "warn",
+        class: "failed",
+    },
+];
+
+#[test]
+fn corner_variants_of_the_stability_map() {
+    let tmp = tempfile::tempdir().unwrap();
+    let list = |f: &dyn Fn(&Corner) -> String| CORNERS.iter().map(f).collect::<Vec<_>>().join(", ");
+    let spec = format!(
+        r#"[study]
+template = "{template}"
+case = "CFD"
+output = "{out}"
+combine = "product"
+run = ["cp 0/alpha.water.orig 0/alpha.water", "blockMesh", "setFields", "cfdemSolverVOF"]
+
+[[parameter]]
+name = "dp"
+values = [{dp}]
+set = ["liggghts:dp"]
+zip = "corner"
+
+[[parameter]]
+name = "rhop"
+values = [{rhop}]
+set = ["liggghts:rhop"]
+zip = "corner"
+
+[[parameter]]
+name = "deltaT"
+values = [{dt}]
+set = ["system/controlDict/deltaT"]
+zip = "corner"
+
+[[parameter]]
+name = "couplingInterval"
+values = [{ci}]
+set = ["constant/couplingProperties/couplingInterval", "liggghts:couple_every"]
+zip = "corner"
+
+[[parameter]]
+name = "forcefix"
+values = [{ff}]
+set = ["liggghts:forcefix"]
+zip = "corner"
+
+[[parameter]]
+name = "voidFractionModel"
+values = [{vf}]
+set = ["constant/couplingProperties/voidFractionModel"]
+zip = "corner"
+
+[[parameter]]
+name = "rho_f"
+values = [{rho}]
+set = ["constant/transportProperties/water/rho"]
+zip = "corner"
+
+[[parameter]]
+name = "nu_f"
+values = [{nu}]
+set = ["constant/transportProperties/water/nu"]
+zip = "corner"
+
+[[parameter]]
+name = "preflightCheck"
+values = [{pf}]
+set = ["constant/couplingProperties/preflightCheck"]
+zip = "corner"
+
+[[parameter]]
+name = "endTime"
+values = [0.01]
+set = ["system/controlDict/endTime"]
+
+[[metric]]
+name = "steps"
+kind = "steps"
+"#,
+        template = repo("tutorials/studies/stability").display(),
+        out = tmp.path().join("corners.run").display(),
+        dp = list(&|c| format!("{:e}", c.dp)),
+        rhop = list(&|c| format!("{:?}", c.rhop)),
+        dt = list(&|c| c.delta_t.to_string()),
+        ci = list(&|c| c.coupling_interval.to_string()),
+        ff = list(&|c| format!("\"{}\"", c.force_fix)),
+        vf = list(&|c| format!("\"{}\"", c.void_fraction)),
+        rho = list(&|c| format!("{:?}", c.rho_f)),
+        nu = list(&|c| format!("{:e}", c.nu_f)),
+        pf = list(&|c| format!("\"{}\"", c.preflight)),
+    );
+    let path = tmp.path().join("corners.toml");
+    std::fs::write(&path, spec).unwrap();
+    let out = run_in(
+        tmp.path(),
+        &solver(),
+        &["study", path.to_str().unwrap(), "--jobs", "2"],
+    );
+    println!("{}", String::from_utf8_lossy(&out.stderr));
+    // study.csv: one row per variant here (one metric; none for a refused or failed one), the
+    // parameters and metric columns hold no comma, so the class column is found by name
+    let text = std::fs::read_to_string(tmp.path().join("corners.run/study.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let class = header.iter().position(|h| *h == "class").unwrap();
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), CORNERS.len(), "{text}");
+    for (k, corner) in CORNERS.iter().enumerate() {
+        let name = format!("{k:03}");
+        let row = rows
+            .iter()
+            .find(|r| r.split(',').next() == Some(name.as_str()))
+            .unwrap_or_else(|| panic!("no row of variant {name}"));
+        let got = row.split(',').nth(class).unwrap_or("?");
+        println!("{}: {got}", corner.label);
+        assert_eq!(got, corner.class, "{}: {row}", corner.label);
+    }
+}
