@@ -54,6 +54,13 @@ pub fn check(args: &[String]) -> Result<bool> {
     };
     let topo = crate::coupling::cycle::topology(case.mesh());
     let scene = crate::coupling::preflight::scene(&mut case, &props)?;
+    for line in crate::coupling::auto::choose(
+        &scene,
+        &mut props,
+        crate::coupling::cycle::is_3d(case.mesh()),
+    ) {
+        println!("{line}");
+    }
     let report = crate::coupling::preflight::assess(
         &scene,
         &mut props,

@@ -208,6 +208,9 @@ impl Coupling {
         }
         let topo = topology(case.mesh());
         let scene = super::preflight::scene(case, &props)?;
+        for line in super::auto::choose(&scene, &mut props, is_3d(case.mesh())) {
+            println!("{line}");
+        }
         let report = super::preflight::assess(&scene, &mut props, &topo, &FoamLocator(case));
         print!("{}", report.text());
         if let Some(e) = report.refusal() {
@@ -745,6 +748,11 @@ impl Coupling {
         index.write().map_err(|e| to_err(index.path(), e))?;
         Ok(())
     }
+}
+
+/// Whether the mesh is 3D (no empty patch).
+pub fn is_3d(mesh: &Mesh) -> bool {
+    !mesh.patches.iter().any(|p| p.kind == "empty")
 }
 
 /// The void fraction models' view of the mesh: cells, faces and cyclic pairs.

@@ -1,6 +1,7 @@
 //! CFD-DEM coupling with LIGGGHTS, in CFDEMcoupling's model families, each selected at run
 //! time from constant/couplingProperties with a `<model>Props` sub-dictionary.
 
+pub mod auto;
 pub mod cfdem;
 pub mod cycle;
 pub mod dem;

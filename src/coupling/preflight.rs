@@ -74,7 +74,16 @@ pub struct DemScene {
     pub notes: Vec<String>,
     /// The first grain type with a diameter or density that is not a positive number.
     pub invalid: Option<String>,
+    /// The number of grains the script creates and inserts (`create_atoms ... single`: 1,
+    /// `nparticles N` of insertions, the atoms of data files; a `create_atoms` on a lattice
+    /// region counts as [`MANY`]).
+    pub count: usize,
+    /// The grains start as a packing: `read_data` or `create_atoms` on a lattice region.
+    pub packed: bool,
 }
+
+/// The count given to a lattice `create_atoms` (its number is LIGGGHTS' to compute).
+pub const MANY: usize = 1000;
 
 /// The grain types and materials of the script at `path`, named `shown` in the messages
 /// (read_data files relative to `data_dir`).
@@ -109,7 +118,18 @@ pub fn dem_scene(path: &Path, shown: &str, data_dir: &Path) -> Result<DemScene> 
                     push_grain(&mut scene, &name, c, atom_type, d, rho);
                 }
             }
-            "read_data" => read_data(&mut scene, &data_dir.join(w(1)), w(1)),
+            "read_data" => {
+                scene.packed = true;
+                read_data(&mut scene, &data_dir.join(w(1)), w(1));
+            }
+            "create_atoms" => {
+                if w(2) == "single" {
+                    scene.count += 1;
+                } else {
+                    scene.packed = true;
+                    scene.count += MANY;
+                }
+            }
             "fix" => match w(3) {
                 "particletemplate/sphere" => {
                     let atom_type = c.number_after("atom_type").unwrap_or(1.0) as usize;
@@ -135,7 +155,11 @@ pub fn dem_scene(path: &Path, shown: &str, data_dir: &Path) -> Result<DemScene> 
                     }
                 }
                 "couple/cfd/force/implicit" => scene.implicit_drag = true,
-                style if style.starts_with("insert/") && c.after("vel") == Some("constant") => {
+                style if style.starts_with("insert/") => {
+                    scene.count += c.number_after("nparticles").map_or(MANY, |n| n as usize);
+                    if c.after("vel") != Some("constant") {
+                        continue;
+                    }
                     let i = c.words.iter().position(|x| x == "vel").unwrap_or(0);
                     let v: Vec<f64> = (i + 2..i + 5).filter_map(|k| w(k).parse().ok()).collect();
                     scene.entry_speed = scene.entry_speed.max(norm(&v));
@@ -386,7 +410,12 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
 
 /// The terminal velocity of `grain` in `phase` under `g` with the run's drag law (isolated,
 /// eps_f = 1), by bisection of K(v) v = |rho_p - rho_f| Vp g; and K there.
-fn terminal(props: &CouplingProperties, grain: &GrainType, phase: &Phase, g: f64) -> (f64, f64) {
+pub(crate) fn terminal(
+    props: &CouplingProperties,
+    grain: &GrainType,
+    phase: &Phase,
+    g: f64,
+) -> (f64, f64) {
     let state = |v: f64| ParticleState {
         v: [0.0, 0.0, -v],
         diameter: grain.diameter,

@@ -72,12 +72,26 @@ pub struct CouplingProperties {
     pub smoothing: Box<dyn SmoothingModel>,
     /// useDDTvoidfraction: the pressure equation has the source d(eps_f)/dt.
     pub use_ddt_voidfraction: bool,
+    /// The families set to `auto`, chosen from the scene before the first step
+    /// ([`super::auto`]).
+    pub auto: Auto,
     /// preflightCheck: `refuse` (default) stops a run that the preflight check refuses; `warn`
     /// prints the refusal and runs (for the stability studies that measure the limits).
     pub refuse: bool,
 }
 
 const VOID_FRACTION_MODELS: &[&str] = void_fraction::MODEL_NAMES;
+
+/// Which model families are `auto` in the file.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Auto {
+    /// `voidFractionModel auto` (its Props: `autoProps { alphaMin ...; }`).
+    pub void_fraction: bool,
+    /// `momCoupleModel auto`.
+    pub mom_couple: bool,
+    /// `fluidVelocityModel auto`.
+    pub fluid_velocity: bool,
+}
 const FORCE_MODELS: &[&str] = &MODEL_NAMES;
 /// CFDEM's momentum coupling models (momCoupleModels).
 const MOM_COUPLE_MODELS: &[&str] = &["implicitCouple", "explicitCouple", "noCouple"];
@@ -424,13 +438,15 @@ impl CouplingProperties {
         let (vf_name, void_fraction, alpha_min) = read_void_fraction(&r, &mut notes)?;
         let (force_names, forces) = read_forces(&r, &mut notes)?;
         let mom_couple = read_mom_couple(&r, &mut notes)?;
-        let fv_name = r.word(
-            "fluidVelocityModel",
-            &fluid_velocity::MODEL_NAMES,
-            Some("cellAverage"),
-        )?;
-        let fluid_velocity =
-            fluid_velocity::new_model(&fv_name).expect("a name of MODEL_NAMES, checked above");
+        let mut fv_choices = fluid_velocity::MODEL_NAMES.to_vec();
+        fv_choices.push("auto");
+        let fv_name = r.word("fluidVelocityModel", &fv_choices, Some("cellAverage"))?;
+        let fluid_velocity = fluid_velocity::new_model(if fv_name == "auto" {
+            "cellAverage"
+        } else {
+            &fv_name
+        })
+        .expect("a name of MODEL_NAMES, checked above");
         if fluid_velocity.corrects() && mom_couple == MomCouple::Off {
             return Err(Error::input(
                 FILE,
@@ -474,7 +490,13 @@ impl CouplingProperties {
         for line in notes.lines() {
             println!("couplingProperties: {line}");
         }
+        let auto = Auto {
+            void_fraction: vf_name == "auto",
+            mom_couple: r.text("momCoupleModel")?.as_deref() == Some("auto"),
+            fluid_velocity: fv_name == "auto",
+        };
         Ok(Some(CouplingProperties {
+            auto,
             coupling_interval,
             void_fraction_name: vf_name,
             void_fraction,
@@ -500,7 +522,9 @@ fn read_void_fraction(
     r: &Reader<'_>,
     notes: &mut Notes,
 ) -> Result<(String, Box<dyn VoidFractionModel>, f64)> {
-    let vf_name = r.word("voidFractionModel", VOID_FRACTION_MODELS, None)?;
+    let mut choices = VOID_FRACTION_MODELS.to_vec();
+    choices.push("auto");
+    let vf_name = r.word("voidFractionModel", &choices, None)?;
     let props_dict = format!("{vf_name}Props");
     let sub = |k: &str| format!("{props_dict}/{k}");
     let alpha_min = r.scalar(&sub("alphaMin"), Some(0.3), "0.3")?;
@@ -552,7 +576,13 @@ fn read_void_fraction(
         sub_samples: sub_samples.max(1.0) as usize,
         shape,
     };
-    let void_fraction = void_fraction::new_model(&vf_name, &vf_props).map_err(|e| {
+    // `auto`: a placeholder until the scene is known (super::auto chooses before the first step)
+    let model = if vf_name == "auto" {
+        "centre"
+    } else {
+        vf_name.as_str()
+    };
+    let void_fraction = void_fraction::new_model(model, &vf_props).map_err(|e| {
         Error::input(
             FILE,
             &props_dict,
@@ -675,11 +705,16 @@ fn read_mom_couple(r: &Reader<'_>, notes: &mut Notes) -> Result<MomCouple> {
         None => None,
         Some(_) => Some(
             match r
-                .word("momCoupleModel", &["implicit", "explicit", "off"], None)?
+                .word(
+                    "momCoupleModel",
+                    &["implicit", "explicit", "off", "auto"],
+                    None,
+                )?
                 .as_str()
             {
                 "explicit" => MomCouple::Explicit,
                 "off" => MomCouple::Off,
+                // `auto`: implicit until the scene is known (super::auto)
                 _ => MomCouple::Implicit,
             },
         ),
