@@ -30,6 +30,11 @@ use crate::foam::Case;
 pub const EXPLICIT_DRAG_REFUSE: f64 = 2.0;
 /// ... and a warning from this one (the slip overshoots and rings).
 pub const EXPLICIT_DRAG_WARN: f64 = 1.0;
+/// DEM steps per Hertz contact below which the contact is not resolved: refused. Measured
+/// (stabilityContact, docs/stability.md): a grain falling onto the floor at 0.9 m/s failed
+/// at 1.3 and 0.26 steps per contact (its speed passed the physical bound: 1.9 and 41 m/s),
+/// bounced above its release height at 0.51, and came to rest at 2.6 steps and above.
+pub const CONTACT_STEPS_REFUSE: f64 = 2.0;
 /// DEM steps per Hertz contact below which the rebound error exceeds 0.5 % (settling3,
 /// docs/tradeoffs.md "DEM step": 42 steps -0.45 %, 17 steps -1.14 %, 3.4 steps -1.21 %,
 /// all of them ran).
@@ -574,6 +579,16 @@ pub fn assess(
                 &scene.script,
                 "timestep",
                 match contact_steps {
+                    Some(n) if n < CONTACT_STEPS_REFUSE => Verdict::Refuse(
+                        format!(
+                            "{n:.2} DEM steps per Hertz contact (< {CONTACT_STEPS_REFUSE}): the contact is not resolved (stabilityContact: 1.3 steps failed, 0.51 bounced above the release height, 2.6 came to rest)"
+                        ),
+                        format!(
+                            "set `timestep` below {:.3e} s (couplingInterval up by the same factor), for 0.5 % rebounds below {:.3e} s",
+                            scene.dem.timestep.unwrap_or(0.0) * n / CONTACT_STEPS_REFUSE,
+                            scene.dem.timestep.unwrap_or(0.0) * n / CONTACT_STEPS_WARN
+                        ),
+                    ),
                     Some(n) if n < CONTACT_STEPS_WARN => Verdict::Warn(format!(
                         "{n:.1} DEM steps per Hertz contact (< {CONTACT_STEPS_WARN}): rebound heights off by 0.5-2 % (settling3: 17 steps -1.1 %, 3.4 steps -1.2 %)"
                     )),
