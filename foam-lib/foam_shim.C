@@ -26,6 +26,8 @@
 #include <string>
 #include <cstring>
 #include <iostream>
+#include <fstream>
+#include <sstream>
 
 #include "foam_shim.h"
 
@@ -164,10 +166,108 @@ void requireDimensions(const FieldType& f, const dimensionSet& dims)
 } // namespace
 
 
+// OpenFOAM's Time with the write schedule of the uninterrupted run. A restart starts the
+// schedule again from the restart time (startTime_, writeTimeIndex_ 0) and reads the time
+// from the directory name (6 digits) and deltaT at writePrecision, so adjustDeltaT's
+// "time to the next write" is computed from other round-off than in the run that wrote the
+// time directory. uniform/cfdemSolverVOF (written at every write time) keeps the exact time,
+// deltaT, deltaT0 and the schedule (its origin and write index); restored, adjustDeltaT sees
+// the numbers of the uninterrupted run. startTime_ itself is left alone (function objects
+// name their output folders after it).
+class ShimTime
+:
+    public Time
+{
+    scalar origin_;
+    label writeIndexOffset_ = 0;
+    bool restored_ = false;
+
+public:
+
+    explicit ShimTime(const argList& args)
+    :
+        Time(Time::controlDictName, args),
+        origin_(startTime_)
+    {}
+
+    bool restored() const { return restored_; }
+
+    // Read uniform/cfdemSolverVOF of the start time, if present, and restore the time and
+    // the schedule; the time step only with adjustTimeStep (as Time::setControls does).
+    void restore()
+    {
+        IOdictionary state
+        (
+            IOobject
+            (
+                "cfdemSolverVOF", timeName(), "uniform", *this,
+                IOobject::READ_IF_PRESENT, IOobject::NO_WRITE, false
+            )
+        );
+        if (!state.found("value")) return;
+        const scalar interval = state.get<scalar>("writeInterval");
+        setTime(state.get<scalar>("value"), timeIndex());
+        if (interval == writeInterval_ && writeControl_ == wcAdjustableRunTime)
+        {
+            origin_ = state.get<scalar>("writeOrigin");
+            writeIndexOffset_ = state.get<label>("writeIndex") - writeTimeIndex_;
+        }
+        if (controlDict().lookupOrDefault("adjustTimeStep", false))
+        {
+            deltaT_ = state.get<scalar>("deltaT");
+            deltaTSave_ = deltaT_;
+            deltaT0_ = state.get<scalar>("deltaT0");
+        }
+        restored_ = true;
+        Info<< "Restart: time " << timeName(value(), 17) << ", deltaT "
+            << timeName(deltaT_, 17) << " and the write schedule from "
+            << timePath()/"uniform"/"cfdemSolverVOF" << endl;
+    }
+
+    // Time::setDeltaT with adjustDeltaT computed on the schedule of the uninterrupted run.
+    void setDeltaTOnSchedule(const scalar dt)
+    {
+        setDeltaT(dt, false);
+        const scalar start = startTime_;
+        const label index = writeTimeIndex_;
+        startTime_ = origin_;
+        writeTimeIndex_ += writeIndexOffset_;
+        adjustDeltaT();
+        startTime_ = start;
+        writeTimeIndex_ = index;
+    }
+
+    // uniform/cfdemSolverVOF of the current (write) time, all numbers to 17 digits.
+    void writeState() const
+    {
+        const fileName dir(timePath()/"uniform");
+        mkDir(dir);
+        std::ostringstream os;
+        os.precision(17);
+        os  << "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n"
+            << "    location \"" << timeName() << "/uniform\";\n"
+            << "    object cfdemSolverVOF;\n}\n"
+            << "// The time state of the run that wrote this time, read back on a restart.\n"
+            << "value " << value() << ";\n"
+            << "deltaT " << deltaT_ << ";\n"
+            << "deltaT0 " << deltaT0_ << ";\n"
+            << "writeOrigin " << origin_ << ";\n"
+            << "writeIndex " << writeTimeIndex_ + writeIndexOffset_ << ";\n"
+            << "writeInterval " << writeInterval_ << ";\n";
+        std::ofstream f(dir/"cfdemSolverVOF");
+        f << os.str();
+        if (!f.good())
+        {
+            FatalErrorInFunction << "cannot write " << dir/"cfdemSolverVOF" << exit(FatalError);
+        }
+    }
+};
+
+
 struct FoamCase
 {
     argList* args = nullptr;
-    Time* runTime = nullptr;
+    ShimTime* runTime = nullptr;
     fvMesh* mesh = nullptr;
     pimpleControl* pimple = nullptr;
 
@@ -282,7 +382,8 @@ int foam_open(int argc, char** argv, FoamCase** out)
             FatalErrorInFunction << "case folder check failed" << exit(FatalError);
         }
         Info<< "Create time\n" << endl;
-        c->runTime = new Time(Time::controlDictName, *c->args);
+        c->runTime = new ShimTime(*c->args);
+        c->runTime->restore();
         Time& runTime = *c->runTime;
 
         Info<< "Create mesh for time = " << runTime.timeName() << nl << endl;
@@ -497,15 +598,24 @@ int foam_open(int argc, char** argv, FoamCase** out)
 
         c->fvOptions = &fv::options::New(mesh);
 
-        // interFoam's initCorrectPhi.H for a static mesh
-        CorrectPhi
-        (
-            U, phi, p_rgh,
-            dimensionedScalar("rAUf", dimTime/rho.dimensions(), 1),
-            geometricZeroField(),
-            *c->pimple
-        );
-        printContinuityErrors(*c, fvc::div(phi));
+        // interFoam's initCorrectPhi.H for a static mesh. A time written by this solver
+        // holds the flux of its last pressure solve: projected again, it would change by the
+        // pcorr solver's tolerance and the restart would leave the uninterrupted run.
+        if (c->runTime->restored() && phi.headerOk())
+        {
+            Info<< "Restart: phi read as written (no initial CorrectPhi)" << endl;
+        }
+        else
+        {
+            CorrectPhi
+            (
+                U, phi, p_rgh,
+                dimensionedScalar("rAUf", dimTime/rho.dimensions(), 1),
+                geometricZeroField(),
+                *c->pimple
+            );
+            printContinuityErrors(*c, fvc::div(phi));
+        }
 
         c->turbulence->validate();
         c->casePath = runTime.path();
@@ -728,7 +838,7 @@ int foam_run(FoamCase* c, int* running)
 
 int foam_set_delta_t(FoamCase* c, double delta_t)
 {
-    return guarded([&]() { c->runTime->setDeltaT(delta_t); });
+    return guarded([&]() { c->runTime->setDeltaTOnSchedule(delta_t); });
 }
 
 int foam_increment_time(FoamCase* c)
@@ -747,7 +857,19 @@ const char* foam_time_name(const FoamCase* c)
 
 int foam_write(FoamCase* c)
 {
-    return guarded([&]() { c->runTime->write(); });
+    return guarded([&]()
+    {
+        c->runTime->write();
+        if (c->runTime->writeTime())
+        {
+            c->runTime->writeState();
+        }
+    });
+}
+
+int foam_restored(const FoamCase* c)
+{
+    return c->runTime->restored() ? 1 : 0;
 }
 
 int foam_print_execution_time(FoamCase* c)

@@ -137,6 +137,10 @@ int foam_set_delta_t(FoamCase* c, double delta_t);
 int foam_increment_time(FoamCase* c);
 const char* foam_time_name(const FoamCase* c);
 int foam_write(FoamCase* c);
+/* 1 if the start time's uniform/cfdemSolverVOF (written by foam_write at every write time)
+ * was read: the exact time, deltaT and write schedule of the run that wrote it restored, and
+ * phi used as read (no initial CorrectPhi). */
+int foam_restored(const FoamCase* c);
 int foam_print_execution_time(FoamCase* c);
 
 /* Solve (diag, upper, lower, source) for alpha1 with the fvSolution solver of alpha1.

@@ -19,11 +19,17 @@ use crate::foam::{Case, DictFile};
 pub const ALPHA_TOLERANCE: f64 = 1e-3;
 
 /// The case folder named by OpenFOAM-style arguments (`-case DIR`, else the current one).
-fn case_dir(args: &[String]) -> PathBuf {
+pub(crate) fn case_dir(args: &[String]) -> PathBuf {
     args.iter()
         .position(|a| a == "-case")
         .and_then(|i| args.get(i + 1))
         .map_or_else(|| PathBuf::from("."), PathBuf::from)
+}
+
+/// Whether the arguments only ask OpenFOAM for information (`-help`, ...): the case is not
+/// read.
+pub(crate) fn info_only(args: &[String]) -> bool {
+    args.iter().skip(1).any(|a| is_info_option(a))
 }
 
 /// Options with which OpenFOAM prints information and exits without reading the case.
@@ -176,7 +182,7 @@ pub fn parse_dimensioned(text: &str) -> Option<f64> {
 /// constant/transportProperties and constant/g OpenFOAM would fail on (crash, or run
 /// with) without a clear message.
 pub fn check_dictionaries(args: &[String]) -> Result<()> {
-    if args.iter().skip(1).any(|a| is_info_option(a)) {
+    if info_only(args) {
         return Ok(());
     }
     let case = case_dir(args);
@@ -203,7 +209,7 @@ pub fn check_dictionaries(args: &[String]) -> Result<()> {
 }
 
 /// The time directories of a case (folders named by a number), sorted.
-fn time_dirs(case: &Path) -> Vec<f64> {
+pub(crate) fn time_dirs(case: &Path) -> Vec<f64> {
     let mut t: Vec<f64> = std::fs::read_dir(case)
         .map(|rd| {
             rd.filter_map(|e| e.ok())

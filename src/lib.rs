@@ -12,6 +12,7 @@ pub mod foam;
 pub mod input;
 pub mod post;
 pub mod probes;
+pub mod restart;
 pub mod solver;
 pub mod study;
 // Face and cell loops index several parallel arrays at once, as OpenFOAM's forAll does.

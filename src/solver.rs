@@ -74,6 +74,9 @@ pub fn check(args: &[String]) -> Result<bool> {
 pub fn run(args: &[String]) -> Result<()> {
     println!("{}\n", banner());
     input::check_dictionaries(args)?;
+    if !input::info_only(args) {
+        crate::restart::pass_over_incomplete(&input::case_dir(args))?;
+    }
     let mut case = Case::open(args)?;
     let start_time = case.time_name();
     let start_time = if start_time.is_empty() {
@@ -89,7 +92,7 @@ pub fn run(args: &[String]) -> Result<()> {
     // A case with constant/couplingProperties is coupled with LIGGGHTS; otherwise pure VOF
     // (LIGGGHTS is not loaded).
     let mut coupling = match CouplingProperties::read(&mut case)? {
-        Some(props) => Some(Coupling::new(&mut case, props)?),
+        Some(props) => Some(Coupling::new(&mut case, props, &start_time)?),
         None => None,
     };
     // system/surfaceElevation: free-surface elevation probes and volumes, every step.
@@ -143,12 +146,24 @@ pub fn run(args: &[String]) -> Result<()> {
         }
 
         timers.time(Phase::Output, || -> Result<()> {
+            // A write time is written inside the window of crate::restart (kill -9 safety).
+            let write_dir = case
+                .time()?
+                .write_time
+                .then(|| std::path::PathBuf::from(case.path()).join(case.time_name()));
+            if let Some(dir) = &write_dir {
+                crate::restart::begin_write(dir)?;
+            }
             case.write()?;
             if let Some(c) = coupling.as_mut() {
                 c.write_track(&case, &start_time)?;
-                if case.time()?.write_time {
+                if let Some(dir) = &write_dir {
                     c.write_vtk(&case)?;
+                    c.write_restart(dir, &case.time_name())?;
                 }
+            }
+            if let Some(dir) = &write_dir {
+                crate::restart::end_write(dir)?;
             }
             if let Some(probe) = elevation.as_mut() {
                 match &coupling {

@@ -8,7 +8,9 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
-use super::dem::{check_script, preflight, run_init, Dem, ParticleData};
+use super::dem::{
+    check_script, preflight, restart_script, run_init, Dem, ParticleData, RESTART_FILE,
+};
 use super::fluid_velocity::{Kernel, Sample};
 use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
 use super::health::ParticleHealth;
@@ -160,6 +162,14 @@ pub const TRACK_COLUMNS: &[&str] = &[
     "Usx", "Usy", "Usz",
 ];
 
+/// What a restart cannot take over from the run that wrote the time (printed at a restart;
+/// docs/reliability.md).
+const RESTART_LOSSES: &str =
+    "LIGGGHTS restart: not restored: the random generator of the insertion \
+region (LIGGGHTS re-seeds it: grains inserted after the restart are placed elsewhere than in \
+the uninterrupted run; their number and times are kept), the fluidVelocityModel's history of \
+each particle (rebuilt from zero), and the counts of the log (lost, dropped, limited particles)";
+
 /// Largest particle count for which the per-step particle track is written.
 const TRACK_MAX_PARTICLES: usize = 1000;
 
@@ -170,11 +180,40 @@ fn to_err(file: &Path, e: std::io::Error) -> Error {
 impl Coupling {
     /// Set up the coupling of a case with constant/couplingProperties: check the DEM
     /// script and the time steps, start LIGGGHTS, map the initial particles. Nothing is
-    /// written to the case's time directories.
-    pub fn new(case: &mut Case, mut props: CouplingProperties) -> Result<Coupling> {
+    /// written to the case's time directories. A start time with a LIGGGHTS restart file
+    /// (written by [`Coupling::write_restart`]) continues from its particles (see
+    /// [`restart_script`]) with the fluid forces of that time.
+    pub fn new(
+        case: &mut Case,
+        mut props: CouplingProperties,
+        start_time: &str,
+    ) -> Result<Coupling> {
         let case_dir = PathBuf::from(case.path());
         let script = case_dir.join(&props.liggghts_script);
         let info = check_script(&script)?;
+        let start_dir = case_dir.join(start_time);
+        let restart = start_dir.join(RESTART_FILE);
+        let run_script = if restart.is_file() {
+            let out = case_dir.join("log.liggghts.restart.in");
+            let changed = restart_script(&script, &restart, &out)?;
+            println!(
+                "LIGGGHTS: restart from {}: the run script without its particle creation ({}):",
+                restart.display(),
+                out.display()
+            );
+            for c in changed {
+                println!("    {c}");
+            }
+            println!("{RESTART_LOSSES}");
+            out
+        } else {
+            if case.restored() {
+                println!(
+                    "LIGGGHTS: no {RESTART_FILE} in {start_time}: the particles are created again by the script"
+                );
+            }
+            script.clone()
+        };
         if let Some(n) = info.couple_every {
             if n != props.coupling_interval {
                 return Err(Error::input(
@@ -201,7 +240,11 @@ impl Coupling {
             ));
         }
         let screen = case_dir.join("log.liggghts");
-        if let Some(init) = &props.liggghts_init_script {
+        if let Some(init) = props
+            .liggghts_init_script
+            .as_ref()
+            .filter(|_| run_script == script)
+        {
             let init = case_dir.join(init);
             println!("LIGGGHTS: running the init script {}", init.display());
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
@@ -219,8 +262,8 @@ impl Coupling {
                 e.to_string().replace('\n', "\n    ")
             );
         }
-        preflight(&script, &screen)?;
-        let dem = Dem::open(&script, &screen, info.implicit_drag)?;
+        preflight(&run_script, &screen)?;
+        let dem = Dem::open(&run_script, &screen, info.implicit_drag)?;
         let dem_dt = dem.timestep()?;
         let expect = props.coupling_interval as f64 * dem_dt;
         if ((t.delta_t - expect) / expect).abs() > 1e-9 {
@@ -316,6 +359,9 @@ impl Coupling {
         }
         c.map_porosity(case);
         c.eps_old.copy_from_slice(&c.eps_new);
+        if run_script != script {
+            c.restore_particle_state(&start_dir)?;
+        }
         if c.props.mom_couple != MomCouple::Off {
             case.voidfraction_mut().copy_from_slice(&c.eps_new);
             case.mixture_correct()?;
@@ -334,6 +380,65 @@ impl Coupling {
             if c.props.use_ddt_voidfraction { "on" } else { "off" }
         );
         Ok(c)
+    }
+
+    /// The forces of the restart time on the restored particles (set for the next DEM
+    /// steps, as the run that wrote the time had set them) and their slip history.
+    fn restore_particle_state(&mut self, dir: &Path) -> Result<()> {
+        let saved = super::particle_state::read(dir)?;
+        self.forces.clear();
+        self.particle_fluid.clear();
+        for id in &self.particles.id {
+            let s = saved.get(id).ok_or_else(|| {
+                Error::input(
+                    &dir.join("uniform")
+                        .join(super::particle_state::FILE)
+                        .display()
+                        .to_string(),
+                    "id",
+                    format!("particle {id} of {RESTART_FILE} has no coupling state"),
+                    "restart from a time written completely by cfdemSolverVOF",
+                )
+            })?;
+            self.forces.push(s.force);
+            self.particle_fluid.push(FluidAtParticle {
+                u: s.uf,
+                eps: 1.0,
+                rho: 0.0,
+                mu: 0.0,
+                grad_p: [0.0; 3],
+                ddt_slip: [0.0; 3],
+            });
+            if let Some(slip) = s.slip {
+                self.slip_history.insert(*id, slip);
+            }
+        }
+        println!(
+            "LIGGGHTS restart: {} particles, their fluid forces of the restart time set for the next DEM steps",
+            self.particles.id.len()
+        );
+        self.dem.set_forces(&self.forces, &self.particle_fluid)
+    }
+
+    /// Write the coupled state of this write time into its directory `dir`: LIGGGHTS'
+    /// `write_restart` ([`RESTART_FILE`]) and the forces of the coupling
+    /// ([`super::particle_state`]), both atomically.
+    pub fn write_restart(&mut self, dir: &Path, time: &str) -> Result<()> {
+        self.dem.write_restart(&dir.join(RESTART_FILE))?;
+        let uniform = dir.join("uniform");
+        std::fs::create_dir_all(&uniform).map_err(|e| to_err(&uniform, e))?;
+        let saved = self
+            .forces
+            .iter()
+            .zip(&self.particle_fluid)
+            .zip(&self.particles.id)
+            .map(|((f, pf), id)| super::particle_state::Saved {
+                force: *f,
+                uf: pf.u,
+                slip: self.slip_history.get(id).copied(),
+            });
+        let text = super::particle_state::text(time, &self.particles.id, saved);
+        crate::restart::write_text_atomically(&uniform.join(super::particle_state::FILE), &text)
     }
 
     /// eps_f of the fluid at the start and at the end of the step.

@@ -242,6 +242,86 @@ pub fn run_child_body(script: &str, init: bool) -> i32 {
     }
 }
 
+/// The LIGGGHTS state of a write time, `<time>/liggghts.restart` (`write_restart`).
+pub const RESTART_FILE: &str = "liggghts.restart";
+
+/// Commands of the run script that create or change particles: on a restart the particles
+/// come from the restart file, so these are left out.
+const PARTICLE_COMMANDS: &[&str] = &[
+    "create_atoms",
+    "read_data",
+    "read_dump",
+    "set",
+    "velocity",
+    "delete_atoms",
+    "displace_atoms",
+    "run",
+    "minimize",
+    "write_restart",
+];
+
+/// The run script for a restart from `restart` (CFDEMcoupling's read_restart workflow):
+/// `create_box` (or the script's own `read_restart`) becomes `read_restart <restart>`, the
+/// commands that create or set particles ([`PARTICLE_COMMANDS`]) are left out, and
+/// everything else runs as written, so the insertion fixes, defined again with their IDs,
+/// take their state (particles inserted, next insertion step) from the restart file and go
+/// on. Written to `out`; returns the commands replaced or left out, with their lines.
+pub fn restart_script(script: &Path, restart: &Path, out: &Path) -> Result<Vec<String>> {
+    let commands = super::dem_script::read(script).map_err(|e| {
+        Error::input(
+            &display(script),
+            "liggghtsScript",
+            format!("cannot read the LIGGGHTS script: {e}"),
+            "set `liggghtsScript` in constant/couplingProperties to the DEM input",
+        )
+    })?;
+    let restart_s = display(restart);
+    if restart_s.contains(['*', '%', ' ']) {
+        return Err(Error::input(
+            &restart_s,
+            "read_restart",
+            "LIGGGHTS reads `*`, `%` and spaces in a restart file name as patterns or separators",
+            "run the case from a folder whose path has none of them",
+        ));
+    }
+    let mut text = format!(
+        "# {}, restarted from {restart_s} by cfdemSolverVOF\n",
+        display(script)
+    );
+    let mut changed = Vec::new();
+    let mut box_read = false;
+    for c in &commands {
+        let name = c.words[0].as_str();
+        let line = c.words.join(" ");
+        if name == "create_box" || name == "read_restart" {
+            if !box_read {
+                text += &format!("read_restart {restart_s}\n");
+                box_read = true;
+            }
+            changed.push(format!(
+                "line {}: `{line}` -> `read_restart {restart_s}`",
+                c.line
+            ));
+        } else if PARTICLE_COMMANDS.contains(&name) {
+            changed.push(format!("line {}: `{line}` left out", c.line));
+        } else {
+            text += &line;
+            text.push('\n');
+        }
+    }
+    if !box_read {
+        return Err(Error::input(
+            &display(script),
+            "create_box",
+            "the script has neither `create_box` nor `read_restart`, so the restart file cannot take its place",
+            "define the simulation box with `create_box` in the run script",
+        ));
+    }
+    std::fs::write(out, text)
+        .map_err(|e| Error::Usage(format!("cannot write {}: {e}", out.display())))?;
+    Ok(changed)
+}
+
 /// Overlaps deeper than this fraction of the smaller radius are refused at the start: a
 /// settled packing overlaps by far less, and LIGGGHTS would push such particles apart
 /// with unphysical speeds in the first steps.
@@ -413,6 +493,17 @@ impl Dem {
             *u = f.u;
         }
         Ok(())
+    }
+
+    /// Write LIGGGHTS' state (positions, velocities, angular velocities, contact and wall
+    /// histories, the global state of the fixes) to `path` with `write_restart`,
+    /// atomically.
+    pub fn write_restart(&mut self, path: &Path) -> Result<()> {
+        crate::restart::write_atomically(path, |tmp| {
+            self.lmp
+                .command(&format!("write_restart {}", display(tmp)))
+                .map_err(dem_error)
+        })
     }
 
     /// Delete particles by id.

@@ -8,6 +8,7 @@ pub mod dem_script;
 pub mod fluid_velocity;
 pub mod forces;
 pub mod health;
+pub mod particle_state;
 pub mod preflight;
 pub mod properties;
 pub mod smoothing;

@@ -874,6 +874,13 @@ impl Case {
         check(rc)
     }
 
+    /// Whether the start time's uniform/cfdemSolverVOF was read: the exact time, time step
+    /// and write schedule of the run that wrote it are restored, and phi is used as written.
+    pub fn restored(&self) -> bool {
+        // SAFETY: valid case.
+        unsafe { sh().foam_restored(self.ptr()) != 0 }
+    }
+
     /// Print OpenFOAM's ExecutionTime line.
     pub fn print_execution_time(&mut self) -> Result<()> {
         // SAFETY: valid case.
