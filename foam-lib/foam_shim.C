@@ -237,8 +237,9 @@ public:
         writeTimeIndex_ = index;
     }
 
-    // uniform/cfdemSolverVOF of the current (write) time, all numbers to 17 digits.
-    void writeState() const
+    // uniform/cfdemSolverVOF of the current (write) time, all numbers to 17 digits, with
+    // `extra` entries of the caller.
+    void writeState(const std::string& extra) const
     {
         const fileName dir(timePath()/"uniform");
         mkDir(dir);
@@ -253,7 +254,8 @@ public:
             << "deltaT0 " << deltaT0_ << ";\n"
             << "writeOrigin " << origin_ << ";\n"
             << "writeIndex " << writeTimeIndex_ + writeIndexOffset_ << ";\n"
-            << "writeInterval " << writeInterval_ << ";\n";
+            << "writeInterval " << writeInterval_ << ";\n"
+            << extra;
         std::ofstream f(dir/"cfdemSolverVOF");
         f << os.str();
         if (!f.good())
@@ -329,6 +331,54 @@ void printContinuityErrors(FoamCase& c, const volScalarField& contErr)
         << ", global = " << globalContErr
         << ", cumulative = " << c.cumulativeContErrIO->value() << endl;
 }
+// The valueFraction of alpha1's mixed patches (inletOutlet, ...): OpenFOAM does not write
+// it, and a field read from a file starts with 0 until updateCoeffs. The VOF takes the
+// patches' value coefficients as the last evaluation left them, so a restart needs them as
+// the run that wrote the time had them.
+std::string alpha1ValueFractions(const volScalarField& alpha1)
+{
+    OStringStream os;
+    os.precision(17);
+    os << "alpha1ValueFraction\n{\n";
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        const fvPatchScalarField& pf = alpha1.boundaryField()[patchi];
+        if (isA<mixedFvPatchScalarField>(pf))
+        {
+            os << "    " << pf.patch().name() << " "
+               << refCast<const mixedFvPatchScalarField>(pf).valueFraction() << ";\n";
+        }
+    }
+    os << "}\n";
+    return os.str();
+}
+
+void restoreAlpha1ValueFractions(const Time& runTime, volScalarField& alpha1)
+{
+    IOdictionary state
+    (
+        IOobject
+        (
+            "cfdemSolverVOF", runTime.timeName(), "uniform", runTime,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        )
+    );
+    const dictionary* vf = state.findDict("alpha1ValueFraction");
+    if (!vf) return;
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        fvPatchScalarField& pf = alpha1.boundaryFieldRef()[patchi];
+        if (isA<mixedFvPatchScalarField>(pf) && vf->found(pf.patch().name()))
+        {
+            scalarField f(vf->lookup(pf.patch().name()));
+            if (f.size() == pf.size())
+            {
+                refCast<mixedFvPatchScalarField>(pf).valueFraction() = f;
+            }
+        }
+    }
+}
+
 } // namespace
 
 
@@ -471,6 +521,10 @@ int foam_open(int argc, char** argv, FoamCase** out)
         immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
         volScalarField& alpha1 = mixture.alpha1();
         volScalarField& alpha2 = mixture.alpha2();
+        if (c->runTime->restored())
+        {
+            restoreAlpha1ValueFractions(runTime, alpha1);
+        }
         c->alpha1Name = alpha1.name();
         c->alpha2Name = alpha2.name();
         const dimensionedScalar& rho1 = mixture.rho1();
@@ -619,6 +673,7 @@ int foam_open(int argc, char** argv, FoamCase** out)
 
         c->turbulence->validate();
         c->casePath = runTime.path();
+        c->timeName = runTime.timeName();
     });
     if (rc != 0)
     {
@@ -862,7 +917,7 @@ int foam_write(FoamCase* c)
         c->runTime->write();
         if (c->runTime->writeTime())
         {
-            c->runTime->writeState();
+            c->runTime->writeState(alpha1ValueFractions(c->mixture->alpha1()));
         }
     });
 }

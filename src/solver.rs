@@ -79,11 +79,6 @@ pub fn run(args: &[String]) -> Result<()> {
     }
     let mut case = Case::open(args)?;
     let start_time = case.time_name();
-    let start_time = if start_time.is_empty() {
-        format!("{}", case.time()?.value)
-    } else {
-        start_time
-    };
     input::check_fields(&mut case, &start_time)?;
     input::check_writable(std::path::Path::new(&case.path()))?;
     let mut vof = AlphaEqn::new(&mut case)?;

@@ -260,12 +260,20 @@ const PARTICLE_COMMANDS: &[&str] = &[
     "write_restart",
 ];
 
+/// The `start` step given to the insertion fixes of a restart: LIGGGHTS' FixInsert::restart
+/// takes the next insertion step from the restart file unless it is 0 (the insertion has
+/// finished); then it keeps the `start` of the command, by default the current step, which
+/// the next `run` refuses ("'start' step can not be before current step"). A start beyond
+/// any run keeps a finished insertion finished; an ongoing one goes on from the file's step.
+const RESTART_INSERTION_START: &str = "2147483647";
+
 /// The run script for a restart from `restart` (CFDEMcoupling's read_restart workflow):
 /// `create_box` (or the script's own `read_restart`) becomes `read_restart <restart>`, the
 /// commands that create or set particles ([`PARTICLE_COMMANDS`]) are left out, and
 /// everything else runs as written, so the insertion fixes, defined again with their IDs,
-/// take their state (particles inserted, next insertion step) from the restart file and go
-/// on. Written to `out`; returns the commands replaced or left out, with their lines.
+/// take their state (particles inserted, next insertion step, random generator) from the
+/// restart file and go on (with `start` [`RESTART_INSERTION_START`]). Written to `out`;
+/// returns the commands replaced or left out, with their lines.
 pub fn restart_script(script: &Path, restart: &Path, out: &Path) -> Result<Vec<String>> {
     let commands = super::dem_script::read(script).map_err(|e| {
         Error::input(
@@ -304,6 +312,23 @@ pub fn restart_script(script: &Path, restart: &Path, out: &Path) -> Result<Vec<S
             ));
         } else if PARTICLE_COMMANDS.contains(&name) {
             changed.push(format!("line {}: `{line}` left out", c.line));
+        } else if name == "fix" && c.words.get(3).is_some_and(|w| w.starts_with("insert/")) {
+            let mut words = c.words.clone();
+            match words.iter().position(|w| w == "start") {
+                Some(i) if i + 1 < words.len() => words[i + 1] = RESTART_INSERTION_START.into(),
+                _ => {
+                    let at = words.iter().position(|w| w == "seed").map_or(4, |i| i + 2);
+                    let at = at.min(words.len());
+                    words.splice(
+                        at..at,
+                        ["start".to_string(), RESTART_INSERTION_START.into()],
+                    );
+                }
+            }
+            let new = words.join(" ");
+            changed.push(format!("line {}: `{line}` -> `{new}`", c.line));
+            text += &new;
+            text.push('\n');
         } else {
             text += &line;
             text.push('\n');

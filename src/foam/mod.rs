@@ -860,7 +860,7 @@ impl Case {
         check(unsafe { sh().foam_increment_time(self.ptr()) })
     }
 
-    /// Name of the current time (directory name).
+    /// Name of the current time (directory name; the start time's before the first step).
     pub fn time_name(&self) -> String {
         // SAFETY: valid case.
         cstr(unsafe { sh().foam_time_name(self.ptr()) })

@@ -447,11 +447,6 @@ impl SurfaceElevation {
         }
 
         let start = case.time_name();
-        let start = if start.is_empty() {
-            format!("{}", case.time()?.value)
-        } else {
-            start
-        };
         let file = PathBuf::from(case.path())
             .join("postProcessing/surfaceElevation")
             .join(&start)

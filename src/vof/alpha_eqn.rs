@@ -101,16 +101,7 @@ impl AlphaEqn {
         let controls = AlphaControls::read(case, &alpha1_name)?;
         let (rho1, rho2) = case.phase_densities()?;
         let mesh = case.mesh().clone();
-        let time = case.time_name();
-        let file = format!(
-            "{}/{}",
-            if time.is_empty() {
-                "0".to_string()
-            } else {
-                time
-            },
-            alpha1_name
-        );
+        let file = format!("{}/{}", case.time_name(), alpha1_name);
         let mut patch_limits = Vec::new();
         let mut correction_patches = Vec::new();
         for (i, patch) in mesh.patches.iter().enumerate() {
