@@ -26,6 +26,8 @@
 #include <string>
 #include <cstring>
 #include <iostream>
+#include <fstream>
+#include <sstream>
 
 #include "foam_shim.h"
 
@@ -164,10 +166,110 @@ void requireDimensions(const FieldType& f, const dimensionSet& dims)
 } // namespace
 
 
+// OpenFOAM's Time with the write schedule of the uninterrupted run. A restart starts the
+// schedule again from the restart time (startTime_, writeTimeIndex_ 0) and reads the time
+// from the directory name (6 digits) and deltaT at writePrecision, so adjustDeltaT's
+// "time to the next write" is computed from other round-off than in the run that wrote the
+// time directory. uniform/cfdemSolverVOF (written at every write time) keeps the exact time,
+// deltaT, deltaT0 and the schedule (its origin and write index); restored, adjustDeltaT sees
+// the numbers of the uninterrupted run. startTime_ itself is left alone (function objects
+// name their output folders after it).
+class ShimTime
+:
+    public Time
+{
+    scalar origin_;
+    label writeIndexOffset_ = 0;
+    bool restored_ = false;
+
+public:
+
+    explicit ShimTime(const argList& args)
+    :
+        Time(Time::controlDictName, args),
+        origin_(startTime_)
+    {}
+
+    bool restored() const { return restored_; }
+
+    // Read uniform/cfdemSolverVOF of the start time, if present, and restore the time and
+    // the schedule; the time step only with adjustTimeStep (as Time::setControls does).
+    void restore()
+    {
+        IOdictionary state
+        (
+            IOobject
+            (
+                "cfdemSolverVOF", timeName(), "uniform", *this,
+                IOobject::READ_IF_PRESENT, IOobject::NO_WRITE, false
+            )
+        );
+        if (!state.found("value")) return;
+        const scalar interval = state.get<scalar>("writeInterval");
+        setTime(state.get<scalar>("value"), timeIndex());
+        if (interval == writeInterval_ && writeControl_ == wcAdjustableRunTime)
+        {
+            origin_ = state.get<scalar>("writeOrigin");
+            writeIndexOffset_ = state.get<label>("writeIndex") - writeTimeIndex_;
+        }
+        if (controlDict().lookupOrDefault("adjustTimeStep", false))
+        {
+            deltaT_ = state.get<scalar>("deltaT");
+            deltaTSave_ = deltaT_;
+            deltaT0_ = state.get<scalar>("deltaT0");
+        }
+        restored_ = true;
+        Info<< "Restart: time " << timeName(value(), 17) << ", deltaT "
+            << timeName(deltaT_, 17) << " and the write schedule from "
+            << timePath()/"uniform"/"cfdemSolverVOF" << endl;
+    }
+
+    // Time::setDeltaT with adjustDeltaT computed on the schedule of the uninterrupted run.
+    void setDeltaTOnSchedule(const scalar dt)
+    {
+        setDeltaT(dt, false);
+        const scalar start = startTime_;
+        const label index = writeTimeIndex_;
+        startTime_ = origin_;
+        writeTimeIndex_ += writeIndexOffset_;
+        adjustDeltaT();
+        startTime_ = start;
+        writeTimeIndex_ = index;
+    }
+
+    // uniform/cfdemSolverVOF of the current (write) time, all numbers to 17 digits, with
+    // `extra` entries of the caller.
+    void writeState(const std::string& extra) const
+    {
+        const fileName dir(timePath()/"uniform");
+        mkDir(dir);
+        std::ostringstream os;
+        os.precision(17);
+        os  << "FoamFile\n{\n    version 2.0;\n    format ascii;\n    class dictionary;\n"
+            << "    location \"" << timeName() << "/uniform\";\n"
+            << "    object cfdemSolverVOF;\n}\n"
+            << "// The time state of the run that wrote this time, read back on a restart.\n"
+            << "value " << value() << ";\n"
+            << "deltaT " << deltaT_ << ";\n"
+            << "deltaT0 " << deltaT0_ << ";\n"
+            << "writeOrigin " << origin_ << ";\n"
+            << "writeIndex " << writeTimeIndex_ + writeIndexOffset_ << ";\n"
+            << "writeInterval " << writeInterval_ << ";\n"
+            << extra;
+        std::ofstream f(dir/"cfdemSolverVOF");
+        f << os.str();
+        if (!f.good())
+        {
+            FatalErrorInFunction << "cannot write " << dir/"cfdemSolverVOF" << exit(FatalError);
+        }
+    }
+};
+
+
 struct FoamCase
 {
     argList* args = nullptr;
-    Time* runTime = nullptr;
+    ShimTime* runTime = nullptr;
     fvMesh* mesh = nullptr;
     pimpleControl* pimple = nullptr;
 
@@ -229,6 +331,54 @@ void printContinuityErrors(FoamCase& c, const volScalarField& contErr)
         << ", global = " << globalContErr
         << ", cumulative = " << c.cumulativeContErrIO->value() << endl;
 }
+// The valueFraction of alpha1's mixed patches (inletOutlet, ...): OpenFOAM does not write
+// it, and a field read from a file starts with 0 until updateCoeffs. The VOF takes the
+// patches' value coefficients as the last evaluation left them, so a restart needs them as
+// the run that wrote the time had them.
+std::string alpha1ValueFractions(const volScalarField& alpha1)
+{
+    OStringStream os;
+    os.precision(17);
+    os << "alpha1ValueFraction\n{\n";
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        const fvPatchScalarField& pf = alpha1.boundaryField()[patchi];
+        if (isA<mixedFvPatchScalarField>(pf))
+        {
+            os << "    " << pf.patch().name() << " "
+               << refCast<const mixedFvPatchScalarField>(pf).valueFraction() << ";\n";
+        }
+    }
+    os << "}\n";
+    return os.str();
+}
+
+void restoreAlpha1ValueFractions(const Time& runTime, volScalarField& alpha1)
+{
+    IOdictionary state
+    (
+        IOobject
+        (
+            "cfdemSolverVOF", runTime.timeName(), "uniform", runTime,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        )
+    );
+    const dictionary* vf = state.findDict("alpha1ValueFraction");
+    if (!vf) return;
+    forAll(alpha1.boundaryField(), patchi)
+    {
+        fvPatchScalarField& pf = alpha1.boundaryFieldRef()[patchi];
+        if (isA<mixedFvPatchScalarField>(pf) && vf->found(pf.patch().name()))
+        {
+            scalarField f(vf->lookup(pf.patch().name()));
+            if (f.size() == pf.size())
+            {
+                refCast<mixedFvPatchScalarField>(pf).valueFraction() = f;
+            }
+        }
+    }
+}
+
 } // namespace
 
 
@@ -282,7 +432,8 @@ int foam_open(int argc, char** argv, FoamCase** out)
             FatalErrorInFunction << "case folder check failed" << exit(FatalError);
         }
         Info<< "Create time\n" << endl;
-        c->runTime = new Time(Time::controlDictName, *c->args);
+        c->runTime = new ShimTime(*c->args);
+        c->runTime->restore();
         Time& runTime = *c->runTime;
 
         Info<< "Create mesh for time = " << runTime.timeName() << nl << endl;
@@ -370,6 +521,10 @@ int foam_open(int argc, char** argv, FoamCase** out)
         immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
         volScalarField& alpha1 = mixture.alpha1();
         volScalarField& alpha2 = mixture.alpha2();
+        if (c->runTime->restored())
+        {
+            restoreAlpha1ValueFractions(runTime, alpha1);
+        }
         c->alpha1Name = alpha1.name();
         c->alpha2Name = alpha2.name();
         const dimensionedScalar& rho1 = mixture.rho1();
@@ -497,18 +652,28 @@ int foam_open(int argc, char** argv, FoamCase** out)
 
         c->fvOptions = &fv::options::New(mesh);
 
-        // interFoam's initCorrectPhi.H for a static mesh
-        CorrectPhi
-        (
-            U, phi, p_rgh,
-            dimensionedScalar("rAUf", dimTime/rho.dimensions(), 1),
-            geometricZeroField(),
-            *c->pimple
-        );
-        printContinuityErrors(*c, fvc::div(phi));
+        // interFoam's initCorrectPhi.H for a static mesh. A time written by this solver
+        // holds the flux of its last pressure solve: projected again, it would change by the
+        // pcorr solver's tolerance and the restart would leave the uninterrupted run.
+        if (c->runTime->restored() && phi.headerOk())
+        {
+            Info<< "Restart: phi read as written (no initial CorrectPhi)" << endl;
+        }
+        else
+        {
+            CorrectPhi
+            (
+                U, phi, p_rgh,
+                dimensionedScalar("rAUf", dimTime/rho.dimensions(), 1),
+                geometricZeroField(),
+                *c->pimple
+            );
+            printContinuityErrors(*c, fvc::div(phi));
+        }
 
         c->turbulence->validate();
         c->casePath = runTime.path();
+        c->timeName = runTime.timeName();
     });
     if (rc != 0)
     {
@@ -728,7 +893,7 @@ int foam_run(FoamCase* c, int* running)
 
 int foam_set_delta_t(FoamCase* c, double delta_t)
 {
-    return guarded([&]() { c->runTime->setDeltaT(delta_t); });
+    return guarded([&]() { c->runTime->setDeltaTOnSchedule(delta_t); });
 }
 
 int foam_increment_time(FoamCase* c)
@@ -747,7 +912,19 @@ const char* foam_time_name(const FoamCase* c)
 
 int foam_write(FoamCase* c)
 {
-    return guarded([&]() { c->runTime->write(); });
+    return guarded([&]()
+    {
+        c->runTime->write();
+        if (c->runTime->writeTime())
+        {
+            c->runTime->writeState(alpha1ValueFractions(c->mixture->alpha1()));
+        }
+    });
+}
+
+int foam_restored(const FoamCase* c)
+{
+    return c->runTime->restored() ? 1 : 0;
 }
 
 int foam_print_execution_time(FoamCase* c)

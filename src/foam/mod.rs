@@ -860,7 +860,7 @@ impl Case {
         check(unsafe { sh().foam_increment_time(self.ptr()) })
     }
 
-    /// Name of the current time (directory name).
+    /// Name of the current time (directory name; the start time's before the first step).
     pub fn time_name(&self) -> String {
         // SAFETY: valid case.
         cstr(unsafe { sh().foam_time_name(self.ptr()) })
@@ -872,6 +872,13 @@ impl Case {
         let rc = unsafe { sh().foam_write(self.ptr()) };
         flush();
         check(rc)
+    }
+
+    /// Whether the start time's uniform/cfdemSolverVOF was read: the exact time, time step
+    /// and write schedule of the run that wrote it are restored, and phi is used as written.
+    pub fn restored(&self) -> bool {
+        // SAFETY: valid case.
+        unsafe { sh().foam_restored(self.ptr()) != 0 }
     }
 
     /// Print OpenFOAM's ExecutionTime line.
