@@ -18,15 +18,7 @@ fn run(dir: &std::path::Path, props: &str) -> (String, String) {
     let file = cfd.join("constant/couplingProperties");
     let text = std::fs::read_to_string(&file).unwrap();
     std::fs::write(&file, format!("{text}\n{props}\n")).unwrap();
-    let out = run_in(&cfd, &solver(), &[]);
-    let log = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "{log}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let track =
-        std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
+    let (log, track) = run_coupled_track(&cfd);
     (track, log)
 }
 

@@ -108,16 +108,7 @@ fn run_short(props: Option<&str>) -> (String, String) {
     if let Some(p) = props {
         std::fs::write(tmp.path().join(PROPS), format!("{HEADER}{p}")).unwrap();
     }
-    let out = run_in(&cfd, &solver(), &[]);
-    let log = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "{log}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let track =
-        std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
-    (log, track)
+    run_coupled_track(&cfd)
 }
 
 /// The CFDEM-style file runs, its log has one `couplingProperties:` line for each CFDEM key,

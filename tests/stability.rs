@@ -157,10 +157,65 @@ const CORNERS: &[Corner] = &[
     },
 ];
 
+/// The zipped `[[parameter]]` blocks of the corners: name, key paths, the values.
+fn corner_parameters() -> String {
+    let list = |f: &dyn Fn(&Corner) -> String| CORNERS.iter().map(f).collect::<Vec<_>>().join(", ");
+    let quoted = |s: &str| format!("\"{s}\"");
+    let blocks: [(&str, &str, String); 9] = [
+        ("dp", "\"liggghts:dp\"", list(&|c| format!("{:e}", c.dp))),
+        (
+            "rhop",
+            "\"liggghts:rhop\"",
+            list(&|c| format!("{:?}", c.rhop)),
+        ),
+        (
+            "deltaT",
+            "\"system/controlDict/deltaT\"",
+            list(&|c| c.delta_t.to_string()),
+        ),
+        (
+            "couplingInterval",
+            "\"constant/couplingProperties/couplingInterval\", \"liggghts:couple_every\"",
+            list(&|c| c.coupling_interval.to_string()),
+        ),
+        (
+            "forcefix",
+            "\"liggghts:forcefix\"",
+            list(&|c| quoted(c.force_fix)),
+        ),
+        (
+            "voidFractionModel",
+            "\"constant/couplingProperties/voidFractionModel\"",
+            list(&|c| quoted(c.void_fraction)),
+        ),
+        (
+            "rho_f",
+            "\"constant/transportProperties/water/rho\"",
+            list(&|c| format!("{:?}", c.rho_f)),
+        ),
+        (
+            "nu_f",
+            "\"constant/transportProperties/water/nu\"",
+            list(&|c| format!("{:e}", c.nu_f)),
+        ),
+        (
+            "preflightCheck",
+            "\"constant/couplingProperties/preflightCheck\"",
+            list(&|c| quoted(c.preflight)),
+        ),
+    ];
+    blocks
+        .iter()
+        .map(|(name, set, values)| {
+            format!("[[parameter]]\nname = \"{name}\"\nvalues = [{values}]\nset = [{set}]\nzip = \"corner\"\n")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 #[test]
 fn corner_variants_of_the_stability_map() {
     let tmp = tempfile::tempdir().unwrap();
-    let list = |f: &dyn Fn(&Corner) -> String| CORNERS.iter().map(f).collect::<Vec<_>>().join(", ");
     let spec = format!(
         r#"[study]
 template = "{template}"
@@ -169,60 +224,7 @@ output = "{out}"
 combine = "product"
 run = ["cp 0/alpha.water.orig 0/alpha.water", "blockMesh", "setFields", "cfdemSolverVOF"]
 
-[[parameter]]
-name = "dp"
-values = [{dp}]
-set = ["liggghts:dp"]
-zip = "corner"
-
-[[parameter]]
-name = "rhop"
-values = [{rhop}]
-set = ["liggghts:rhop"]
-zip = "corner"
-
-[[parameter]]
-name = "deltaT"
-values = [{dt}]
-set = ["system/controlDict/deltaT"]
-zip = "corner"
-
-[[parameter]]
-name = "couplingInterval"
-values = [{ci}]
-set = ["constant/couplingProperties/couplingInterval", "liggghts:couple_every"]
-zip = "corner"
-
-[[parameter]]
-name = "forcefix"
-values = [{ff}]
-set = ["liggghts:forcefix"]
-zip = "corner"
-
-[[parameter]]
-name = "voidFractionModel"
-values = [{vf}]
-set = ["constant/couplingProperties/voidFractionModel"]
-zip = "corner"
-
-[[parameter]]
-name = "rho_f"
-values = [{rho}]
-set = ["constant/transportProperties/water/rho"]
-zip = "corner"
-
-[[parameter]]
-name = "nu_f"
-values = [{nu}]
-set = ["constant/transportProperties/water/nu"]
-zip = "corner"
-
-[[parameter]]
-name = "preflightCheck"
-values = [{pf}]
-set = ["constant/couplingProperties/preflightCheck"]
-zip = "corner"
-
+{corner_parameters}
 [[parameter]]
 name = "endTime"
 values = [0.01]
@@ -234,15 +236,7 @@ kind = "steps"
 "#,
         template = repo("tutorials/studies/stability").display(),
         out = tmp.path().join("corners.run").display(),
-        dp = list(&|c| format!("{:e}", c.dp)),
-        rhop = list(&|c| format!("{:?}", c.rhop)),
-        dt = list(&|c| c.delta_t.to_string()),
-        ci = list(&|c| c.coupling_interval.to_string()),
-        ff = list(&|c| format!("\"{}\"", c.force_fix)),
-        vf = list(&|c| format!("\"{}\"", c.void_fraction)),
-        rho = list(&|c| format!("{:?}", c.rho_f)),
-        nu = list(&|c| format!("{:e}", c.nu_f)),
-        pf = list(&|c| format!("\"{}\"", c.preflight)),
+        corner_parameters = corner_parameters(),
     );
     let path = tmp.path().join("corners.toml");
     std::fs::write(&path, spec).unwrap();

@@ -239,3 +239,18 @@ pub fn check_bad_coupled(edit: impl FnOnce(&Path), expect: &[&str]) {
         .collect();
     assert!(times.is_empty(), "no time directory written: {times:?}");
 }
+
+/// Runs the solver in the coupled case `cfd` (it must succeed) and returns its log and its
+/// particle track (postProcessing/particles/0/particleTrack.dat).
+pub fn run_coupled_track(cfd: &Path) -> (String, String) {
+    let out = run_in(cfd, &solver(), &[]);
+    let log = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        out.status.success(),
+        "{log}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let track =
+        std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
+    (log, track)
+}
