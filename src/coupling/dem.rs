@@ -47,12 +47,17 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
             "set `liggghtsScript` in constant/couplingProperties to the DEM input (e.g. \"../DEM/in.liggghts_run\")",
         )
     })?;
+    script_info(&commands, path)
+}
+
+/// The text checks of [`check_script`] on the commands of the script at `path`.
+pub fn script_info(commands: &[super::dem_script::Command], path: &Path) -> Result<ScriptInfo> {
     let mut couple_every = None;
     let mut has_cfd_fix = false;
     let mut has_force_fix = false;
     let mut has_insertion = false;
     let mut implicit_drag = false;
-    for c in &commands {
+    for c in commands {
         if c.words[0] != "fix" || c.words.len() < 4 {
             continue;
         }

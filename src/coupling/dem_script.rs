@@ -3,10 +3,16 @@
 //! and the variables of `variable NAME equal|string|index VALUE` substituted as `${NAME}` and
 //! `$X` (one-letter names) in the lines after their definition. `equal` variables holding a
 //! formula are substituted as their text (the checks that need a number parse it and skip
-//! what is not a number).
+//! what is not a number). At most [`MAX_SUBSTITUTED`] bytes of values are substituted in a
+//! script; past that, `${NAME}` and `$X` are left as they are.
 
 use std::collections::HashMap;
 use std::path::Path;
+
+/// Bytes of variable values substituted in one script, at most: thousands of times what a
+/// real script substitutes, and a bound on a variable that doubles itself line by line
+/// (`variable a string ${a}${a}`), whose text would outgrow the memory within 40 lines.
+pub const MAX_SUBSTITUTED: usize = 1 << 20;
 
 /// One command of the script: its words and the line it starts on (1-based).
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +42,7 @@ pub fn parse(text: &str) -> Vec<Command> {
     let mut out = Vec::new();
     let mut pending = String::new();
     let mut start = 0;
+    let mut budget = MAX_SUBSTITUTED;
     for (i, raw) in text.lines().enumerate() {
         if pending.is_empty() {
             start = i + 1;
@@ -48,7 +55,7 @@ pub fn parse(text: &str) -> Vec<Command> {
             continue;
         }
         pending.push_str(trimmed);
-        let full = substitute(&std::mem::take(&mut pending), &vars);
+        let full = substitute(&std::mem::take(&mut pending), &vars, &mut budget);
         let words = split_words(&full);
         if words.is_empty() {
             continue;
@@ -90,8 +97,14 @@ fn strip_comment(line: &str) -> &str {
     line
 }
 
-/// `${NAME}` and `$X` replaced by the variables' values (unknown ones are left as they are).
-fn substitute(line: &str, vars: &HashMap<String, String>) -> String {
+/// `${NAME}` and `$X` replaced by the variables' values (unknown ones, and those longer than
+/// what is left of `budget`, are left as they are).
+fn substitute(line: &str, vars: &HashMap<String, String>, budget: &mut usize) -> String {
+    let mut value = |name: &str| {
+        let v = vars.get(name).filter(|v| v.len() <= *budget)?;
+        *budget -= v.len();
+        Some(v)
+    };
     let mut out = String::with_capacity(line.len());
     let mut rest = line;
     while let Some(i) = rest.find('$') {
@@ -99,7 +112,7 @@ fn substitute(line: &str, vars: &HashMap<String, String>) -> String {
         let after = &rest[i + 1..];
         if let Some(body) = after.strip_prefix('{') {
             if let Some(end) = body.find('}') {
-                match vars.get(&body[..end]) {
+                match value(&body[..end]) {
                     Some(v) => out.push_str(v),
                     None => out.push_str(&rest[i..i + end + 3]),
                 }
@@ -107,7 +120,7 @@ fn substitute(line: &str, vars: &HashMap<String, String>) -> String {
                 continue;
             }
         } else if let Some(c) = after.chars().next() {
-            if let Some(v) = vars.get(&c.to_string()) {
+            if let Some(v) = value(&c.to_string()) {
                 out.push_str(v);
                 rest = &after[c.len_utf8()..];
                 continue;
@@ -176,5 +189,19 @@ mod tests {
         assert_eq!(c[5].number_after("diameter"), Some(7.0));
         assert_eq!(c[5].after("density"), Some("${unknown}"));
         assert_eq!(c[5].line, 7);
+    }
+
+    /// fuzz/regressions/dem_script/doubling-variable: a variable doubled on each line grew
+    /// to 2^40 times its size (out of memory).
+    #[test]
+    fn substitution_is_bounded() {
+        let text = "variable a string xx\n".to_string()
+            + &"variable a string ${a}${a}\n".repeat(40)
+            + "print $a";
+        let c = parse(&text);
+        let total: usize = c.iter().flat_map(|c| &c.words).map(String::len).sum();
+        assert!(total < 2 * super::MAX_SUBSTITUTED + text.len(), "{total}");
+        assert_eq!(c.last().unwrap().words, ["print", "$a"]);
+        assert_eq!(c[1].words[3], "xxxx");
     }
 }

@@ -82,9 +82,14 @@ pub fn dem_scene(path: &Path, data_dir: &Path) -> Result<DemScene> {
             "set `liggghtsScript` in constant/couplingProperties to the DEM input",
         )
     })?;
+    scene_of(&commands, path, data_dir)
+}
+
+/// The scene of [`dem_scene`] from the commands of the script at `path`.
+pub fn scene_of(commands: &[Command], path: &Path, data_dir: &Path) -> Result<DemScene> {
     let mut scene = DemScene::default();
     let name = path.display().to_string();
-    for c in &commands {
+    for c in commands {
         let w = |i: usize| c.words.get(i).map(String::as_str).unwrap_or("");
         match w(0) {
             "timestep" => scene.timestep = w(1).parse().ok(),

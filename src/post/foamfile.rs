@@ -40,6 +40,10 @@ pub enum InternalField {
     Scalars(Vec<f64>),
     /// `nonuniform List<vector> ...`.
     Vectors(Vec<[f64; 3]>),
+    /// `nonuniform List<scalar> N{x}`, `List<vector> N{(x y z)}`: N equal values, kept as
+    /// the value and N (a size read from the file is not allocated before it is checked
+    /// against the mesh).
+    Repeated(Value, usize),
 }
 
 /// A field file: its header and its internal field.
@@ -65,6 +69,7 @@ impl FoamField {
             InternalField::Uniform(_) => None,
             InternalField::Scalars(v) => Some(v.len()),
             InternalField::Vectors(v) => Some(v.len()),
+            InternalField::Repeated(_, n) => Some(*n),
         }
     }
 
@@ -79,6 +84,10 @@ impl FoamField {
     pub fn scalars(&self, n_cells: usize) -> Result<Vec<f64>> {
         match &self.internal {
             InternalField::Uniform(Value::Scalar(x)) => Ok(vec![*x; n_cells]),
+            InternalField::Repeated(Value::Scalar(x), n) => {
+                self.check_len(*n, n_cells)?;
+                Ok(vec![*x; n_cells])
+            }
             InternalField::Scalars(v) => {
                 self.check_len(v.len(), n_cells)?;
                 Ok(v.clone())
@@ -107,6 +116,10 @@ impl FoamField {
     pub fn vectors(&self, n_cells: usize) -> Result<Vec<[f64; 3]>> {
         match &self.internal {
             InternalField::Uniform(Value::Vector(x)) => Ok(vec![*x; n_cells]),
+            InternalField::Repeated(Value::Vector(x), n) => {
+                self.check_len(*n, n_cells)?;
+                Ok(vec![*x; n_cells])
+            }
             InternalField::Vectors(v) => {
                 self.check_len(v.len(), n_cells)?;
                 Ok(v.clone())
@@ -159,8 +172,13 @@ pub fn parse_field(text: &str, path: &Path) -> Result<FoamField> {
 /// Reads the top-level entry `key` of the OpenFOAM file `path` as a scalar or a vector,
 /// e.g. `value (0 -9.81 0);` of `constant/g`. `Ok(None)` if there is no such entry.
 pub fn read_entry(path: &Path, key: &str) -> Result<Option<Value>> {
-    let text = read_text(path)?;
-    let mut p = Parser::new(&text, path);
+    parse_entry(&read_text(path)?, path, key)
+}
+
+/// Parses the top-level entry `key` of the text of an OpenFOAM file (see [`read_entry`]);
+/// `path` is used in error messages only.
+pub fn parse_entry(text: &str, path: &Path, key: &str) -> Result<Option<Value>> {
+    let mut p = Parser::new(text, path);
     p.header()?;
     if !p.seek_top_level(key)? {
         return Ok(None);
@@ -590,7 +608,7 @@ impl<'a> Parser<'a> {
                 let n = match &field {
                     InternalField::Scalars(v) => v.len(),
                     InternalField::Vectors(v) => v.len(),
-                    InternalField::Uniform(_) => 0,
+                    InternalField::Uniform(_) | InternalField::Repeated(..) => 0,
                 };
                 if let Some(c) = count {
                     if c != n {
@@ -606,11 +624,12 @@ impl<'a> Parser<'a> {
                 let n = count.ok_or_else(|| {
                     self.err_at(line, "a `{value}` list needs its size in front: `N{value}`")
                 })?;
-                let field = if vector {
-                    InternalField::Vectors(vec![self.vector()?; n])
+                let value = if vector {
+                    Value::Vector(self.vector()?)
                 } else {
-                    InternalField::Scalars(vec![self.number()?; n])
+                    Value::Scalar(self.number()?)
                 };
+                let field = InternalField::Repeated(value, n);
                 self.expect_punct(b'}')?;
                 Ok(field)
             }
@@ -706,6 +725,21 @@ dimensions      [0 0 0 0 0 0 0];
         assert_eq!(f.vectors(2).unwrap(), vec![[1.0, 2.0, 3.0]; 2]);
         let f = parse("internalField nonuniform List<scalar> 0();").unwrap();
         assert!(f.is_empty());
+    }
+
+    /// fuzz/regressions/foamfile/huge-compact-list: the size of `N{x}` was allocated as
+    /// read, and a corrupt size aborted the process (out of memory).
+    #[test]
+    fn compact_form_of_a_huge_size_is_checked_before_it_is_allocated() {
+        let f = parse("internalField nonuniform List<scalar> 99999999999{0};").unwrap();
+        assert_eq!(f.len(), Some(99_999_999_999));
+        let e = f.scalars(3).unwrap_err().to_string();
+        assert!(
+            e.contains("99999999999 cell values, the mesh has 3 cells"),
+            "{e}"
+        );
+        let f = parse("internalField nonuniform List<vector> 99999999999{(0 0 0)};").unwrap();
+        assert!(f.vectors(3).is_err() && f.scalars(3).is_err());
     }
 
     #[test]

@@ -258,7 +258,7 @@ fn tokenize(text: &str, path: &Path) -> Result<Vec<(Tok, usize)>> {
 pub fn parse_dict(text: &str, path: &Path) -> Result<Dict> {
     let toks = tokenize(text, path)?;
     let mut pos = 0;
-    let d = parse_entries(&toks, &mut pos, None, path)?;
+    let d = parse_entries(&toks, &mut pos, None, 0, path)?;
     Ok(d)
 }
 
@@ -274,13 +274,25 @@ pub fn read_dict(path: &Path) -> Result<Dict> {
     parse_dict(&text, path)
 }
 
-/// Entries up to the `}` closing the dictionary opened at line `open` (or the end of file).
+/// Entries up to the `}` closing the dictionary opened at line `open` (or the end of file),
+/// `depth` dictionaries deep.
 fn parse_entries(
     toks: &[(Tok, usize)],
     pos: &mut usize,
     open: Option<usize>,
+    depth: usize,
     path: &Path,
 ) -> Result<Dict> {
+    if depth > crate::dict::MAX_NESTING {
+        return Err(parse_error(
+            path,
+            open.unwrap_or(1),
+            format!(
+                "dictionaries nested deeper than {} levels",
+                crate::dict::MAX_NESTING
+            ),
+        ));
+    }
     let mut d = Dict::default();
     loop {
         let Some((tok, line)) = toks.get(*pos) else {
@@ -300,7 +312,7 @@ fn parse_entries(
         };
         if let Some((Tok::Punct('{'), l)) = toks.get(*pos) {
             *pos += 1;
-            let sub = parse_entries(toks, pos, Some(*l), path)?;
+            let sub = parse_entries(toks, pos, Some(*l), depth + 1, path)?;
             d.entries.push((key, DictEntry::Dict(sub)));
             continue;
         }
@@ -1633,6 +1645,20 @@ nested { a { b 2; } list ( (1 2) (3 4) ); }
         assert!(parse_dict("a { b 1; ", Path::new("f")).is_err());
         let e = parse_dict("a 1;\nb }", Path::new("f")).unwrap_err();
         assert!(e.to_string().contains("f:2"), "{e}");
+    }
+
+    /// fuzz/regressions/settling_dict/deep-nesting: 50000 nested dictionaries overflowed the
+    /// stack of the recursive reader.
+    #[test]
+    fn deeply_nested_dictionaries_are_an_error() {
+        let deep = "a {".repeat(50_000);
+        let e = parse_dict(&deep, Path::new("f")).unwrap_err();
+        assert!(
+            e.to_string().contains("nested deeper than 200 levels"),
+            "{e}"
+        );
+        let ok = format!("{}b 1;{}", "a {".repeat(200), "}".repeat(200));
+        assert!(parse_dict(&ok, Path::new("f")).is_ok());
     }
 
     #[test]

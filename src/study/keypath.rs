@@ -415,6 +415,8 @@ struct Parser<'a> {
     text: &'a str,
     bytes: &'a [u8],
     pos: usize,
+    /// Dictionaries and lists open at `pos`.
+    depth: usize,
 }
 
 impl<'a> Parser<'a> {
@@ -423,7 +425,26 @@ impl<'a> Parser<'a> {
             text,
             bytes: text.as_bytes(),
             pos: 0,
+            depth: 0,
         }
+    }
+
+    /// `read` one level deeper, refused past [`crate::dict::MAX_NESTING`] levels.
+    fn nested<T>(
+        &mut self,
+        read: impl FnOnce(&mut Self) -> Result<T, String>,
+    ) -> Result<T, String> {
+        if self.depth >= crate::dict::MAX_NESTING {
+            return Err(format!(
+                "line {}: dictionaries and lists nested deeper than {} levels",
+                self.line(),
+                crate::dict::MAX_NESTING
+            ));
+        }
+        self.depth += 1;
+        let r = read(self);
+        self.depth -= 1;
+        r
     }
 
     fn line(&self) -> usize {
@@ -459,6 +480,11 @@ impl<'a> Parser<'a> {
 
     /// Entries until `}` (when `inner`) or the end of the text.
     fn entries(&mut self, inner: bool) -> Result<Vec<(String, Node)>, String> {
+        self.nested(|p| p.entries_here(inner))
+    }
+
+    /// [`Parser::entries`] at the current depth.
+    fn entries_here(&mut self, inner: bool) -> Result<Vec<(String, Node)>, String> {
         let mut out = Vec::new();
         loop {
             self.skip();
@@ -558,6 +584,11 @@ impl<'a> Parser<'a> {
 
     /// One value item: a list, a dictionary (in a list) or an atom.
     fn item(&mut self) -> Result<Item, String> {
+        self.nested(Self::item_here)
+    }
+
+    /// [`Parser::item`] at the current depth.
+    fn item_here(&mut self) -> Result<Item, String> {
         self.skip();
         let start = self.pos;
         match self.peek() {
@@ -754,6 +785,18 @@ flag on;
         let e = set(BLOCK_MESH, &["dp"], &NewValue::Text("big".into())).unwrap_err();
         assert!(e.contains("a number"), "{e}");
         assert!(set(BLOCK_MESH, &["blocks", "9"], &NewValue::Integer(1)).is_err());
+    }
+
+    /// fuzz/regressions/keypath/deep-lists: 50000 nested lists overflowed the stack of the
+    /// recursive reader.
+    #[test]
+    fn deeply_nested_lists_are_an_error() {
+        for deep in ["k ".to_string() + &"(".repeat(50_000), "a {".repeat(50_000)] {
+            let e = keys(&deep, &[]).unwrap_err();
+            assert!(e.contains("nested deeper than 200 levels"), "{e}");
+        }
+        let ok = format!("k {}1{};", "(".repeat(150), ")".repeat(150));
+        assert_eq!(keys(&ok, &[]).unwrap(), ["k"]);
     }
 }
 

@@ -282,7 +282,14 @@ pub fn load(path: &Path) -> Result<Spec> {
             "give the path of a TOML study spec (see docs/studies.md)",
         )
     })?;
-    let raw: SpecFile = toml::from_str(&text).map_err(|e| {
+    parse(&text, path)
+}
+
+/// Checks the structure of the spec text `text` read from `path` (the template and the
+/// outputs are resolved relative to `path`; see [`load`]).
+pub fn parse(text: &str, path: &Path) -> Result<Spec> {
+    let file = path.display().to_string();
+    let raw: SpecFile = toml::from_str(text).map_err(|e| {
         let key = e
             .span()
             .map(|s| {

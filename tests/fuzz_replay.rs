@@ -1,0 +1,79 @@
+//! Replays the fuzz corpus (fuzz/corpus/TARGET/: seeds and inputs the fuzzer kept) and the
+//! inputs of the bugs it found (fuzz/regressions/TARGET/) through the parsers, as the fuzz
+//! targets run them (cfdem_vof::fuzzing). docs/reliability.md, "Fuzzing".
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use cfdem_vof::fuzzing::TARGETS;
+
+/// Far above what any input takes (milliseconds): only a hang or a blow-up reaches it.
+const SLOW: Duration = Duration::from_secs(10);
+
+fn fuzz_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz")
+}
+
+fn inputs(dir: &Path) -> Vec<PathBuf> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .map(|e| e.path())
+                .filter(|p| p.is_file())
+                .collect()
+        })
+        .unwrap_or_default();
+    files.sort();
+    files
+}
+
+#[test]
+fn every_fuzz_target_has_a_corpus_and_a_cargo_fuzz_target() {
+    for (name, _) in TARGETS {
+        let corpus = fuzz_dir().join("corpus").join(name);
+        assert!(
+            !inputs(&corpus).is_empty(),
+            "no seed inputs in {}",
+            corpus.display()
+        );
+        let target = fuzz_dir().join("fuzz_targets").join(format!("{name}.rs"));
+        assert!(target.is_file(), "{} is missing", target.display());
+    }
+    for f in inputs(&fuzz_dir().join("fuzz_targets")) {
+        let stem = f.file_stem().unwrap().to_string_lossy().to_string();
+        assert!(
+            TARGETS.iter().any(|(n, _)| *n == stem),
+            "{} is not in cfdem_vof::fuzzing::TARGETS",
+            f.display()
+        );
+    }
+}
+
+#[test]
+fn corpus_and_regressions_replay_without_panic_or_hang() {
+    let mut failures = Vec::new();
+    let mut count = 0;
+    for (name, run) in TARGETS {
+        for kind in ["corpus", "regressions"] {
+            for file in inputs(&fuzz_dir().join(kind).join(name)) {
+                let data = std::fs::read(&file).unwrap();
+                let start = Instant::now();
+                let r = std::panic::catch_unwind(|| run(&data));
+                let took = start.elapsed();
+                count += 1;
+                if r.is_err() {
+                    failures.push(format!("{name}: {} panicked", file.display()));
+                } else if took > SLOW {
+                    failures.push(format!("{name}: {} took {took:?}", file.display()));
+                }
+            }
+        }
+    }
+    assert!(count > 0);
+    assert!(
+        failures.is_empty(),
+        "{} of {count} inputs failed:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
