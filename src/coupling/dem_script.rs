@@ -9,10 +9,10 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-/// Bytes of variable values substituted in one script, at most: thousands of times what a
+/// Bytes of variable values substituted in one script, at most: hundreds of times what a
 /// real script substitutes, and a bound on a variable that doubles itself line by line
 /// (`variable a string ${a}${a}`), whose text would outgrow the memory within 40 lines.
-pub const MAX_SUBSTITUTED: usize = 1 << 20;
+pub const MAX_SUBSTITUTED: usize = 1 << 16;
 
 /// One command of the script: its words and the line it starts on (1-based).
 #[derive(Debug, Clone, PartialEq)]
