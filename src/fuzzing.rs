@@ -11,9 +11,12 @@ use crate::post::{foamfile, pouring, settling};
 use crate::probes::surface_elevation;
 use crate::study::{keypath, spec};
 
+/// A fuzz target: runs one input.
+pub type Target = fn(&[u8]);
+
 /// The targets by name: the name is the fuzz target's (fuzz/fuzz_targets/NAME.rs) and its
 /// corpus folder's (fuzz/corpus/NAME/, fuzz/regressions/NAME/).
-pub const TARGETS: &[(&str, fn(&[u8]))] = &[
+pub const TARGETS: &[(&str, Target)] = &[
     ("foamfile", foamfile),
     ("settling_dict", settling_dict),
     ("keypath", keypath),
