@@ -6,10 +6,17 @@
  * voidfraction of 1 every porosity factor is an exact multiplication by 1.0 and the
  * discretisation is interFoam's, operation for operation. The alpha (VOF) equation is not
  * here: Rust computes it on the arrays this shim hands out.
+ *
+ * A single-phase case (constant/transportProperties without `phases`: CFDEM's
+ * cfdemSolverPiso convention, `transportModel Newtonian; nu ...;` and the density in the
+ * field <time>/rho) has no mixture and no alpha field: its transport model is OpenFOAM's
+ * singlePhaseTransportModel, rho is the uniform density read from <time>/rho, and the
+ * equations are the same with no interface force (the alpha functions must not be called).
  */
 
 #include "fvCFD.H"
 #include "immiscibleIncompressibleTwoPhaseMixture.H"
+#include "singlePhaseTransportModel.H"
 #include "turbulentTransportModel.H"
 #include "pimpleControl.H"
 #include "fvOptions.H"
@@ -276,7 +283,11 @@ struct FoamCase
     volScalarField* p_rgh = nullptr;
     volVectorField* U = nullptr;
     surfaceScalarField* phi = nullptr;
+    // Two-phase: the mixture. Single-phase: the transport model and the density rho0
+    // (exactly one of mixture and laminarTransport is set).
     immiscibleIncompressibleTwoPhaseMixture* mixture = nullptr;
+    singlePhaseTransportModel* laminarTransport = nullptr;
+    dimensionedScalar rho0{"rho", dimDensity, 0};
     volScalarField* rho = nullptr;
     surfaceScalarField* rhoPhi = nullptr;
     autoPtr<incompressible::turbulenceModel> turbulence;
@@ -377,6 +388,74 @@ void restoreAlpha1ValueFractions(const Time& runTime, volScalarField& alpha1)
             }
         }
     }
+}
+
+
+// createFields.H of interFoam: the two-phase mixture, rho = alpha1 rho1 + alpha2 rho2 and
+// the turbulence model of the mixture.
+void openTwoPhase(FoamCase& c)
+{
+    const Time& runTime = *c.runTime;
+    c.mixture = new immiscibleIncompressibleTwoPhaseMixture(*c.U, *c.phi);
+    immiscibleIncompressibleTwoPhaseMixture& mixture = *c.mixture;
+    volScalarField& alpha1 = mixture.alpha1();
+    volScalarField& alpha2 = mixture.alpha2();
+    if (c.runTime->restored())
+    {
+        restoreAlpha1ValueFractions(runTime, alpha1);
+    }
+    c.alpha1Name = alpha1.name();
+    c.alpha2Name = alpha2.name();
+    c.rho = new volScalarField
+    (
+        IOobject("rho", runTime.timeName(), *c.mesh, IOobject::READ_IF_PRESENT),
+        alpha1*mixture.rho1() + alpha2*mixture.rho2()
+    );
+    c.turbulence = incompressible::turbulenceModel::New(*c.U, *c.phi, mixture);
+}
+
+// A single-phase case as CFDEM's cfdemSolverPiso reads it: singlePhaseTransportModel
+// (transportModel, nu) and the density from the field <time>/rho (CFDEM's densityFieldName
+// `rho`), which must be uniform: the fluid is incompressible with one density.
+void openSinglePhase(FoamCase& c)
+{
+    const Time& runTime = *c.runTime;
+    const fileName tp(runTime.constant()/"transportProperties");
+    IOobject rhoHeader
+    (
+        "rho", runTime.timeName(), *c.mesh, IOobject::MUST_READ, IOobject::NO_WRITE
+    );
+    if (!rhoHeader.typeHeaderOk<volScalarField>(true))
+    {
+        FatalErrorInFunction
+            << runTime.timeName().c_str() << "/rho: `internalField`: missing: a single-phase"
+            << " case (" << tp.c_str() << " without `phases`) gives the fluid density in the"
+            << " field rho, as CFDEM's cfdemSolverPiso does" << nl
+            << "    fix: add " << runTime.timeName().c_str() << "/rho (class volScalarField,"
+            << " `dimensions [1 -3 0 0 0 0 0]; internalField uniform 1000;`, zeroGradient"
+            << " boundaries), or give " << tp.c_str() << " `phases (water air);` for a"
+            << " two-phase case"
+            << exit(FatalError);
+    }
+    c.rho = new volScalarField(rhoHeader, *c.mesh);
+    requireDimensions(*c.rho, dimDensity);
+    const scalar rhoMin = gMin(c.rho->primitiveField());
+    const scalar rhoMax = gMax(c.rho->primitiveField());
+    if (rhoMin != rhoMax || !(rhoMin > 0))
+    {
+        FatalErrorInFunction
+            << runTime.timeName().c_str() << "/rho: `internalField`: rho ranges from " << rhoMin
+            << " to " << rhoMax << ": a single-phase fluid has one positive density" << nl
+            << "    fix: write `internalField uniform 1000;` (the fluid's density)"
+            << exit(FatalError);
+    }
+    c.rho0.value() = rhoMin;
+    // The boundary values are the density too (whatever the conditions say)
+    *c.rho == c.rho0;
+    c.laminarTransport = new singlePhaseTransportModel(*c.U, *c.phi);
+    c.turbulence = incompressible::turbulenceModel::New(*c.U, *c.phi, *c.laminarTransport);
+    Info<< "Single-phase fluid: rho " << c.rho0.value() << " (" << runTime.timeName().c_str()
+        << "/rho), nu from " << tp.c_str() << "; no VOF" << endl;
 }
 
 } // namespace
@@ -492,6 +571,28 @@ int foam_open(int argc, char** argv, FoamCase** out)
 
         c->pimple = new pimpleControl(mesh);
 
+        // A CFDEM cfdemSolverPiso case has the kinematic pressure p (p/rho, without
+        // gravity) where this solver has p_rgh in Pa (p - rho g.h): name the change.
+        {
+            IOobject pRghHeader("p_rgh", runTime.timeName(), mesh, IOobject::MUST_READ);
+            IOobject pHeader("p", runTime.timeName(), mesh, IOobject::MUST_READ);
+            if
+            (
+                !pRghHeader.typeHeaderOk<volScalarField>(true)
+             && pHeader.typeHeaderOk<volScalarField>(true)
+            )
+            {
+                FatalErrorInFunction
+                    << runTime.timeName().c_str() << "/p_rgh: missing (there is "
+                    << runTime.timeName().c_str() << "/p, the kinematic pressure p/rho of CFDEM's"
+                    << " cfdemSolverPiso): this solver's pressure is p_rgh = p - rho g.h in Pa"
+                    << nl << "    fix: rename " << runTime.timeName().c_str() << "/p to p_rgh"
+                    << " with `dimensions [1 -1 -2 0 0 0 0];` and its values times rho (0"
+                    << " stays 0; a fixedValue outlet keeps 0, zeroGradient walls become"
+                    << " fixedFluxPressure)"
+                    << exit(FatalError);
+            }
+        }
         Info<< "Reading field p_rgh\n" << endl;
         c->p_rgh = new volScalarField
         (
@@ -517,24 +618,22 @@ int foam_open(int argc, char** argv, FoamCase** out)
         surfaceScalarField& phi = *c->phi;
 
         Info<< "Reading transportProperties\n" << endl;
-        c->mixture = new immiscibleIncompressibleTwoPhaseMixture(U, phi);
-        immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
-        volScalarField& alpha1 = mixture.alpha1();
-        volScalarField& alpha2 = mixture.alpha2();
-        if (c->runTime->restored())
-        {
-            restoreAlpha1ValueFractions(runTime, alpha1);
-        }
-        c->alpha1Name = alpha1.name();
-        c->alpha2Name = alpha2.name();
-        const dimensionedScalar& rho1 = mixture.rho1();
-        const dimensionedScalar& rho2 = mixture.rho2();
-
-        c->rho = new volScalarField
+        const bool singlePhase = !IOdictionary
         (
-            IOobject("rho", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT),
-            alpha1*rho1 + alpha2*rho2
-        );
+            IOobject
+            (
+                "transportProperties", runTime.constant(), mesh,
+                IOobject::MUST_READ, IOobject::NO_WRITE, false
+            )
+        ).found("phases");
+        if (singlePhase)
+        {
+            openSinglePhase(*c);
+        }
+        else
+        {
+            openTwoPhase(*c);
+        }
         volScalarField& rho = *c->rho;
         rho.oldTime();
 
@@ -543,8 +642,6 @@ int foam_open(int argc, char** argv, FoamCase** out)
             IOobject("rhoPhi", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::NO_WRITE),
             fvc::interpolate(rho)*phi
         );
-
-        c->turbulence = incompressible::turbulenceModel::New(U, phi, mixture);
 
         // Porosity (void fraction) of the fluid, 1 where there is no file.
         IOobject vfHeader
@@ -612,18 +709,23 @@ int foam_open(int argc, char** argv, FoamCase** out)
             );
             p_rgh = p - rho*(*c->gh);
         }
-        // createAlphaFluxes.H: the MULES flux of the previous step
-        IOobject alphaPhi10Header
-        (
-            IOobject::groupName("alphaPhi0", alpha1.group()), runTime.timeName(), mesh,
-            IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE
-        );
-        c->alphaRestart = alphaPhi10Header.typeHeaderOk<surfaceScalarField>(true);
-        if (c->alphaRestart)
+        if (c->mixture)
         {
-            Info<< "Restarting alpha" << endl;
+            // createAlphaFluxes.H: the MULES flux of the previous step
+            const volScalarField& alpha1 = c->mixture->alpha1();
+            IOobject alphaPhi10Header
+            (
+                IOobject::groupName("alphaPhi0", alpha1.group()), runTime.timeName(), mesh,
+                IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE
+            );
+            c->alphaRestart = alphaPhi10Header.typeHeaderOk<surfaceScalarField>(true);
+            if (c->alphaRestart)
+            {
+                Info<< "Restarting alpha" << endl;
+            }
+            c->alphaPhi10 = new surfaceScalarField(alphaPhi10Header, phi*fvc::interpolate(alpha1));
+            mesh.setFluxRequired(alpha1.name());
         }
-        c->alphaPhi10 = new surfaceScalarField(alphaPhi10Header, phi*fvc::interpolate(alpha1));
 
         // |Sf| of all faces in one array (internal, then the patches in order)
         c->magSf.setSize(mesh.nFaces(), 0.0);
@@ -648,7 +750,6 @@ int foam_open(int argc, char** argv, FoamCase** out)
         }
 
         mesh.setFluxRequired(p_rgh.name());
-        mesh.setFluxRequired(alpha1.name());
 
         c->fvOptions = &fv::options::New(mesh);
 
@@ -741,6 +842,11 @@ const char* foam_case_path(const FoamCase* c)
     return c->casePath.c_str();
 }
 
+int foam_single_phase(const FoamCase* c)
+{
+    return c->mixture ? 0 : 1;
+}
+
 const char* foam_alpha1_name(const FoamCase* c)
 {
     return c->alpha1Name.c_str();
@@ -811,6 +917,10 @@ int foam_phase_densities(const FoamCase* c, double* rho1, double* rho2)
 {
     return guarded([&]()
     {
+        if (!c->mixture)
+        {
+            FatalErrorInFunction << "a single-phase case has no phase densities" << exit(FatalError);
+        }
         *rho1 = c->mixture->rho1().value();
         *rho2 = c->mixture->rho2().value();
     });
@@ -917,7 +1027,10 @@ int foam_write(FoamCase* c)
         c->runTime->write();
         if (c->runTime->writeTime())
         {
-            c->runTime->writeState(alpha1ValueFractions(c->mixture->alpha1()));
+            c->runTime->writeState
+            (
+                c->mixture ? alpha1ValueFractions(c->mixture->alpha1()) : std::string()
+            );
         }
     });
 }
@@ -1097,7 +1210,12 @@ int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p)
 {
     return guarded([&]()
     {
-        const volScalarField muf(c->mixture->mu());
+        const volScalarField muf
+        (
+            c->mixture
+          ? c->mixture->mu()
+          : c->rho0*c->laminarTransport->nu()
+        );
         const volVectorField gradp(fvc::grad(*c->p));
         forAll(muf, i)
         {
@@ -1232,15 +1350,38 @@ int foam_mixture_correct(FoamCase* c)
 {
     return guarded([&]()
     {
-        immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
-        volScalarField& alpha1 = mixture.alpha1();
-        volScalarField& alpha2 = mixture.alpha2();
-        alpha2 = 1.0 - alpha1;
-        mixture.correct();
-        *c->rho == alpha1*mixture.rho1() + alpha2*mixture.rho2();
+        if (c->mixture)
+        {
+            immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
+            volScalarField& alpha1 = mixture.alpha1();
+            volScalarField& alpha2 = mixture.alpha2();
+            alpha2 = 1.0 - alpha1;
+            mixture.correct();
+            *c->rho == alpha1*mixture.rho1() + alpha2*mixture.rho2();
+        }
+        else
+        {
+            // No VOF set the mass flux: rho is uniform, rhoPhi = rho phi
+            c->laminarTransport->correct();
+            *c->rhoPhi == c->rho0*(*c->phi);
+        }
         *c->rhoEps == (*c->voidfraction)*(*c->rho);
     });
 }
+
+namespace
+{
+// The face forces of interFoam's UEqn and pEqn besides the pressure: the surface tension
+// and -ghf snGrad(rho). Single-phase: -ghf snGrad(rho) alone (zero, rho is uniform).
+tmp<surfaceScalarField> interfaceAndBuoyancy(const FoamCase& c)
+{
+    if (c.mixture)
+    {
+        return c.mixture->surfaceTensionForce() - (*c.ghf)*fvc::snGrad(*c.rho);
+    }
+    return -(*c.ghf)*fvc::snGrad(*c.rho);
+}
+} // namespace
 
 int foam_momentum_pressure(FoamCase* c)
 {
@@ -1253,13 +1394,11 @@ int foam_momentum_pressure(FoamCase* c)
         volScalarField& p_rgh = *c->p_rgh;
         volScalarField& p = *c->p;
         surfaceScalarField& phi = *c->phi;
-        immiscibleIncompressibleTwoPhaseMixture& mixture = *c->mixture;
         const volScalarField& rho = *c->rho;
         const volScalarField& rhoEps = *c->rhoEps;
         const volScalarField& eps = *c->voidfraction;
         const surfaceScalarField& rhoPhi = *c->rhoPhi;
         const volScalarField& gh = *c->gh;
-        const surfaceScalarField& ghf = *c->ghf;
         fv::options& fvOptions = *c->fvOptions;
 
         // --- UEqn.H (porosity: eps_f*rho in the time derivative and in the stress; rhoPhi
@@ -1289,8 +1428,7 @@ int foam_momentum_pressure(FoamCase* c)
                 eps*fvc::reconstruct
                 (
                     (
-                        mixture.surfaceTensionForce()
-                      - ghf*fvc::snGrad(rho)
+                        interfaceAndBuoyancy(*c)
                       - fvc::snGrad(p_rgh)
                     ) * mesh.magSf()
                 )
@@ -1331,10 +1469,7 @@ int foam_momentum_pressure(FoamCase* c)
 
             surfaceScalarField phig
             (
-                (
-                    mixture.surfaceTensionForce()
-                  - ghf*fvc::snGrad(rho)
-                )*rAUf*mesh.magSf()
+                interfaceAndBuoyancy(*c)*rAUf*mesh.magSf()
             );
 
             phiHbyA += epsf*epsf*phig;

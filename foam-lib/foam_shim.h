@@ -101,6 +101,11 @@ int foam_open(int argc, char** argv, FoamCase** out);
 int foam_mesh(const FoamCase* c, FoamMesh* out);
 int foam_patch(const FoamCase* c, int patchi, FoamPatch* out);
 
+/* 1 for a single-phase case (constant/transportProperties without `phases`: CFDEM's
+ * cfdemSolverPiso convention, `transportModel Newtonian; nu ...;` and the uniform density in
+ * the field <time>/rho): no mixture and no alpha field; the alpha and alphaPhi0 functions and
+ * foam_phase_densities must not be called, foam_mixture_correct sets rhoPhi = rho phi. */
+int foam_single_phase(const FoamCase* c);
 /* Case paths and names: the case directory and the phase-1 field name (alpha.<phase>). */
 const char* foam_case_path(const FoamCase* c);
 const char* foam_alpha1_name(const FoamCase* c);

@@ -17,8 +17,8 @@ pub struct TimeControls {
     pub adjust_time_step: bool,
     /// maxCo (default 1).
     pub max_co: f64,
-    /// maxAlphaCo (required).
-    pub max_alpha_co: f64,
+    /// maxAlphaCo (required; `None` in a single-phase case, which has no interface).
+    pub max_alpha_co: Option<f64>,
     /// maxDeltaT (default GREAT).
     pub max_delta_t: f64,
 }
@@ -35,13 +35,22 @@ impl TimeControls {
             )?
             .unwrap_or(false),
             max_co: typed::<f64>(CONTROL_DICT, "maxCo", get("maxCo")?)?.unwrap_or(1.0),
-            max_alpha_co: required(CONTROL_DICT, "maxAlphaCo", get("maxAlphaCo")?, "1")?,
+            max_alpha_co: if case.single_phase() {
+                None
+            } else {
+                Some(required(
+                    CONTROL_DICT,
+                    "maxAlphaCo",
+                    get("maxAlphaCo")?,
+                    "1",
+                )?)
+            },
             max_delta_t: typed::<f64>(CONTROL_DICT, "maxDeltaT", get("maxDeltaT")?)?
                 .unwrap_or(GREAT),
         };
         for (key, v) in [
             ("maxCo", c.max_co),
-            ("maxAlphaCo", c.max_alpha_co),
+            ("maxAlphaCo", c.max_alpha_co.unwrap_or(1.0)),
             ("maxDeltaT", c.max_delta_t),
         ] {
             if v <= 0.0 {
@@ -96,25 +105,27 @@ pub struct CourantNumbers {
     pub alpha_max: f64,
 }
 
-/// Flow and interface Courant numbers (interface cells: 0.01 <= alpha1 <= 0.99).
+/// Flow and interface Courant numbers (interface cells: 0.01 <= alpha1 <= 0.99; `alpha`
+/// `None` in a single-phase case: no interface, interface Courant number 0).
 pub fn courant_numbers(
     mesh: &Mesh,
     phi: &[f64],
-    alpha: &[f64],
+    alpha: Option<&[f64]>,
     dt: f64,
     work: &mut Vec<f64>,
 ) -> CourantNumbers {
     work.resize(mesh.n_cells, 0.0);
     sum_mag_phi(mesh, phi, work);
     let (mean, max) = courant_of(mesh, work, dt);
-    let pos0 = super::vof::interpolation::pos0;
-    for (s, a) in work.iter_mut().zip(alpha) {
-        *s *= pos0(a - 0.01) * pos0(0.99 - a);
-    }
-    let (alpha_mean, alpha_max) = if mesh.n_internal_faces > 0 {
-        courant_of(mesh, work, dt)
-    } else {
-        (0.0, 0.0)
+    let (alpha_mean, alpha_max) = match alpha {
+        Some(alpha) if mesh.n_internal_faces > 0 => {
+            let pos0 = super::vof::interpolation::pos0;
+            for (s, a) in work.iter_mut().zip(alpha) {
+                *s *= pos0(a - 0.01) * pos0(0.99 - a);
+            }
+            courant_of(mesh, work, dt)
+        }
+        _ => (0.0, 0.0),
     };
     CourantNumbers {
         mean,
@@ -153,7 +164,10 @@ pub fn set_initial_delta_t(case: &mut Case, tc: &TimeControls, co: f64) -> Resul
 /// setDeltaT.H (VoF): grow by at most 20 %, respect maxCo, maxAlphaCo and maxDeltaT.
 pub fn set_delta_t(case: &mut Case, tc: &TimeControls, co: &CourantNumbers) -> Result<()> {
     if tc.adjust_time_step {
-        let max_fact = (tc.max_co / (co.max + SMALL)).min(tc.max_alpha_co / (co.alpha_max + SMALL));
+        let max_fact = (tc.max_co / (co.max + SMALL)).min(
+            tc.max_alpha_co
+                .map_or(GREAT, |m| m / (co.alpha_max + SMALL)),
+        );
         let fact = max_fact.min(1.0 + 0.1 * max_fact).min(1.2);
         let dt = case.time()?.delta_t;
         case.set_delta_t((fact * dt).min(tc.max_delta_t))?;

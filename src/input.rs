@@ -280,7 +280,7 @@ fn check_control_dict(case: &Path, c: &Checked) -> Result<()> {
 
 fn check_transport_properties(t: &Checked) -> Result<()> {
     let Some((phases, line)) = t.entry("phases")? else {
-        return Err(t.missing("phases", "(water air)"));
+        return check_single_phase_transport(t);
     };
     let names: Vec<&str> = phases
         .trim()
@@ -327,6 +327,40 @@ fn check_transport_properties(t: &Checked) -> Result<()> {
     Ok(())
 }
 
+/// transportProperties without `phases`: a single-phase case as CFDEM's cfdemSolverPiso
+/// writes it (`transportModel Newtonian; nu ...;`; the density is the field <time>/rho,
+/// checked by the shim when it reads it).
+fn check_single_phase_transport(t: &Checked) -> Result<()> {
+    const SINGLE: &str = "a transportProperties without `phases` is a single-phase case \
+                          (CFDEM's cfdemSolverPiso: `transportModel` and `nu`, the density in \
+                          the field 0/rho)";
+    let Some((model, _)) = t.word("transportModel")? else {
+        return Err(Error::input(
+            &t.rel,
+            "phases",
+            "required entry is missing (and there is no `transportModel` for a single-phase case)",
+            "add `phases (water air);` with a dictionary per phase for a two-phase case, or \
+             `transportModel Newtonian; nu 1e-06;` for a single-phase case (the density in 0/rho)",
+        ));
+    };
+    if model == "Newtonian" {
+        let nu = t.number("nu", "a positive number", "1e-06", |v| v > 0.0)?;
+        if nu.is_none() {
+            return Err(Error::input(
+                &t.rel,
+                "nu",
+                format!("required entry is missing: {SINGLE} with `transportModel Newtonian`"),
+                format!(
+                    "add `nu 1e-06;` (the kinematic viscosity, m2/s) to {}, or \
+                     `phases (water air);` with a dictionary per phase for a two-phase case",
+                    t.rel
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn check_gravity(g: &Checked) -> Result<()> {
     let Some((text, line)) = g.entry("value")? else {
         return Err(g.missing("value", "(0 -9.81 0)"));
@@ -360,9 +394,45 @@ fn first_bad(values: &[f64], valid: impl Fn(f64) -> bool) -> Option<(usize, f64)
 }
 
 /// Check the initial fields as OpenFOAM read them (`time`: the start time's folder name):
-/// the phase fraction in [0, 1] (within [`ALPHA_TOLERANCE`]), a finite velocity, the void
-/// fraction in (0, 1].
+/// the phase fraction in [0, 1] (within [`ALPHA_TOLERANCE`]; a single-phase case must have
+/// none), a finite velocity, the void fraction in (0, 1].
 pub fn check_fields(case: &mut Case, time: &str) -> Result<()> {
+    if case.single_phase() {
+        check_no_alpha(case, time)?;
+    } else {
+        check_alpha(case, time)?;
+    }
+    check_velocity_and_voidfraction(case, time)
+}
+
+/// A single-phase case must not have a phase fraction field (it would be ignored).
+fn check_no_alpha(case: &Case, time: &str) -> Result<()> {
+    let dir = PathBuf::from(case.path()).join(time);
+    let mut alphas: Vec<String> = std::fs::read_dir(&dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok()?.file_name().into_string().ok())
+                .filter(|n| n.strip_prefix("alpha.").is_some_and(|p| !p.contains('.')))
+                .collect()
+        })
+        .unwrap_or_default();
+    alphas.sort();
+    match alphas.first() {
+        None => Ok(()),
+        Some(a) => Err(Error::input(
+            &format!("{time}/{a}"),
+            "internalField",
+            "a single-phase case (constant/transportProperties without `phases`) has no phase \
+             fraction: this field would be ignored",
+            format!(
+                "remove {time}/{a} for a single-phase case, or give \
+                 constant/transportProperties `phases (...)` with a dictionary per phase"
+            ),
+        )),
+    }
+}
+
+/// The phase fraction in [0, 1] (within [`ALPHA_TOLERANCE`]).
+fn check_alpha(case: &mut Case, time: &str) -> Result<()> {
     let alpha = case.alpha1_name();
     let fix_alpha = "a phase fraction lies in [0, 1]: correct the field (setFields writes 0 and 1)";
     let alpha_ok = |v: f64| (-ALPHA_TOLERANCE..=1.0 + ALPHA_TOLERANCE).contains(&v);
@@ -386,6 +456,11 @@ pub fn check_fields(case: &mut Case, time: &str) -> Result<()> {
             ));
         }
     }
+    Ok(())
+}
+
+/// A finite velocity, the void fraction in (0, 1].
+fn check_velocity_and_voidfraction(case: &mut Case, time: &str) -> Result<()> {
     if let Some((i, u)) = case
         .u()
         .iter()

@@ -1,6 +1,8 @@
 //! The cfdemSolverVOF time loop (interFoam.C's structure): Courant numbers and time step,
 //! then per PIMPLE corrector the Rust VOF, the mixture update and OpenFOAM's momentum and
-//! pressure; fields written by OpenFOAM at the write times.
+//! pressure; fields written by OpenFOAM at the write times. A single-phase case
+//! ([`Case::single_phase`]) has no VOF: no alpha field, no interface Courant number, no
+//! VOF step (the timers' VOF phase stays 0).
 
 use std::io::IsTerminal;
 
@@ -77,6 +79,21 @@ pub fn check(args: &[String]) -> Result<bool> {
     }
 }
 
+/// alpha1 of cells and boundary faces read into `cells` and `faces` for the interface
+/// Courant number; `None` without VOF (a single-phase case: nothing is read).
+fn interface_alpha<'a>(
+    case: &mut Case,
+    with_vof: bool,
+    cells: &'a mut [f64],
+    faces: &mut [f64],
+) -> Result<Option<&'a [f64]>> {
+    if !with_vof {
+        return Ok(None);
+    }
+    case.alpha1_all(cells, faces)?;
+    Ok(Some(cells))
+}
+
 /// Run the solver on the case named by OpenFOAM-style arguments (`args[0]` = program name).
 pub fn run(args: &[String]) -> Result<()> {
     println!("{}\n", banner());
@@ -88,7 +105,12 @@ pub fn run(args: &[String]) -> Result<()> {
     let start_time = case.time_name();
     input::check_fields(&mut case, &start_time)?;
     input::check_writable(std::path::Path::new(&case.path()))?;
-    let mut vof = AlphaEqn::new(&mut case)?;
+    let mut vof = if case.single_phase() {
+        println!("Single-phase case: no VOF (no alpha field, no interface)\n");
+        None
+    } else {
+        Some(AlphaEqn::new(&mut case)?)
+    };
     let mut tc = TimeControls::read(&case)?;
     let mut timers = Timers::default();
     // A case with constant/couplingProperties is coupled with LIGGGHTS; otherwise pure VOF
@@ -109,9 +131,9 @@ pub fn run(args: &[String]) -> Result<()> {
 
     // CourantNo.H + setInitialDeltaT.H
     case.phi_all_faces(&mut phi)?;
-    case.alpha1_all(&mut alpha, &mut alpha_b)?;
+    let interface = interface_alpha(&mut case, vof.is_some(), &mut alpha, &mut alpha_b)?;
     let t0 = case.time()?;
-    let co = courant_numbers(&mesh, &phi, &alpha, t0.delta_t, &mut work);
+    let co = courant_numbers(&mesh, &phi, interface, t0.delta_t, &mut work);
     print_courant(&co, false);
     set_initial_delta_t(&mut case, &tc, co.max)?;
 
@@ -120,10 +142,10 @@ pub fn run(args: &[String]) -> Result<()> {
     while case.run()? {
         tc = TimeControls::read(&case).unwrap_or(tc);
         case.phi_all_faces(&mut phi)?;
-        case.alpha1_all(&mut alpha, &mut alpha_b)?;
+        let interface = interface_alpha(&mut case, vof.is_some(), &mut alpha, &mut alpha_b)?;
         let dt = case.time()?.delta_t;
-        let co = courant_numbers(&mesh, &phi, &alpha, dt, &mut work);
-        print_courant(&co, true);
+        let co = courant_numbers(&mesh, &phi, interface, dt, &mut work);
+        print_courant(&co, vof.is_some());
         set_delta_t(&mut case, &tc, &co)?;
 
         case.increment_time()?;
@@ -140,7 +162,9 @@ pub fn run(args: &[String]) -> Result<()> {
                     new: &eps,
                 },
             };
-            timers.time(Phase::Vof, || vof.solve(&mut case, porosity))?;
+            if let Some(vof) = vof.as_mut() {
+                timers.time(Phase::Vof, || vof.solve(&mut case, porosity))?;
+            }
             timers.time(Phase::Piso, || {
                 case.mixture_correct()?;
                 case.momentum_pressure()

@@ -365,31 +365,45 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
     let mut phases = Vec::new();
     const TP: &str = "constant/transportProperties";
     case.read_dict(TP)?;
-    for name in [case.alpha1_name(), case.alpha2_name()] {
-        let phase = name.trim_start_matches("alpha.").to_string();
-        let number = |key: &str| -> Result<f64> {
-            let entry = case.dict_entry(TP, &format!("{phase}/{key}"))?;
-            entry
-                .and_then(|(t, _)| {
-                    t.split_whitespace()
-                        .last()
-                        .and_then(|x| x.trim_end_matches(';').parse().ok())
-                })
-                .ok_or_else(|| {
-                    Error::input(
-                        TP,
-                        &format!("{phase}/{key}"),
-                        "missing or not a number",
-                        "give the phase its `rho` and `nu`",
-                    )
-                })
-        };
-        let (rho, nu) = (number("rho")?, number("nu")?);
+    let number = |key: &str| -> Result<f64> {
+        let entry = case.dict_entry(TP, key)?;
+        entry
+            .and_then(|(t, _)| {
+                t.split_whitespace()
+                    .last()
+                    .and_then(|x| x.trim_end_matches(';').parse().ok())
+            })
+            .ok_or_else(|| {
+                Error::input(
+                    TP,
+                    key,
+                    "missing or not a number",
+                    "give the phase its `rho` and `nu`",
+                )
+            })
+    };
+    if case.single_phase() {
+        // CFDEM's cfdemSolverPiso convention: nu in transportProperties, the uniform
+        // density in the field rho
+        let rho = case.rho().first().copied().unwrap_or(0.0);
         phases.push(Phase {
-            name: phase,
+            name: "fluid".into(),
             rho,
-            mu: rho * nu,
+            mu: rho * number("nu")?,
         });
+    } else {
+        for name in [case.alpha1_name(), case.alpha2_name()] {
+            let phase = name.trim_start_matches("alpha.").to_string();
+            let (rho, nu) = (
+                number(&format!("{phase}/rho"))?,
+                number(&format!("{phase}/nu"))?,
+            );
+            phases.push(Phase {
+                name: phase,
+                rho,
+                mu: rho * nu,
+            });
+        }
     }
     let gv = crate::probes::surface_elevation::gravity(case)?;
     let g = norm(&gv);

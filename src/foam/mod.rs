@@ -495,6 +495,14 @@ impl Case {
         cstr(unsafe { sh().foam_case_path(self.ptr()) })
     }
 
+    /// A single-phase case (constant/transportProperties without `phases`): no alpha field
+    /// and no mixture; the alpha functions below and [`Case::phase_densities`] are for
+    /// two-phase cases only.
+    pub fn single_phase(&self) -> bool {
+        // SAFETY: valid case.
+        unsafe { sh().foam_single_phase(self.ptr()) != 0 }
+    }
+
     /// Name of the phase-1 fraction field, e.g. `alpha.water`.
     pub fn alpha1_name(&self) -> String {
         // SAFETY: valid case.

@@ -319,6 +319,16 @@ impl SurfaceElevation {
     /// Read system/surfaceElevation and find the cells of each probe's line; `Ok(None)` if
     /// the case has no such file.
     pub fn new(case: &mut Case) -> Result<Option<SurfaceElevation>> {
+        if case.single_phase() && PathBuf::from(case.path()).join(FILE).exists() {
+            return Err(Error::input(
+                FILE,
+                "probes",
+                "a single-phase case (constant/transportProperties without `phases`) has no \
+                 free surface to measure",
+                "remove system/surfaceElevation, or make the case two-phase (`phases (water \
+                 air);` in constant/transportProperties and a 0/alpha.water field)",
+            ));
+        }
         if !case.read_dict(FILE)? {
             if PathBuf::from(case.path()).join(FILE).exists() {
                 return Err(Error::input(
