@@ -421,9 +421,10 @@ void openSinglePhase(FoamCase& c)
 {
     const Time& runTime = *c.runTime;
     const fileName tp(runTime.constant()/"transportProperties");
+    // Written at the write times: a restart reads it from its start time
     IOobject rhoHeader
     (
-        "rho", runTime.timeName(), *c.mesh, IOobject::MUST_READ, IOobject::NO_WRITE
+        "rho", runTime.timeName(), *c.mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE
     );
     if (!rhoHeader.typeHeaderOk<volScalarField>(true))
     {

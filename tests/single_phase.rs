@@ -82,13 +82,7 @@ fn run(single_phase: bool) -> Run {
     if single_phase {
         make_single_phase(tmp.path());
     }
-    let out = run_in(&cfd, &solver(), &[]);
-    let log = String::from_utf8_lossy(&out.stdout).to_string();
-    assert!(
-        out.status.success(),
-        "{log}\n{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let log = solve(&cfd);
     let (names, track) = table(&cfd.join("postProcessing/particles/0/particleTrack.dat"));
     let timers = std::fs::read_to_string(cfd.join("postProcessing/timers/0/timers.dat")).unwrap();
     Run {
@@ -97,6 +91,18 @@ fn run(single_phase: bool) -> Run {
         names,
         timers,
     }
+}
+
+/// Run the solver in `cfd`, which must succeed; returns the log.
+fn solve(cfd: &Path) -> String {
+    let out = run_in(cfd, &solver(), &[]);
+    let log = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        out.status.success(),
+        "{log}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    log
 }
 
 /// Seconds of the timers' row `name`.
@@ -180,6 +186,54 @@ fn single_phase_matches_alpha_one_without_vof() {
     assert!(dx <= 1e-12 * dz, "position: {dx:e}");
     assert!(df <= 1e-12 * f_scale, "force: {df:e}");
     assert!(deps <= 1e-15, "void fraction: {deps:e}");
+}
+
+/// A single-phase run restarted from a write time (0/rho is written with the fields)
+/// continues the uninterrupted run: the same particle track, to the last digit.
+#[test]
+fn single_phase_restart_continues_the_run() {
+    let _serial = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare_settling_small(
+        tmp.path(),
+        &[
+            (
+                "CFD/system/controlDict",
+                "endTime         0.05;",
+                "endTime         0.01;",
+            ),
+            (
+                "CFD/system/controlDict",
+                "writeInterval   0.01;",
+                "writeInterval   0.005;",
+            ),
+        ],
+    );
+    make_single_phase(tmp.path());
+    solve(&cfd);
+    let full =
+        std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
+    assert!(cfd.join("0.005/rho").is_file(), "rho written");
+    std::fs::remove_dir_all(cfd.join("0.01")).unwrap();
+    set_entry(&cfd.join("system/controlDict"), "startFrom", "latestTime");
+    let log = solve(&cfd);
+    assert!(log.contains("Single-phase case: no VOF"));
+    let restarted =
+        std::fs::read_to_string(cfd.join("postProcessing/particles/0.005/particleTrack.dat"))
+            .unwrap();
+    let after = |text: &str| -> Vec<String> {
+        text.lines()
+            .filter(|l| !l.starts_with('#'))
+            .filter(|l| l.split_whitespace().next().unwrap().parse::<f64>().unwrap() > 0.005 + 1e-9)
+            .map(String::from)
+            .collect()
+    };
+    assert_eq!(after(&restarted).len(), 25);
+    assert_eq!(
+        after(&restarted),
+        after(&full),
+        "the restart continues the run"
+    );
 }
 
 /// A single-phase case broken by `edit` (applied under the case root after it was made
