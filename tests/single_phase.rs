@@ -295,6 +295,27 @@ fn single_phase_without_nu_is_refused() {
     );
 }
 
+/// Neither `phases` nor `transportModel`: the error names both ways.
+#[test]
+fn transport_properties_without_phases_or_model_is_refused() {
+    bad(
+        |root| {
+            std::fs::write(
+                cfd(root, "constant/transportProperties"),
+                "FoamFile { version 2.0; format ascii; class dictionary; object transportProperties; }\n\
+                 nu 1e-06;\n",
+            )
+            .unwrap()
+        },
+        &[
+            "constant/transportProperties",
+            "`phases`",
+            "add `phases (water air);`",
+            "`transportModel Newtonian; nu 1e-06;` for a single-phase case",
+        ],
+    );
+}
+
 /// The density comes from 0/rho: missing, or not uniform.
 #[test]
 fn single_phase_without_uniform_rho_is_refused() {
