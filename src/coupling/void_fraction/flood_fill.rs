@@ -1,0 +1,88 @@
+//! The flood fill of the models that weigh cells by their centres.
+
+use super::MeshTopology;
+
+/// A breadth-first flood fill over the cells around a particle, shared by the models that
+/// weigh cells by their centres (porous sphere, B-spline): from the particle's cell over face
+/// neighbours and cyclic faces, taking each cell once (by the shortest path in face hops) and
+/// going on only from the cells taken (and from the particle's cell, always).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct FloodFill {
+    /// Per cell: the pass that last queued it.
+    seen: Vec<u32>,
+    /// Current pass.
+    pass: u32,
+    /// Queue: cells and the shift of their images (non-zero once the fill has crossed a
+    /// cyclic face).
+    queue: Vec<(usize, [f64; 3])>,
+}
+
+impl FloodFill {
+    /// A fresh pass mark for `n` cells.
+    fn next_pass(&mut self, n: usize) -> u32 {
+        if self.seen.len() != n || self.pass == u32::MAX {
+            self.seen.clear();
+            self.seen.resize(n, 0);
+            self.pass = 0;
+        }
+        self.pass += 1;
+        self.pass
+    }
+
+    /// Fills `weights` (empty) from `cell`: `weight(c, x)` is the raw weight of cell `c`
+    /// whose centre (or its periodic image next to the particle) is `x`, `None` for a cell
+    /// outside the model's reach. The weights are then divided by their sum; if no cell is
+    /// taken the whole volume goes to `cell`. Stops at `max_cells` cells (the first in
+    /// breadth-first order, roughly the nearest) and returns whether it did.
+    pub(crate) fn fill(
+        &mut self,
+        topo: &MeshTopology,
+        cell: usize,
+        max_cells: usize,
+        weights: &mut Vec<(usize, f64)>,
+        mut weight: impl FnMut(usize, [f64; 3]) -> Option<f64>,
+    ) -> bool {
+        let pass = self.next_pass(topo.n_cells());
+        let mut capped = false;
+        let mut total = 0.0;
+        self.queue.clear();
+        self.queue.push((cell, [0.0; 3]));
+        self.seen[cell] = pass;
+        let mut head = 0;
+        while head < self.queue.len() {
+            let (c, shift) = self.queue[head];
+            head += 1;
+            let x = topo.centres[c];
+            match weight(c, [0, 1, 2].map(|i| x[i] + shift[i])) {
+                Some(w) => {
+                    if weights.len() == max_cells {
+                        capped = true;
+                        break;
+                    }
+                    weights.push((c, w));
+                    total += w;
+                }
+                None if c != cell => continue,
+                None => {}
+            }
+            for &nb in topo.neighbours(c) {
+                if self.seen[nb] != pass {
+                    self.seen[nb] = pass;
+                    self.queue.push((nb, shift));
+                }
+            }
+            for &(nb, s) in topo.periodic_neighbours(c) {
+                if self.seen[nb] != pass {
+                    self.seen[nb] = pass;
+                    self.queue.push((nb, [0, 1, 2].map(|i| shift[i] + s[i])));
+                }
+            }
+        }
+        if weights.is_empty() {
+            weights.push((cell, 1.0));
+        } else {
+            weights.iter_mut().for_each(|(_, w)| *w /= total);
+        }
+        capped
+    }
+}
