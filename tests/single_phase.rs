@@ -115,12 +115,16 @@ fn timer(timers: &str, name: &str) -> f64 {
         .unwrap_or_else(|| panic!("no `{name}` row in\n{timers}"))
 }
 
+/// The indices of the columns `cols` of a track.
+fn columns(a: &Run, cols: &[&str]) -> Vec<usize> {
+    cols.iter()
+        .map(|c| a.names.iter().position(|n| n == c).unwrap())
+        .collect()
+}
+
 /// The largest difference of the columns `cols` between two tracks.
 fn max_diff(a: &Run, b: &Run, cols: &[&str]) -> f64 {
-    let idx: Vec<usize> = cols
-        .iter()
-        .map(|c| a.names.iter().position(|n| n == c).unwrap())
-        .collect();
+    let idx = columns(a, cols);
     a.track
         .iter()
         .zip(&b.track)
@@ -130,10 +134,7 @@ fn max_diff(a: &Run, b: &Run, cols: &[&str]) -> f64 {
 
 /// The largest absolute value of the columns `cols` of a track.
 fn max_abs(a: &Run, cols: &[&str]) -> f64 {
-    let idx: Vec<usize> = cols
-        .iter()
-        .map(|c| a.names.iter().position(|n| n == c).unwrap())
-        .collect();
+    let idx = columns(a, cols);
     a.track
         .iter()
         .flat_map(|r| idx.iter().map(move |&i| r[i].abs()))
