@@ -18,7 +18,7 @@ use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
 use super::timers::{Phase, Timers};
 use super::void_fraction::{
-    locate_periodic, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace,
+    self, locate_periodic, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace,
 };
 use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
 use crate::error::{Error, Result};
@@ -250,6 +250,15 @@ impl Coupling {
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
         }
         let topo = topology(case.mesh());
+        if props.void_fraction.name() == "overlap" && topo.boxes.is_none() {
+            return Err(Error::input(
+                "constant/couplingProperties",
+                "voidFractionModel",
+                "overlap needs a mesh of axis-aligned boxes (blockMesh hexahedra, graded or \
+                 not), and this mesh has other cells",
+                "select voidFractionModel divided or kernel",
+            ));
+        }
         let scene = super::preflight::scene(case, &props)?;
         for line in super::auto::choose(&scene, &mut props, is_3d(case.mesh())) {
             println!("{line}");
@@ -862,13 +871,30 @@ pub fn is_3d(mesh: &Mesh) -> bool {
 
 /// The void fraction models' view of the mesh: cells, faces and cyclic pairs.
 pub fn topology(mesh: &Mesh) -> MeshTopology {
+    let ni = mesh.n_internal_faces;
+    let internal = (0..ni).flat_map(|f| {
+        [mesh.owner[f], mesh.neighbour[f]]
+            .map(|c| (c as usize, mesh.face_centres[f], mesh.face_areas[f]))
+    });
+    let boundary = mesh.patches.iter().flat_map(|p| {
+        p.face_cells.iter().enumerate().map(|(i, &c)| {
+            let f = p.start + i;
+            (c as usize, mesh.face_centres[f], mesh.face_areas[f])
+        })
+    });
+    let boxes = void_fraction::cell_boxes(
+        mesh.cell_centres,
+        mesh.cell_volumes,
+        internal.chain(boundary),
+    );
     MeshTopology::new(
         mesh.cell_centres.to_vec(),
         mesh.cell_volumes.to_vec(),
-        &mesh.owner[..mesh.n_internal_faces],
+        &mesh.owner[..ni],
         mesh.neighbour,
     )
     .with_periodic(&periodic_faces(mesh))
+    .with_boxes(boxes)
 }
 
 /// The mesh's extent along `g` (the largest minus the smallest face-centre height).

@@ -51,20 +51,66 @@ pub struct Kernel {
 /// one cell of their participation volume (see [`Kernel::new`]).
 pub const PAIRWISE_CELLS: usize = 64;
 
-/// The lattice's amplitudes at distance `rho` (cells): linear in rho^2 between the table's
-/// distances (they are the lattice's, at integer rho^2: smooth, with zero slope at rho = 0 as
-/// the response of a displaced smooth blob), and beyond its last distance (8 cells) that row
-/// scaled as the steady 1 / rho.
-fn pair_amplitudes(rho: f64) -> [f64; 13] {
+/// The lattice's amplitudes `(a_k, b_k)` of the isotropic and the longitudinal part at
+/// distance `rho` (cells): linear in rho^2 between the table's distances (they are the
+/// lattice's, at integer rho^2: smooth, with zero slope at rho = 0 as the response of a
+/// displaced smooth blob), and beyond its last distance (8 cells) that row scaled as the
+/// steady 1 / rho of both parts of the Stokeslet.
+fn pair_amplitudes(rho: f64) -> ([f64; 13], [f64; 13]) {
     let rows = &lattice::RESPONSE;
     let last = rows[rows.len() - 1];
     if rho >= last.0 {
-        return last.2.map(|a| a * last.0 / rho);
+        let f = last.0 / rho;
+        return (last.2.map(|a| a * f), last.4.map(|b| b * f));
     }
     let i = rows.partition_point(|r| r.0 <= rho).max(1);
     let (lo, hi) = (rows[i - 1], rows[i]);
     let f = (rho * rho - lo.0 * lo.0) / (hi.0 * hi.0 - lo.0 * lo.0);
-    std::array::from_fn(|k| lo.2[k] + f * (hi.2[k] - lo.2[k]))
+    (
+        std::array::from_fn(|k| lo.2[k] + f * (hi.2[k] - lo.2[k])),
+        std::array::from_fn(|k| lo.4[k] + f * (hi.4[k] - lo.4[k])),
+    )
+}
+
+/// A mode's response tensor, symmetric: `[xx, yy, zz, xy, xz, yz]`.
+pub type Tensor = [f64; 6];
+
+/// `t` applied to `q`.
+pub fn apply(t: &Tensor, q: [f64; 3]) -> [f64; 3] {
+    [
+        t[0] * q[0] + t[3] * q[1] + t[4] * q[2],
+        t[3] * q[0] + t[1] * q[1] + t[5] * q[2],
+        t[4] * q[0] + t[5] * q[1] + t[2] * q[2],
+    ]
+}
+
+/// Adds `w (a delta + b e e)` for each mode to `out`, `e` the unit vector of `d` (no
+/// longitudinal part at `d = 0`, where b is 0).
+fn add_pair(out: &mut [Tensor; 13], w: f64, d: [f64; 3], h: f64) {
+    let r = norm(d);
+    let (a, b) = pair_amplitudes(r / h);
+    // Branch-free (the optimiser may evaluate both arms of a branch, and OpenFOAM traps a
+    // division by zero): at d = 0, e = 0.
+    let floor = 1e-12 * h;
+    let e = d.map(|c| c / r.max(floor));
+    let ee = [
+        e[0] * e[0],
+        e[1] * e[1],
+        e[2] * e[2],
+        e[0] * e[1],
+        e[0] * e[2],
+        e[1] * e[2],
+    ];
+    for k in 0..13 {
+        let (wa, wb) = (w * a[k], w * b[k]);
+        let t = &mut out[k];
+        for (i, eei) in ee.iter().enumerate() {
+            t[i] += wb * eei;
+        }
+        t[0] += wa;
+        t[1] += wa;
+        t[2] += wa;
+    }
 }
 
 /// The steady self-response of one cell, `kappa = 0.168487`: a steady force F raises its
@@ -116,15 +162,17 @@ impl Kernel {
         }
     }
 
-    /// The mode amplitudes `A_k(D)` of this kernel's response at itself displaced by `shift`
-    /// (m): `sum_c sum_c' w_c w_c' a_k(|x_c - x_c' + shift| / h)` of the lattice table, or for
-    /// a kernel responding as one cell, the table at `|shift| / sqrt(length2)`.
-    pub fn amplitudes(&self, shift: [f64; 3]) -> [f64; 13] {
+    /// The mode tensors `A_k(D)` of this kernel's response at itself displaced by `shift`
+    /// (m): `sum_c sum_c' w_c w_c' (a_k delta + b_k e e)(x_c - x_c' + shift)` of the lattice
+    /// table (`e` the unit offset, distances in units of h), or for a kernel responding as
+    /// one cell, the table at `shift / sqrt(length2)`.
+    pub fn amplitudes(&self, shift: [f64; 3]) -> [Tensor; 13] {
         let h = self.length2.sqrt();
+        let mut out = [[0.0; 6]; 13];
         if self.cells.is_empty() {
-            return pair_amplitudes(norm(shift) / h);
+            add_pair(&mut out, 1.0, shift, h);
+            return out;
         }
-        let mut out = [0.0; 13];
         for (xa, wa) in &self.cells {
             for (xb, wb) in &self.cells {
                 let d = [
@@ -132,25 +180,30 @@ impl Kernel {
                     xa[1] - xb[1] + shift[1],
                     xa[2] - xb[2] + shift[2],
                 ];
-                let a = pair_amplitudes(norm(d) / h);
-                for k in 0..13 {
-                    out[k] += wa * wb * a[k];
-                }
+                add_pair(&mut out, wa * wb, d, h);
             }
         }
         out
     }
 
-    /// The steady response, 1/m: a steady force F raises the kernel velocity by this times
-    /// `F / mu`.
+    /// The steady response, 1/m, averaged over the directions of the force: a steady force
+    /// F raises the kernel velocity along it by this times `F / mu` (the exact value along
+    /// a given direction is [`Kernel::steady_tensor`]'s).
     pub fn steady_coefficient(&self) -> f64 {
-        let s: f64 = self
-            .amplitudes([0.0; 3])
-            .iter()
-            .zip(&lattice::BETA)
-            .map(|(a, b)| a * b)
-            .sum();
-        s * self.length2 / self.volume
+        let t = self.steady_tensor([0.0; 3]);
+        (t[0] + t[1] + t[2]) / 3.0
+    }
+
+    /// The steady response tensor at itself displaced by `shift`, 1/m (see
+    /// [`Kernel::steady_coefficient`]).
+    pub fn steady_tensor(&self, shift: [f64; 3]) -> Tensor {
+        let mut s = [0.0; 6];
+        for (t, b) in self.amplitudes(shift).iter().zip(&lattice::BETA) {
+            for i in 0..6 {
+                s[i] += t[i] * b;
+            }
+        }
+        s.map(|c| c * self.length2 / self.volume)
     }
 }
 
@@ -316,16 +369,42 @@ mod tests {
     /// The table's amplitudes are linear in rho^2 between its rows and fall as 1 / rho beyond it.
     #[test]
     fn pair_amplitudes_interpolate() {
-        let a1 = pair_amplitudes(1.0);
+        let (a1, b1) = pair_amplitudes(1.0);
         assert_eq!(a1, lattice::RESPONSE[1].2);
-        let mid = pair_amplitudes(1.2);
+        assert_eq!(b1, lattice::RESPONSE[1].4);
+        let (mid, _) = pair_amplitudes(1.2);
         for k in 0..13 {
             let (lo, hi) = (lattice::RESPONSE[1].2[k], lattice::RESPONSE[2].2[k]);
             let r2 = lattice::RESPONSE[2].0.powi(2);
             assert!((mid[k] - (lo + (hi - lo) * 0.44 / (r2 - 1.0))).abs() <= 1e-12);
         }
-        let far = pair_amplitudes(16.0);
-        let last = lattice::RESPONSE[lattice::RESPONSE.len() - 1].2;
-        assert!((far[5] - last[5] / 2.0).abs() <= 1e-15);
+        let (far, farb) = pair_amplitudes(16.0);
+        let last = lattice::RESPONSE[lattice::RESPONSE.len() - 1];
+        assert!((far[5] - last.2[5] / 2.0).abs() <= 1e-15);
+        assert!((farb[5] - last.4[5] / 2.0).abs() <= 1e-15);
+    }
+
+    /// Far from a kernel the steady response is the Stokeslet's: along the offset
+    /// (A + B) 1.5 times the shell average (A + B / 3), across it (A) 0.75 times, and no
+    /// cross term along the axes; the mean over directions stays the shell average.
+    #[test]
+    fn steady_response_is_the_stokeslet_tensor() {
+        let h = 0.01;
+        let topo = lattice(1, h);
+        let one = Kernel::new(&topo, topo.centres[0], &[(0, 1.0)]);
+        let rho = 12.0;
+        let along = one.steady_tensor([0.0, 0.0, rho * h]);
+        let stokes = 1.0 / (8.0 * std::f64::consts::PI * rho * h);
+        assert!((along[2] / (2.0 * stokes) - 1.0).abs() < 0.06, "{along:?}");
+        assert!((along[0] / stokes - 1.0).abs() < 0.06, "{along:?}");
+        assert!(along[3].abs() + along[4].abs() + along[5].abs() < 1e-12 * along[2]);
+        let mean = (along[0] + along[1] + along[2]) / 3.0;
+        assert!(
+            (mean / (4.0 / 3.0 * stokes) - 1.0).abs() < 0.03,
+            "{mean} {stokes}"
+        );
+        // a diagonal offset: the cross term is B / 2
+        let diag = one.steady_tensor([rho * h / 2f64.sqrt(), rho * h / 2f64.sqrt(), 0.0]);
+        assert!((diag[3] / (0.5 * stokes) - 1.0).abs() < 0.1, "{diag:?}");
     }
 }

@@ -7,10 +7,11 @@
 //! discrete Green's function of Horwitz et al. 2020): the lattice impulse response of the
 //! kernel ([`super::Kernel`]) as 13 exponential modes, so each particle keeps 13 vector states
 //! instead of its history. Each mode sits where its impulses were fed in (impulse-weighted),
-//! carried along by the undisturbed flow; a kernel now at distance `d` from it sees it
-//! weighted by `exp(-d^2 / (2 h^2 (1/6 + 2 beta)))`, the overlap of a cell's worth (variance
-//! h^2/6 per axis) with a disturbance that has spread for `beta h^2 / nu`: a particle that
-//! slips away from its wake leaves its disturbance behind (the finite-Re_p, Oseen-like part).
+//! carried along by the undisturbed flow; a kernel now displaced by `D` from it sees it
+//! through the lattice's response tensor at `D` (`A delta + B e e`, the Stokeslet's form:
+//! along the force 1.5 times the shell average far away), so a particle that slips away from
+//! its wake leaves its disturbance behind (the finite-Re_p, Oseen-like part) but still feels
+//! the part of it that lies along its path.
 //! Derivation, constants and their checks: docs/coupling.md.
 //!
 //! Bound: a self-induced disturbance can at most approach the particle's slip against the
@@ -23,7 +24,7 @@
 use std::collections::HashMap;
 
 use super::lattice::BETA;
-use super::{FluidVelocityModel, Kernel, Sample};
+use super::{apply, FluidVelocityModel, Kernel, Sample};
 
 /// Largest correction relative to the cell slip `|u_cell - v_p|` (see the module's text).
 const MAX_RATIO: f64 = 3.0;
@@ -66,8 +67,9 @@ impl FluidVelocityModel for Undisturbed {
         for p in packets {
             let a = k.amplitudes(std::array::from_fn(|d| k.centre[d] - p.x[d]));
             for (q, a) in p.q.iter().zip(&a) {
+                let v = apply(a, *q);
                 for d in 0..3 {
-                    u[d] += a * q[d];
+                    u[d] += v[d];
                 }
             }
         }

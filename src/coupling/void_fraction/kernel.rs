@@ -101,7 +101,7 @@ pub struct Kernel {
 
 /// The shifts of a cell centre's periodic images: 0 and the distinct sums of up to three of
 /// `translations` (both directions of each cyclic pair are in the list).
-fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
+pub(super) fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let scale: f64 = translations
         .iter()
         .map(|t| t.iter().map(|x| x * x).sum::<f64>())

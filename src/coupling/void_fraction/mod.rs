@@ -27,6 +27,7 @@ mod centre;
 mod divided;
 mod flood_fill;
 mod kernel;
+mod overlap;
 mod porous_sphere;
 #[cfg(test)]
 mod test_mesh;
@@ -35,6 +36,7 @@ pub use centre::Centre;
 pub use divided::Divided;
 pub(crate) use flood_fill::FloodFill;
 pub use kernel::{Kernel, KernelShape};
+pub use overlap::Overlap;
 pub use porous_sphere::PorousSphere;
 
 use std::f64::consts::PI;
@@ -61,6 +63,9 @@ pub struct MeshTopology {
     /// pair): a point that leaves through one patch of a pair is at `point + translation`
     /// inside the mesh.
     pub translations: Vec<[f64; 3]>,
+    /// Each cell's axis-aligned box `[lo, hi]`, where every cell of the mesh is one (see
+    /// [`cell_boxes`]); the overlap model needs them.
+    pub boxes: Option<Vec<[[f64; 3]; 2]>>,
 }
 
 /// A face of a translational cyclic pair seen from one side: `cell` at this side, `across`
@@ -131,7 +136,17 @@ impl MeshTopology {
             periodic_offsets: vec![0; n + 1],
             periodic: Vec::new(),
             translations: Vec::new(),
+            boxes: None,
         }
+    }
+
+    /// The topology with the cells' boxes (`None`: not a mesh of axis-aligned boxes).
+    pub fn with_boxes(mut self, boxes: Option<Vec<[[f64; 3]; 2]>>) -> Self {
+        if let Some(b) = &boxes {
+            assert_eq!(b.len(), self.n_cells(), "one box per cell");
+        }
+        self.boxes = boxes;
+        self
     }
 
     /// The topology with the faces of translational cyclic patches, each seen from both
@@ -190,6 +205,46 @@ impl MeshTopology {
     pub fn periodic_neighbours(&self, c: usize) -> &[(usize, [f64; 3])] {
         &self.periodic[self.periodic_offsets[c]..self.periodic_offsets[c + 1]]
     }
+}
+
+/// The cells' axis-aligned boxes from their faces, or `None` if some cell is not one: each
+/// face `(cell, centre, area vector)` bounds its cell along the axis of its normal (every
+/// normal must be within 1e-6 of an axis), and the box's volume must be the cell's to 1e-6.
+/// A cell without faces along an axis (a 2-D mesh's empty direction, whose faces the finite
+/// volume patches leave out) gets the extent `V / (extent of the other two)` there, centred.
+pub fn cell_boxes(
+    centres: &[[f64; 3]],
+    volumes: &[f64],
+    faces: impl Iterator<Item = (usize, [f64; 3], [f64; 3])>,
+) -> Option<Vec<[[f64; 3]; 2]>> {
+    let n = centres.len();
+    let mut boxes = vec![[[f64::INFINITY; 3], [f64::NEG_INFINITY; 3]]; n];
+    for (c, x, sf) in faces {
+        let mag = (sf[0] * sf[0] + sf[1] * sf[1] + sf[2] * sf[2]).sqrt();
+        if mag == 0.0 {
+            continue;
+        }
+        let a = (0..3).find(|&a| sf[a].abs() >= (1.0 - 1e-6) * mag)?;
+        let b = boxes.get_mut(c)?;
+        b[0][a] = b[0][a].min(x[a]);
+        b[1][a] = b[1][a].max(x[a]);
+    }
+    for ((b, x), &v) in boxes.iter_mut().zip(centres).zip(volumes) {
+        let known: Vec<usize> = (0..3).filter(|&a| b[1][a] > b[0][a]).collect();
+        if known.len() == 2 {
+            let a = (0..3).find(|a| !known.contains(a))?;
+            let ext = v / ((b[1][known[0]] - b[0][known[0]]) * (b[1][known[1]] - b[0][known[1]]));
+            b[0][a] = x[a] - 0.5 * ext;
+            b[1][a] = x[a] + 0.5 * ext;
+        } else if known.len() != 3 {
+            return None;
+        }
+        let vol: f64 = (0..3).map(|a| b[1][a] - b[0][a]).product();
+        if (vol - v).abs() > 1e-6 * v {
+            return None;
+        }
+    }
+    Some(boxes)
 }
 
 /// The cell holding `p`, or, if `p` is outside the mesh, holding its periodic image: `p`
@@ -389,7 +444,14 @@ impl Default for VoidFractionProps {
 }
 
 /// The names [`new_model`] accepts.
-pub const MODEL_NAMES: &[&str] = &["centre", "divided", "porousSphere", "bigParticle", "kernel"];
+pub const MODEL_NAMES: &[&str] = &[
+    "centre",
+    "divided",
+    "porousSphere",
+    "bigParticle",
+    "kernel",
+    "overlap",
+];
 
 /// Why a porosity model cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -448,6 +510,7 @@ pub fn new_model(
             Box::new(PorousSphere::new(props.a, props.max_cells_per_particle))
         }
         "kernel" => Box::new(Kernel::new(props.shape, props.max_cells_per_particle)),
+        "overlap" => Box::new(Overlap::new(props.max_cells_per_particle)),
         _ => {
             return Err(VoidFractionError::UnknownModel {
                 name: name.to_string(),

@@ -75,6 +75,18 @@ impl BoxMesh {
 
     /// Centres, volumes and the internal faces in OpenFOAM's order (by owner, then by
     /// neighbour, owner < neighbour).
+    /// The cells' boxes, as [`super::MeshTopology::with_boxes`] takes them.
+    pub fn boxes(&self) -> Option<Vec<[[f64; 3]; 2]>> {
+        Some(
+            (0..self.n_cells())
+                .map(|c| {
+                    let (lo, hi) = self.cell_box(c);
+                    [lo, hi]
+                })
+                .collect(),
+        )
+    }
+
     pub fn topology(&self) -> MeshTopology {
         let [nx, ny, nz] = self.n();
         let (mut centres, mut volumes) = (Vec::new(), Vec::new());
