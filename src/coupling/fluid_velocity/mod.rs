@@ -42,9 +42,11 @@ pub struct Kernel {
     /// The weighted centre `sum_c w_c x_c` of the kernel cells, m (periodic images taken
     /// next to the particle).
     pub centre: [f64; 3],
-    /// The kernel's cells (centre, weight), summed pair by pair; empty for a kernel of more
-    /// than [`PAIRWISE_CELLS`] cells, which responds as one cell.
-    cells: Vec<([f64; 3], f64)>,
+    /// The kernel's pair offsets `x_c - x_c'` with their summed weights `w_c w_c'` (pairs
+    /// with the same offset to 1e-9 of the cell size merged: 27 offsets for the 64 pairs of
+    /// a 2^3 block); empty for a kernel of more than [`PAIRWISE_CELLS`] cells, which responds
+    /// as one cell.
+    pairs: Vec<([f64; 3], f64)>,
 }
 
 /// Largest kernel (cells) whose response is summed pair by pair; larger kernels respond as
@@ -150,15 +152,16 @@ impl Kernel {
                 length2: steady * volume / kappa(),
                 volume,
                 centre,
-                cells: Vec::new(),
+                pairs: Vec::new(),
             };
         }
         let volume: f64 = weights.iter().map(|&(c, w)| w * topo.volumes[c]).sum();
+        let length2 = volume.powf(2.0 / 3.0);
         Kernel {
-            length2: volume.powf(2.0 / 3.0),
+            length2,
             volume,
             centre,
-            cells,
+            pairs: pair_offsets(&cells, 1e-9 * length2.sqrt()),
         }
     }
 
@@ -169,19 +172,12 @@ impl Kernel {
     pub fn amplitudes(&self, shift: [f64; 3]) -> [Tensor; 13] {
         let h = self.length2.sqrt();
         let mut out = [[0.0; 6]; 13];
-        if self.cells.is_empty() {
+        if self.pairs.is_empty() {
             add_pair(&mut out, 1.0, shift, h);
             return out;
         }
-        for (xa, wa) in &self.cells {
-            for (xb, wb) in &self.cells {
-                let d = [
-                    xa[0] - xb[0] + shift[0],
-                    xa[1] - xb[1] + shift[1],
-                    xa[2] - xb[2] + shift[2],
-                ];
-                add_pair(&mut out, wa * wb, d, h);
-            }
+        for (d, w) in &self.pairs {
+            add_pair(&mut out, *w, [0, 1, 2].map(|i| d[i] + shift[i]), h);
         }
         out
     }
@@ -205,6 +201,27 @@ impl Kernel {
         }
         s.map(|c| c * self.length2 / self.volume)
     }
+}
+
+/// The offsets `x_a - x_b` of all pairs of `cells` with their weights `w_a w_b`, pairs
+/// whose offsets agree to `tol` in every component merged (their weights summed).
+fn pair_offsets(cells: &[([f64; 3], f64)], tol: f64) -> Vec<([f64; 3], f64)> {
+    let mut pairs: Vec<([i64; 3], [f64; 3], f64)> = Vec::with_capacity(cells.len() * cells.len());
+    for (xa, wa) in cells {
+        for (xb, wb) in cells {
+            let d = [0, 1, 2].map(|i| xa[i] - xb[i]);
+            pairs.push((d.map(|c| (c / tol).round() as i64), d, wa * wb));
+        }
+    }
+    pairs.sort_by(|a, b| a.0.cmp(&b.0));
+    let mut out: Vec<([i64; 3], [f64; 3], f64)> = Vec::new();
+    for p in pairs {
+        match out.last_mut() {
+            Some(last) if last.0 == p.0 => last.2 += p.2,
+            _ => out.push(p),
+        }
+    }
+    out.into_iter().map(|(_, d, w)| (d, w)).collect()
 }
 
 fn norm(a: [f64; 3]) -> f64 {
@@ -382,6 +399,41 @@ mod tests {
         let last = lattice::RESPONSE[lattice::RESPONSE.len() - 1];
         assert!((far[5] - last.2[5] / 2.0).abs() <= 1e-15);
         assert!((farb[5] - last.4[5] / 2.0).abs() <= 1e-15);
+    }
+
+    /// A 2^3 block with unequal weights: 27 merged offsets, and the merged sum equals the
+    /// pair-by-pair sum to rounding at any displacement.
+    #[test]
+    fn merged_pairs_equal_the_pair_sum() {
+        let h = 0.01;
+        let topo = lattice(3, h);
+        let block = [0, 1, 3, 4, 9, 10, 12, 13];
+        let w: Vec<(usize, f64)> = block
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| (c, (1.0 + i as f64) / 36.0))
+            .collect();
+        let k = Kernel::new(&topo, [0.01, 0.01, 0.01], &w);
+        assert_eq!(k.pairs.len(), 27);
+        for shift in [[0.0; 3], [0.003, -0.02, 0.041]] {
+            let mut direct = [[0.0; 6]; 13];
+            for &(a, wa) in &w {
+                for &(b, wb) in &w {
+                    let (xa, xb) = (topo.centres[a], topo.centres[b]);
+                    add_pair(
+                        &mut direct,
+                        wa * wb,
+                        [0, 1, 2].map(|i| xa[i] - xb[i] + shift[i]),
+                        h,
+                    );
+                }
+            }
+            let merged = k.amplitudes(shift);
+            let scale = direct.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (a, b) in merged.iter().flatten().zip(direct.iter().flatten()) {
+                assert!((a - b).abs() <= 1e-14 * scale, "{a} {b} {scale}");
+            }
+        }
     }
 
     /// Far from a kernel the steady response is the Stokeslet's: along the offset
