@@ -213,7 +213,7 @@ fn pair_offsets(cells: &[([f64; 3], f64)], tol: f64) -> Vec<([f64; 3], f64)> {
             pairs.push((d.map(|c| (c / tol).round() as i64), d, wa * wb));
         }
     }
-    pairs.sort_by(|a, b| a.0.cmp(&b.0));
+    pairs.sort_by_key(|a| a.0);
     let mut out: Vec<([i64; 3], [f64; 3], f64)> = Vec::new();
     for p in pairs {
         match out.last_mut() {
