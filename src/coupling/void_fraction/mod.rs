@@ -539,6 +539,49 @@ mod tests {
     use super::test_mesh::{BoxMesh, Rng};
     use super::*;
 
+    /// The faces of one box cell `[lo, hi]` as `cell_boxes` takes them (cell, centre, Sf),
+    /// without the faces normal to the axes in `skip` (a 2-D mesh's empty direction).
+    fn box_faces(
+        c: usize,
+        lo: [f64; 3],
+        hi: [f64; 3],
+        skip: &[usize],
+    ) -> Vec<(usize, [f64; 3], [f64; 3])> {
+        let mid = [0, 1, 2].map(|a| 0.5 * (lo[a] + hi[a]));
+        let mut faces = Vec::new();
+        for a in (0..3).filter(|a| !skip.contains(a)) {
+            let area: f64 = (0..3).filter(|&b| b != a).map(|b| hi[b] - lo[b]).product();
+            for (x, sign) in [(lo[a], -1.0), (hi[a], 1.0)] {
+                let mut centre = mid;
+                centre[a] = x;
+                let mut sf = [0.0; 3];
+                sf[a] = sign * area;
+                faces.push((c, centre, sf));
+            }
+        }
+        faces
+    }
+
+    /// Boxes from faces: exact for box cells; the missing extent of a 2-D cell from its
+    /// volume; `None` for a tilted face or a volume that is not the box's.
+    #[test]
+    fn cell_boxes_from_faces() {
+        let (lo, hi) = ([0.0, 1.0, 2.0], [0.5, 1.25, 3.0]);
+        let v = 0.5 * 0.25;
+        let mid = [0.25, 1.125, 2.5];
+        let b = cell_boxes(&[mid], &[v], box_faces(0, lo, hi, &[]).into_iter()).unwrap();
+        assert_eq!(b, vec![[lo, hi]]);
+        let b2 = cell_boxes(&[mid], &[v], box_faces(0, lo, hi, &[2]).into_iter()).unwrap();
+        assert!((b2[0][0][2] - 2.0).abs() < 1e-15 && (b2[0][1][2] - 3.0).abs() < 1e-15);
+        let mut tilted = box_faces(0, lo, hi, &[]);
+        tilted[0].2 = [-0.1, 0.01, 0.0];
+        assert_eq!(cell_boxes(&[mid], &[v], tilted.into_iter()), None);
+        assert_eq!(
+            cell_boxes(&[mid], &[1.1 * v], box_faces(0, lo, hi, &[]).into_iter()),
+            None
+        );
+    }
+
     #[test]
     fn topology_lists_face_neighbours() {
         let mesh = BoxMesh::uniform([3, 4, 5], [0.0; 3], [1.0, 2.0, 3.0]);
