@@ -1,14 +1,26 @@
-//! damBreak: the upstream interFoam case, copied unchanged (only `application` changed),
-//! run by cfdemSolverVOF and by interFoam to 1 s; alpha.water compared at every write time.
+//! damBreak: the upstream interFoam case, copied unchanged (only `application` changed, and
+//! `writePrecision 17` so that the comparison sees round-off rather than the 6 digits of
+//! the upstream case), run by cfdemSolverVOF and by interFoam to 1 s; alpha.water compared
+//! at every write time.
 //!
-//! Tolerances are the issue's: for scale, interFoam against itself with nLimiterIter 3
-//! instead of 5 differs by 7e-5 at 0.2 s and 2.5e-2 through 1 s, so a solver that is
-//! interFoam's algorithm must stay below both.
+//! Tolerances. Our VOF is interFoam's algorithm evaluated in another order, so up to 0.2 s
+//! the fields differ by round-off only: measured 1e-16 (mean |d alpha|, V-weighted). The
+//! bar up to 0.2 s is 1e-12: four orders above round-off, seven below the smallest
+//! algorithmic change we know of: interFoam against itself with nLimiterIter 3 instead of 5
+//! differs by 7e-5 at 0.2 s (`limiter_iterations_are_seen` runs exactly that and requires the
+//! check to fail). After 0.2 s the splash is chaotic and round-off grows to 3e-5 at 1 s
+//! (measured; the nLimiterIter change: 2.5e-2), so the bar through 1 s is 1e-3.
 
 mod common;
 
 use cfdem_vof::post::check::TolSpec;
 use common::*;
+
+/// The parity bar up to 0.2 s: mean |d alpha| <= 1e-12 at every write time.
+const EARLY: TolSpec = TolSpec {
+    tol: 1e-12,
+    t_max: Some(0.2),
+};
 
 #[test]
 fn dam_break_matches_interfoam() {
@@ -25,12 +37,9 @@ fn dam_break_matches_interfoam() {
     );
 
     let checks = [
+        cmp.check_mean(EARLY),
         cmp.check_mean(TolSpec {
-            tol: 1e-4,
-            t_max: Some(0.2),
-        }),
-        cmp.check_mean(TolSpec {
-            tol: 3e-2,
+            tol: 1e-3,
             t_max: None,
         }),
         cmp.check_volume(TolSpec {
@@ -63,7 +72,7 @@ fn dam_break_matches_interfoam() {
 }
 
 /// The alpha controls of fvSolution and the phirb scheme, each variant against interFoam
-/// with the same settings, to 0.2 s: mean |d alpha| <= 1e-4 at every write time.
+/// with the same settings, to 0.2 s: mean |d alpha| <= 1e-12 at every write time.
 #[test]
 fn dam_break_alpha_controls_match_interfoam() {
     let variants: &[(&str, &[Edit])] = &[
@@ -114,15 +123,35 @@ fn dam_break_alpha_controls_match_interfoam() {
         }
         let cmp = run_against_interfoam(&ours, &reference);
         assert_eq!(cmp.rows.len(), 5, "{name}: write times 0 ... 0.2");
-        let mean = cmp.check_mean(TolSpec {
-            tol: 1e-4,
-            t_max: None,
-        });
+        let mean = cmp.check_mean(EARLY);
         let vol = cmp.check_volume(TolSpec {
-            tol: 1e-3,
+            tol: 1e-12,
             t_max: None,
         });
         println!("{name}:\n  {mean}\n  {vol}");
         assert!(mean.passed() && vol.passed(), "{name}");
     }
+}
+
+/// The parity check is able to fail: interFoam with nLimiterIter 3 (its limiter stopped two
+/// iterations early, a 7e-5 change at 0.2 s) against our run with the case's 5 must fail the
+/// 1e-12 bar up to 0.2 s, by more than 1e-6.
+#[test]
+fn limiter_iterations_are_seen() {
+    let tmp = tempfile::tempdir().unwrap();
+    let ours = tmp.path().join("ours");
+    let reference = tmp.path().join("interFoam");
+    upstream_dam_break(&ours);
+    set_entry(&ours.join("system/controlDict"), "endTime", "0.2");
+    let cmp = run_against_interfoam_with(&ours, &reference, &LIMITER_3_VANLEER[..1]);
+    let mean = cmp.check_mean(EARLY);
+    println!(
+        "{}\nnLimiterIter 5 (ours) vs 3 (interFoam): {mean}",
+        cmp.table()
+    );
+    assert!(
+        !mean.passed(),
+        "the parity check must see the limiter change"
+    );
+    assert!(mean.measured > 1e-6, "{mean}");
 }

@@ -10,8 +10,12 @@
 //! (its direction: the drag, the only force without gravity), `u_cell = Uf - Us` and `Us`.
 
 use super::case::Case;
+use super::check::Check;
+use super::report::out;
 use super::settling::Track;
 use super::{Error, Result};
+use std::io::Write;
+use std::path::PathBuf;
 
 /// The disturbance at one write time, along the drag direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -82,4 +86,62 @@ pub fn analyse(case: &Case, track: &Track, tol_t: f64) -> Result<Vec<Disturbance
         });
     }
     Ok(rows)
+}
+
+/// The settings of `foamCompare disturbance` (its `--help` describes each).
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// The case (fields U, voidfraction, V; the track postProcessing/particles/0/particleTrack.dat).
+    pub case: PathBuf,
+    /// Check the write times from this one on.
+    pub from: f64,
+    /// Largest accepted |model / measured - 1| over the checked write times.
+    pub tol: f64,
+    /// Name of the check (CHECK disturbance[NAME]).
+    pub name: String,
+}
+
+/// The self-disturbance check of `a`, the report written to `w`.
+pub fn run(a: &Options, wr: &mut dyn Write) -> Result<Vec<Check>> {
+    let case = Case::open(&a.case)?;
+    let track = super::settling::read_track(
+        &a.case.join("postProcessing/particles/0/particleTrack.dat"),
+        None,
+    )?;
+    let rows = analyse(&case, &track, 1e-9)?;
+    out!(wr, "foamCompare disturbance: {}", a.case.display());
+    out!(wr, "# t mean u_cell measured model model/measured F");
+    let mut worst: f64 = 0.0;
+    let mut n = 0;
+    for r in &rows {
+        let ratio = r.model / r.measured;
+        out!(
+            wr,
+            "{:.6} {:.9e} {:.9e} {:.9e} {:.9e} {:.6} {:.6e}",
+            r.t,
+            r.mean,
+            r.u_cell,
+            r.measured,
+            r.model,
+            ratio,
+            r.force
+        );
+        if r.t >= a.from - 1e-12 {
+            n += 1;
+            worst = worst.max(if ratio.is_finite() {
+                (ratio - 1.0).abs()
+            } else {
+                f64::INFINITY
+            });
+        }
+    }
+    let note =
+        (n == 0).then(|| format!("no write time from t = {} on with a track sample", a.from));
+    Ok(vec![Check {
+        name: format!("disturbance[{},t>={}]", a.name, a.from),
+        measured: if n == 0 { f64::INFINITY } else { worst },
+        reference: 0.0,
+        tol: a.tol,
+        note,
+    }])
 }

@@ -3,8 +3,9 @@
 use super::case::{match_times, Case, CellGeometry, TimeDir};
 use super::check::{Check, TolSpec};
 use super::error::{Error, Result};
+use super::report::out;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// Comparison of one write time.
 #[derive(Debug, Clone, PartialEq)]
@@ -277,6 +278,90 @@ impl FieldStats {
             self.max_ref,
         ]
     }
+}
+
+// ---------------------------------------------------------------------------------------
+// The report of `foamCompare fields`
+// ---------------------------------------------------------------------------------------
+
+/// The settings of `foamCompare fields` (its `--help` describes each).
+#[derive(Debug, Clone)]
+pub struct Options {
+    /// The case checked (its 0/V and 0/C give the mesh).
+    pub case: PathBuf,
+    /// The reference case, run on the same mesh.
+    pub reference: PathBuf,
+    /// The scalar field compared.
+    pub field: String,
+    /// Write the per-time table to this CSV file.
+    pub csv: Option<PathBuf>,
+    /// Check the worst volume-weighted mean |a-b| over write times t <= TMAX (all times if
+    /// no TMAX) against TOL. Repeatable.
+    pub check_mean: Vec<TolSpec>,
+    /// Check the worst relative difference of sum(a V) between the runs.
+    pub check_volume: Vec<TolSpec>,
+    /// Check how far the case's values leave [0, 1]: max(-min, max-1, 0).
+    pub check_bounds: Vec<TolSpec>,
+    /// Check how far the case's values leave the reference's [min, max] at the same time:
+    /// max(min_ref - min_case, max_case - max_ref, 0).
+    pub check_bounds_vs_ref: Vec<TolSpec>,
+    /// Check the relative change of the case's sum(a V) from its first write time.
+    pub check_conservation: Vec<TolSpec>,
+}
+
+/// Compares the field of the two cases of `a`, the report written to `w`.
+pub fn run(a: &Options, wr: &mut dyn std::io::Write) -> Result<Vec<Check>> {
+    let case = Case::open(&a.case)?;
+    let reference = Case::open(&a.reference)?;
+    let geometry = case.geometry()?;
+    let cmp = compare_cases(&case, &reference, &a.field, &geometry)?;
+    out!(
+        wr,
+        "foamCompare fields: {} vs reference {}, field {}, {} cells, {} common write times",
+        a.case.display(),
+        a.reference.display(),
+        a.field,
+        cmp.n_cells,
+        cmp.rows.len()
+    );
+    for (what, times) in [("case", &cmp.only_case), ("reference", &cmp.only_ref)] {
+        if !times.is_empty() {
+            let names: Vec<&str> = times.iter().map(|t| t.name.as_str()).collect();
+            eprintln!(
+                "warning: write times of the {what} only: {}",
+                names.join(" ")
+            );
+        }
+    }
+    out!(wr, "{}", cmp.table().trim_end());
+    let excursion = |mn: f64, mx: f64| (-mn).max(mx - 1.0).max(0.0);
+    let worst = |f: &dyn Fn(&FieldStats) -> f64| cmp.rows.iter().map(f).fold(0.0, f64::max);
+    out!(
+        wr,
+        "INFO {}.excursion_out_of_[0,1] case={:.6e} reference={:.6e} (worst over the write times)",
+        a.field,
+        worst(&|r| excursion(r.min_case, r.max_case)),
+        worst(&|r| excursion(r.min_ref, r.max_ref))
+    );
+    if let Some(csv) = &a.csv {
+        cmp.write_csv(csv)?;
+        out!(wr, "wrote {}", csv.display());
+    }
+    let mut checks = Vec::new();
+    checks.extend(a.check_mean.iter().map(|&s| cmp.check_mean(s)));
+    checks.extend(a.check_volume.iter().map(|&s| cmp.check_volume(s)));
+    checks.extend(a.check_bounds.iter().map(|&s| cmp.check_bounds(s)));
+    checks.extend(
+        a.check_bounds_vs_ref
+            .iter()
+            .map(|&s| cmp.check_bounds_vs_ref(s)),
+    );
+    checks.extend(
+        a.check_conservation
+            .iter()
+            .map(|&s| cmp.check_conservation(s)),
+    );
+    Ok(checks)
 }
 
 #[cfg(test)]

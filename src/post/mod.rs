@@ -8,6 +8,7 @@
 
 pub mod case;
 pub mod check;
+pub mod dictionary;
 pub mod disturbance;
 pub mod ergun;
 pub mod error;
@@ -16,6 +17,7 @@ pub mod front;
 pub mod metrics;
 pub mod plot;
 pub mod pouring;
+pub mod report;
 pub mod settling;
 
 pub use error::{Error, Result};

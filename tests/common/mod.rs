@@ -140,13 +140,29 @@ pub fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 /// Copies the prepared case `ours` to `reference`, runs the copy with interFoam and `ours`
-/// with cfdemSolverVOF, and compares their alpha.water at every write time.
+/// with cfdemSolverVOF, and compares their alpha.water at every write time. Both write
+/// with `writePrecision 17` (the comparison sees round-off, not the 6 digits of upstream
+/// cases).
 pub fn run_against_interfoam(
     ours: &Path,
     reference: &Path,
 ) -> cfdem_vof::post::metrics::FieldComparison {
+    run_against_interfoam_with(ours, reference, &[])
+}
+
+/// [`run_against_interfoam`] with `reference_edits` applied to interFoam's copy only: a
+/// deliberately different algorithm, to show that a check fails on it.
+pub fn run_against_interfoam_with(
+    ours: &Path,
+    reference: &Path,
+    reference_edits: &[Edit],
+) -> cfdem_vof::post::metrics::FieldComparison {
     use cfdem_vof::post::case::Case;
+    set_entry(&ours.join("system/controlDict"), "writePrecision", "17");
     copy_dir(ours, reference);
+    for (file, from, to) in reference_edits {
+        edit(reference, file, from, to);
+    }
     set_application(reference, "interFoam");
     set_application(ours, "cfdemSolverVOF");
     run_ok(reference, "interFoam", &[]);

@@ -23,13 +23,16 @@
 //! * **height** = the first such position going up the wall columns, measured from the
 //!   floor, 0 if the lowest cell is dry, the largest over the columns.
 
+mod report;
+pub use report::*;
+
 use super::case::{Case, CellGeometry, TimeDir};
 use super::error::{Error, Result};
 use std::fmt::Write as _;
 use std::path::Path;
 
 /// A coordinate axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Axis {
     /// x
     X,
@@ -67,6 +70,18 @@ impl Axis {
     /// `"x"`, `"y"` or `"z"`.
     pub fn name(self) -> &'static str {
         ["x", "y", "z"][self.index()]
+    }
+}
+
+impl std::str::FromStr for Axis {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "x" => Ok(Axis::X),
+            "y" => Ok(Axis::Y),
+            "z" => Ok(Axis::Z),
+            _ => Err(Error::Invalid(format!("`{s}` is not an axis: x, y or z"))),
+        }
     }
 }
 

@@ -24,6 +24,9 @@
 //!   `dp = a U + b U^2` (Ergun's form) solved for `dp = W` ([`umf_from_fit`]). Reference: Wen & Yu (1966),
 //!   `Re_mf = sqrt(33.7^2 + 0.0408 Ar) - 33.7`, `Ar = d^3 rho_f (rho_p - rho_f) g / mu^2`.
 
+mod report;
+pub use report::*;
+
 use super::case::{Case, CellGeometry, TimeDir};
 use super::error::{Error, Result};
 use super::foamfile;
