@@ -56,6 +56,9 @@ pub enum Error {
     /// The data read are inconsistent (sizes differ, no common times, ...).
     #[error("{0}")]
     Invalid(String),
+    /// Drawing into a plot failed (reported as an [`Error::Plot`] naming the file).
+    #[error("{0}")]
+    Draw(String),
     /// Drawing or writing a plot failed.
     #[error("plot {path}: {msg}")]
     Plot {

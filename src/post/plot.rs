@@ -217,7 +217,7 @@ pub fn plot_front(path: &Path, plot: &FrontPlot) -> Result<()> {
 fn draw_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     p: &Panel,
-) -> std::result::Result<(), String> {
+) -> Result<()> {
     let all = p
         .lines
         .iter()
@@ -292,8 +292,8 @@ fn draw_panel(
 }
 
 /// A drawing error as text.
-pub(crate) fn erase(e: impl std::fmt::Display) -> String {
-    e.to_string()
+pub(crate) fn erase(e: impl std::fmt::Display) -> Error {
+    Error::Draw(e.to_string())
 }
 
 // ---------------------------------------------------------------------------------------
@@ -328,7 +328,7 @@ pub fn panel<'a, 'b>(
     t: std::ops::Range<f64>,
     y: std::ops::Range<f64>,
     y_desc: &str,
-) -> std::result::Result<Chart<'a, 'b>, String> {
+) -> Result<Chart<'a, 'b>> {
     panel_xy(area, caption, t, "t [s]", y, y_desc)
 }
 
@@ -340,7 +340,7 @@ pub fn panel_xy<'a, 'b>(
     x_desc: &str,
     y: std::ops::Range<f64>,
     y_desc: &str,
-) -> std::result::Result<Chart<'a, 'b>, String> {
+) -> Result<Chart<'a, 'b>> {
     let mut chart = ChartBuilder::on(area)
         .caption(caption, (FAMILY, 19))
         .margin(15)
@@ -401,7 +401,7 @@ pub fn draw_line<'c, 'a, 'b, I>(
     chart: &'c mut Chart<'a, 'b>,
     pts: I,
     pen: Pen,
-) -> std::result::Result<&'c mut SeriesAnno<'a, BitMapBackend<'b>>, String>
+) -> Result<&'c mut SeriesAnno<'a, BitMapBackend<'b>>>
 where
     I: IntoIterator<Item = (f64, f64)>,
     I::IntoIter: Clone,
@@ -415,10 +415,7 @@ where
 }
 
 /// Draws the legend of the labelled series at `pos`.
-pub fn legend_box<'a, 'b: 'a>(
-    chart: &mut Chart<'a, 'b>,
-    pos: SeriesLabelPosition,
-) -> std::result::Result<(), String> {
+pub fn legend_box<'a, 'b: 'a>(chart: &mut Chart<'a, 'b>, pos: SeriesLabelPosition) -> Result<()> {
     chart
         .configure_series_labels()
         .position(pos)

@@ -6,7 +6,8 @@
 use super::metrics::Row;
 use super::spec::{value_label, Plot, Spec};
 use super::variants::Variant;
-use crate::post::plot::{draw_line, erase, key, legend_box, load_font, Pen, FAMILY};
+use crate::post::plot::{draw_line, erase, key, legend_box, load_font, plot_err, Pen, FAMILY};
+use crate::post::{Error, Result};
 use plotters::prelude::*;
 
 const PALETTE: [RGBColor; 10] = [
@@ -85,10 +86,11 @@ fn lines(
 }
 
 /// The class map: x the parameter, one row per combination of the `lines` parameters.
-fn draw_classes(spec: &Spec, p: &Plot, variants: &[Variant]) -> Result<(), String> {
+fn draw_classes(spec: &Spec, p: &Plot, variants: &[Variant]) -> Result<()> {
     use super::class::Class;
     let index = |name: &str| spec.parameters.iter().position(|(q, _)| q.name == name);
-    let xi = index(&p.x).ok_or_else(|| format!("{}: no parameter {}", p.file, p.x))?;
+    let xi =
+        index(&p.x).ok_or_else(|| Error::Invalid(format!("{}: no parameter {}", p.file, p.x)))?;
     let mut row_names: Vec<String> = Vec::new();
     let mut points = Vec::new();
     for v in variants {
@@ -112,7 +114,10 @@ fn draw_classes(spec: &Spec, p: &Plot, variants: &[Variant]) -> Result<(), Strin
         points.push((if p.logx { x.log10() } else { x }, row, class));
     }
     if points.is_empty() {
-        return Err(format!("{}: no variant with a numeric {}", p.file, p.x));
+        return Err(Error::Invalid(format!(
+            "{}: no variant with a numeric {}",
+            p.file, p.x
+        )));
     }
     let (lo, hi) = points
         .iter()
@@ -184,13 +189,12 @@ fn draw_classes(spec: &Spec, p: &Plot, variants: &[Variant]) -> Result<(), Strin
             .legend(key(colour, 6));
     }
     legend_box(&mut chart, SeriesLabelPosition::UpperRight)?;
-    root.present()
-        .map_err(|e| format!("{}: {e}", path.display()))
+    root.present().map_err(|e| plot_err(&path, e))
 }
 
 /// Draws plot `p` into the study folder.
-pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result<(), String> {
-    load_font(None).map_err(erase)?;
+pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result<()> {
+    load_font(None)?;
     if p.y.len() == 1 && p.y[0] == "class" {
         return draw_classes(spec, p, variants);
     }
@@ -217,11 +221,11 @@ pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result
         .filter(|(_, pts)| !pts.is_empty())
         .collect();
     if data.is_empty() {
-        return Err(format!(
+        return Err(Error::Invalid(format!(
             "{}: no data to plot (no finished variant has {})",
             p.file,
             p.y.join(", ")
-        ));
+        )));
     }
     let range = |f: fn(&(f64, f64)) -> f64| {
         let (lo, hi) = data
@@ -303,6 +307,5 @@ pub fn draw(spec: &Spec, p: &Plot, variants: &[Variant], rows: &[Row]) -> Result
     if data.iter().any(|(l, _)| !l.is_empty()) {
         legend_box(&mut chart, SeriesLabelPosition::UpperRight)?;
     }
-    root.present()
-        .map_err(|e| format!("{}: {e}", path.display()))
+    root.present().map_err(|e| plot_err(&path, e))
 }

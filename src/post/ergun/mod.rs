@@ -641,12 +641,7 @@ fn plot_dp(path: &Path, caption: &str, curves: &[Curve], marks: &[(f64, String)]
     root.present().map_err(|e| plot::plot_err(path, e))
 }
 
-fn draw_dp(
-    area: &Area,
-    caption: &str,
-    curves: &[Curve],
-    marks: &[(f64, String)],
-) -> std::result::Result<(), String> {
+fn draw_dp(area: &Area, caption: &str, curves: &[Curve], marks: &[(f64, String)]) -> Result<()> {
     let pts = curves.iter().flat_map(|c| c.pts.iter());
     let xmax = pts.clone().map(|p| p.0).fold(0.0, f64::max).max(1e-12) * 1.05;
     let ymax = pts.map(|p| p.1).fold(0.0, f64::max).max(1e-12) * 1.1;

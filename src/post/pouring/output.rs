@@ -122,7 +122,7 @@ fn pour_end_line(
     t: f64,
     y: (f64, f64),
     label: Option<String>,
-) -> std::result::Result<(), String> {
+) -> Result<()> {
     let anno = draw_line(chart, [(t, y.0), (t, y.1)], Pen::dashed(GREY, 1, 4, 4))?;
     if let Some(l) = label {
         anno.label(l).legend(key(GREY, 1));
@@ -130,7 +130,7 @@ fn pour_end_line(
     Ok(())
 }
 
-fn draw_level(area: &Area, a: &Analysis, p: &PouringPlot) -> std::result::Result<(), String> {
+fn draw_level(area: &Area, a: &Analysis, p: &PouringPlot) -> Result<()> {
     let mut refs: Vec<Point> = vec![(0.0, a.z0), (0.0, a.theory_final)];
     if let Some((_, r)) = p.final_check {
         refs.push((0.0, r));
@@ -199,7 +199,7 @@ fn draw_level(area: &Area, a: &Analysis, p: &PouringPlot) -> std::result::Result
     legend_box(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
-fn draw_deviation(area: &Area, a: &Analysis, p: &PouringPlot) -> std::result::Result<(), String> {
+fn draw_deviation(area: &Area, a: &Analysis, p: &PouringPlot) -> Result<()> {
     let mm: Vec<Point> = a.deviation.iter().map(|q| (q.0, 1e3 * q.1)).collect();
     let band = p.tol_during.map(|t| 1e3 * t);
     let lims = band.map_or(vec![], |b| vec![(0.0, -b), (0.0, b)]);
@@ -239,7 +239,7 @@ fn draw_deviation(area: &Area, a: &Analysis, p: &PouringPlot) -> std::result::Re
     legend_box(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
-fn draw_volume(area: &Area, a: &Analysis, p: &PouringPlot) -> std::result::Result<(), String> {
+fn draw_volume(area: &Area, a: &Analysis, p: &PouringPlot) -> Result<()> {
     // In units of 1e-6.
     let ppm: Vec<Point> = a.volume_rel.iter().map(|q| (q.0, 1e6 * q.1)).collect();
     let tol = 1e6 * p.tol_volume;

@@ -170,17 +170,43 @@ fn volume_and_plot() {
     write_csv(&dir.path().join("p.csv"), &s, &a).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("p.csv")).unwrap();
     assert_eq!(csv.lines().count(), 2002);
-    if plot::load_font(None).is_ok() {
-        let png = dir.path().join("p.png");
-        let p = PouringPlot {
-            title: "test".into(),
-            label: "synthetic",
-            tol_during: Some(1e-3),
-            final_check: Some((1e-3, 0.41963)),
-            tol_volume: 1e-6,
-            nominal_label: Some("nominal".into()),
-        };
-        plot_pouring(&png, &a, &p).unwrap();
-        assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+    // The set-up installs the plot's font (fonts-dejavu-core): no font is a failure.
+    plot::load_font(None).unwrap();
+    let png = dir.path().join("p.png");
+    let p = PouringPlot {
+        title: "test".into(),
+        label: "synthetic",
+        tol_during: Some(1e-3),
+        final_check: Some((1e-3, 0.41963)),
+        tol_volume: 1e-6,
+        nominal_label: Some("nominal".into()),
+    };
+    plot_pouring(&png, &a, &p).unwrap();
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+}
+
+fn sample(t: f64, alpha_min: f64, alpha_max: f64) -> Sample {
+    Sample {
+        t,
+        level: 0.1,
+        liquid: 1.0,
+        solid: 0.0,
+        n: 0.0,
+        alpha_min,
+        alpha_max,
     }
+}
+
+#[test]
+fn alpha_bound_check_takes_the_worst_excursion_and_fails_without_data() {
+    let c = alpha_bound_check(
+        &[sample(0.1, -2e-7, 1.0), sample(0.2, 0.0, 1.0 + 5e-7)],
+        1e-6,
+    );
+    assert!((c.measured - 5e-7).abs() < 1e-15 && c.passed(), "{c:?}");
+    let c = alpha_bound_check(
+        &[sample(0.1, 0.0, 1.0), sample(0.2, f64::NAN, f64::NAN)],
+        1e-6,
+    );
+    assert!(!c.passed() && c.note.is_some(), "{c:?}");
 }

@@ -103,7 +103,7 @@ pub fn plot_settling(path: &Path, a: &Analysis, p: &SettlingPlot) -> Result<()> 
     Ok(())
 }
 
-fn draw_speed(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Result<(), String> {
+fn draw_speed(area: &Area, a: &Analysis, p: &SettlingPlot) -> Result<()> {
     let gas = a.entry.as_ref();
     let t_max = a.speeds.last().map_or(1.0, |q| q.0).max(1e-12) * 1.02;
     let all = a
@@ -184,7 +184,7 @@ fn draw_speed(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Resul
     legend_box(&mut chart, SeriesLabelPosition::MiddleRight)
 }
 
-fn draw_zoom(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Result<(), String> {
+fn draw_zoom(area: &Area, a: &Analysis, p: &SettlingPlot) -> Result<()> {
     let w = a.window;
     let in_window: Vec<(f64, f64)> = a.speeds[w.first..=w.last].to_vec();
     let dev = in_window
@@ -241,7 +241,7 @@ fn draw_zoom(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Result
     legend_box(&mut chart, SeriesLabelPosition::LowerRight)
 }
 
-fn draw_height(area: &Area, a: &Analysis, p: &SettlingPlot) -> std::result::Result<(), String> {
+fn draw_height(area: &Area, a: &Analysis, p: &SettlingPlot) -> Result<()> {
     let t_max = a.heights.last().map_or(1.0, |q| q.0).max(1e-12) * 1.02;
     let mut z_hi = a.heights.iter().map(|q| q.1).fold(p.floor, f64::max);
     if let Some(zs) = p.surface {

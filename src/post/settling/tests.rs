@@ -259,19 +259,19 @@ fn synthetic_drop_through_a_surface() {
     write_csv(&dir.path().join("s.csv"), &track, &a).unwrap();
     let csv = std::fs::read_to_string(dir.path().join("s.csv")).unwrap();
     assert_eq!(csv.lines().count(), pts.len() + 2);
-    if plot::load_font(None).is_ok() {
-        let png = dir.path().join("s.png");
-        let p = SettlingPlot {
-            title: "test".into(),
-            label: "synthetic",
-            tol: 0.05,
-            surface: st.surface,
-            floor: 0.0,
-            floor_clearance: st.floor_clearance,
-        };
-        plot_settling(&png, &a, &p).unwrap();
-        assert!(std::fs::metadata(&png).unwrap().len() > 1000);
-    }
+    // The set-up installs the plot's font (fonts-dejavu-core): no font is a failure.
+    plot::load_font(None).unwrap();
+    let png = dir.path().join("s.png");
+    let p = SettlingPlot {
+        title: "test".into(),
+        label: "synthetic",
+        tol: 0.05,
+        surface: st.surface,
+        floor: 0.0,
+        floor_clearance: st.floor_clearance,
+    };
+    plot_settling(&png, &a, &p).unwrap();
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
 }
 
 #[test]
