@@ -1,0 +1,47 @@
+/// Every dictionary of OpenFOAM's installed tutorials parses (the study must
+/// read upstream cases copied unchanged); the set-up installs openfoam-examples, so a
+/// missing folder is a failure, not a pass.
+#[test]
+fn parses_the_upstream_tutorial_dictionaries() {
+    let root = std::path::Path::new("/usr/share/doc/openfoam-examples/examples");
+    assert!(
+        root.is_dir(),
+        "{} missing: install openfoam-examples (scripts/setup.sh)",
+        root.display()
+    );
+    let mut stack = vec![root.to_path_buf()];
+    let (mut parsed, mut failed) = (0, Vec::new());
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap().flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                // meshes and fields are data, not dictionaries to edit
+                if !p.ends_with("polyMesh") {
+                    stack.push(p);
+                }
+                continue;
+            }
+            let in_dict_dir = ["system", "constant"]
+                .iter()
+                .any(|s| p.parent().is_some_and(|q| q.ends_with(s)));
+            let Ok(text) = std::fs::read_to_string(&p) else {
+                continue;
+            };
+            if !in_dict_dir || !text.contains("FoamFile") {
+                continue;
+            }
+            match super::keys(&text, &[]) {
+                Ok(_) => parsed += 1,
+                Err(e) => failed.push(format!("{}: {e}", p.display())),
+            }
+        }
+    }
+    assert!(parsed > 100, "only {parsed} dictionaries found");
+    assert!(
+        failed.is_empty(),
+        "{} of {} failed:\n{}",
+        failed.len(),
+        parsed + failed.len(),
+        failed.join("\n")
+    );
+}
