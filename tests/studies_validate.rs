@@ -1,0 +1,127 @@
+//! tutorials/studies/validate on the shipped results (docs/tradeoffs/<study>/study.csv, read
+//! with `--from`): the checks that pass there pass, and each fails, rather than being
+//! skipped, when the data are missing (no study.csv, a failed variant without rows) or a
+//! value moves out of the printed tolerance. Python only: well under a second.
+
+mod common;
+
+use common::*;
+use std::path::Path;
+use std::process::Command;
+
+/// Runs `validate --from dir studies...`: (exit code, stdout).
+fn validate(dir: &Path, studies: &[&str]) -> (i32, String) {
+    let out = Command::new(repo("tutorials/studies/validate"))
+        .arg("--from")
+        .arg(dir)
+        .args(studies)
+        .output()
+        .expect("python3 runs tutorials/studies/validate");
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    println!("{stdout}");
+    (out.status.code().unwrap_or(-1), stdout)
+}
+
+/// The CHECK line named `name`.
+fn line<'a>(stdout: &'a str, name: &str) -> &'a str {
+    stdout
+        .lines()
+        .find(|l| l.starts_with(&format!("CHECK {name} ")))
+        .unwrap_or_else(|| panic!("no CHECK {name}"))
+}
+
+/// A copy of docs/tradeoffs/<study>/study.csv under `dir`, its rows filtered by `keep` and
+/// edited by `map`.
+fn copy_study(dir: &Path, study: &str, keep: impl Fn(&str) -> bool, map: impl Fn(&str) -> String) {
+    let text = std::fs::read_to_string(repo(&format!("docs/tradeoffs/{study}/study.csv")))
+        .expect("shipped study.csv");
+    let out: Vec<String> = text.lines().filter(|l| keep(l)).map(map).collect();
+    std::fs::create_dir_all(dir.join(study)).unwrap();
+    std::fs::write(dir.join(study).join("study.csv"), out.join("\n") + "\n").unwrap();
+}
+
+#[test]
+fn shipped_couette_and_porous_sphere_results_pass() {
+    let tmp = tempfile::tempdir().unwrap();
+    for s in ["couette", "porousSphereSweep"] {
+        copy_study(tmp.path(), s, |_| true, str::to_string);
+    }
+    let (code, out) = validate(tmp.path(), &["couette", "porousSphereSweep"]);
+    assert_eq!(code, 0, "all PASS");
+    // 12 variants: particles of each, linearity of the 3 pure fluids, maxDev of the 9
+    // coupled ones; 2 porous-sphere checks.
+    assert_eq!(out.lines().filter(|l| l.starts_with("CHECK ")).count(), 26);
+    assert!(out
+        .lines()
+        .all(|l| !l.starts_with("CHECK ") || l.ends_with(" PASS")));
+    assert!(line(&out, "couette_SR5_divided_maxDev").contains("tol=0.005"));
+    assert!(out.contains("validation PASSED"));
+}
+
+#[test]
+fn missing_data_and_moved_values_fail() {
+    let tmp = tempfile::tempdir().unwrap();
+    // No study.csv at all.
+    let (code, out) = validate(tmp.path(), &["couette"]);
+    assert_eq!(code, 1);
+    assert!(line(&out, "couette_ran").ends_with("FAIL"));
+
+    // Variant 010 (SR 5, divided) failed: no rows.
+    copy_study(
+        tmp.path(),
+        "couette",
+        |l| !l.starts_with("010,"),
+        str::to_string,
+    );
+    let (code, out) = validate(tmp.path(), &["couette"]);
+    assert_eq!(code, 1);
+    let l = line(&out, "couette_SR5_divided_maxDev");
+    assert!(l.contains("measured=nan") && l.contains("FAIL"), "{l}");
+    assert!(line(&out, "couette_SR5_divided_particles").contains("FAIL"));
+    assert!(line(&out, "couette_SR5_centre_maxDev").ends_with("PASS"));
+    assert!(out.contains("validation FAILED"));
+
+    // The porous sphere at SR 1 bent like the centre model; a particle lost at SR 2.5.
+    copy_study(
+        tmp.path(),
+        "couette",
+        |_| true,
+        |l| {
+            if l.starts_with("003,") && l.contains(",maxDev,") {
+                l.rsplit_once(',').unwrap().0.to_string() + ",0.06"
+            } else if l.starts_with("005,") && l.contains(",particles,") {
+                l.rsplit_once(',').unwrap().0.to_string() + ",199"
+            } else {
+                l.to_string()
+            }
+        },
+    );
+    let (code, out) = validate(tmp.path(), &["couette"]);
+    assert_eq!(code, 1);
+    assert!(line(&out, "couette_SR1_porousSphere_maxDev").ends_with("FAIL"));
+    assert!(line(&out, "couette_SR2.5_centre_particles").ends_with("FAIL"));
+
+    // Fig. 15: an improvement of 12 points (a porous sphere nearly ignoring `a`) fails the
+    // printed 0.45 within 0.1.
+    copy_study(
+        tmp.path(),
+        "porousSphereSweep",
+        |_| true,
+        |l| {
+            let f: Vec<&str> = l.split(',').collect();
+            // SR 1, a = 1: vt_error +46.5 % -> +12.5 %
+            if f.len() > 10 && f[6] == "1" && f[9] == "1" && f[10] == "vt_error" {
+                l.rsplit_once(',').unwrap().0.to_string() + ",0.125"
+            } else {
+                l.to_string()
+            }
+        },
+    );
+    let (code, out) = validate(tmp.path(), &["porousSphereSweep"]);
+    assert_eq!(code, 1);
+    let l = line(&out, "porousSphere_SR1_improvement_a1_to_a4");
+    assert!(
+        l.contains("reference=0.45 tol=0.1") && l.ends_with("FAIL"),
+        "{l}"
+    );
+}
