@@ -62,10 +62,8 @@ fn couette_at(sr: &str, nx: usize, ny: usize) {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("CFD");
     copy_dir(&repo("tutorials/studies/couette/CFD"), &dir);
-    let coupling = dir.join("constant/couplingProperties");
-    if coupling.exists() {
-        std::fs::remove_file(coupling).unwrap();
-    }
+    // The template is coupled: without its couplingProperties it runs pure fluid.
+    std::fs::remove_file(dir.join("constant/couplingProperties")).unwrap();
     let control = dir.join("system/controlDict");
     for (key, value) in [
         ("endTime", "5"),

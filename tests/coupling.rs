@@ -225,13 +225,14 @@ fn liquid_volume_constant_while_grain_crosses_surface() {
     let mut bounds: f64 = 0.0;
     for t in case.times().unwrap() {
         let alpha = case.scalar_field(&t, "alpha.water", n).unwrap();
-        let eps = if case.field_path(&t, "voidfraction").exists() {
+        // 0/ has no voidfraction (eps_f = 1 where absent); every later write time must.
+        let eps = if t.value == 0.0 {
+            vec![1.0; n]
+        } else {
             read_field(&case.field_path(&t, "voidfraction"))
                 .unwrap()
                 .into_scalars(n)
                 .unwrap()
-        } else {
-            vec![1.0; n]
         };
         let vol: f64 = (0..n).map(|i| eps[i] * alpha[i] * g.volumes[i]).sum();
         let v0 = *v0.get_or_insert(vol);

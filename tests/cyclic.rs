@@ -10,7 +10,10 @@
 //! interFoam by a mean |d alpha| of 2.6e-10 at 0.3 s (round-off amplified by the
 //! iterative solvers), so 1e-9 is the bar; leaving out the cyclic synchronisation of the
 //! MULES limiter (one face pair limited differently on its two sides) gives 9e-4 at 0.05 s.
-//! Measured here: 2.6e-13 (periodicBlob), 6.3e-13 (periodicChannel) at 0.3 s.
+//! Measured here (writePrecision 17): periodicBlob 2.6e-13, periodicChannel 7.8e-13, worst
+//! over 0 ... 0.3 s. The dam break's 1e-12 would leave these 1.3x of margin over round-off;
+//! 1e-9 is still five orders below the smallest algorithmic change (nLimiterIter 3 instead
+//! of 5: 7e-5) and six below a missing limiter synchronisation.
 
 mod common;
 

@@ -1,6 +1,8 @@
-//! interFoam/RAS/damBreak (k-epsilon), copied unchanged from openfoam-examples, to 0.2 s:
-//! the momentum/pressure step with a turbulence model goes through the shim exactly as in
-//! interFoam, so alpha.water must match interFoam's (mean |d alpha| <= 1e-4).
+//! interFoam/RAS/damBreak (k-epsilon), copied unchanged from openfoam-examples (but
+//! `writePrecision 17`), to 0.2 s: the momentum/pressure step with a turbulence model goes
+//! through the shim exactly as in interFoam, so alpha.water must match interFoam's to
+//! round-off: mean |d alpha| <= 1e-12 at every write time (measured 1.2e-16; the laminar
+//! damBreak's nLimiterIter 3 instead of 5 moves it by 7e-5, tests/dam_break.rs).
 
 mod common;
 
@@ -22,7 +24,7 @@ fn ras_dam_break_matches_interfoam() {
     set_entry(&ours.join("system/controlDict"), "endTime", "0.2");
     let cmp = run_against_interfoam(&ours, &reference);
     let mean = cmp.check_mean(TolSpec {
-        tol: 1e-4,
+        tol: 1e-12,
         t_max: None,
     });
     println!("{}\n{mean}", cmp.table());

@@ -64,7 +64,7 @@ fn missing_data_and_moved_values_fail() {
     // No study.csv at all.
     let (code, out) = validate(tmp.path(), &["couette"]);
     assert_eq!(code, 1);
-    assert!(line(&out, "couette_ran").ends_with("FAIL"));
+    assert!(line(&out, "couette_ran").contains(" FAIL "));
 
     // Variant 010 (SR 5, divided) failed: no rows.
     copy_study(
@@ -77,7 +77,7 @@ fn missing_data_and_moved_values_fail() {
     assert_eq!(code, 1);
     let l = line(&out, "couette_SR5_divided_maxDev");
     assert!(l.contains("measured=nan") && l.contains("FAIL"), "{l}");
-    assert!(line(&out, "couette_SR5_divided_particles").contains("FAIL"));
+    assert!(line(&out, "couette_SR5_divided_particles").contains(" FAIL "));
     assert!(line(&out, "couette_SR5_centre_maxDev").ends_with("PASS"));
     assert!(out.contains("validation FAILED"));
 
