@@ -47,11 +47,11 @@ fn sampled_profile(dir: &Path, t: &str) -> Vec<[f64; 4]> {
     let file = dir.join(format!(
         "postProcessing/profile/{t}/gap_UColumn:columnAverage(U)_UColumn:columnAverage(UMean).xy"
     ));
-    std::fs::read_to_string(&file)
-        .unwrap_or_else(|e| panic!("{}: {e}", file.display()))
-        .lines()
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let t = cfdem_vof::post::table::Table::read(&file).unwrap();
+    t.rows
+        .iter()
+        .map(|v| {
+            assert_eq!(v.len(), 7, "{}: y, U, UMean", file.display());
             // y, then U and UMean (3 components each): the mean
             [v[0], v[4], v[5], v[6]]
         })

@@ -19,5 +19,6 @@ pub mod plot;
 pub mod pouring;
 pub mod report;
 pub mod settling;
+pub mod table;
 
 pub use error::{Error, Result};

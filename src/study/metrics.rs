@@ -65,41 +65,11 @@ pub fn glob(case: &Path, pattern: &str) -> Vec<PathBuf> {
         .collect()
 }
 
-/// A table: column names (from the last `#` line with as many names as there are columns)
-/// and numeric rows. Parentheses are ignored, so probe vectors `(1 2 3)` are three columns.
-#[derive(Debug, Default)]
-pub struct Table {
-    /// Column names, if a header gave them.
-    pub names: Vec<String>,
-    /// Rows.
-    pub rows: Vec<Vec<f64>>,
-}
+pub use crate::post::table::Table;
 
-/// Reads a whitespace-separated table.
+/// Reads a whitespace-separated table ([`Table::read`]).
 pub fn read_table(path: &Path) -> std::result::Result<Table, String> {
-    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let text = String::from_utf8_lossy(&bytes);
-    let mut headers: Vec<Vec<String>> = Vec::new();
-    let mut rows = Vec::new();
-    for line in text.lines() {
-        let l = line.trim();
-        if let Some(h) = l.strip_prefix('#') {
-            headers.push(h.split_whitespace().map(String::from).collect());
-            continue;
-        }
-        let clean = l.replace(['(', ')'], " ");
-        let row: Option<Vec<f64>> = clean.split_whitespace().map(|w| w.parse().ok()).collect();
-        if let Some(r) = row.filter(|r| !r.is_empty()) {
-            rows.push(r);
-        }
-    }
-    let ncol = rows.first().map_or(0, Vec::len);
-    let names = headers
-        .into_iter()
-        .rev()
-        .find(|h| h.len() == ncol)
-        .unwrap_or_default();
-    Ok(Table { names, rows })
+    Table::read(path).map_err(|e| e.to_string())
 }
 
 /// The values of metric `m` for the variant whose case is `case`.

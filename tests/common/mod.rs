@@ -122,21 +122,16 @@ pub fn upstream_dam_break(dir: &Path) {
 }
 
 /// Header names (`# name ...` line) and rows of a whitespace table written by the solver
-/// (particleTrack.dat, surfaceElevation.dat).
+/// (particleTrack.dat, surfaceElevation.dat), read by the crate's one table reader; a table
+/// without a header naming its columns, or without rows, is a failure.
 pub fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(file).unwrap();
-    let mut lines = text.lines();
-    let names = lines
-        .next()
-        .unwrap()
-        .trim_start_matches('#')
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (names, rows)
+    let t = cfdem_vof::post::table::Table::read(file).unwrap();
+    assert!(
+        !t.names.is_empty() && !t.rows.is_empty(),
+        "{}: no header naming the columns, or no rows",
+        file.display()
+    );
+    (t.names, t.rows)
 }
 
 /// Copies the prepared case `ours` to `reference`, runs the copy with interFoam and `ours`

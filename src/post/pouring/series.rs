@@ -2,6 +2,7 @@
 //! their header names.
 
 use crate::post::error::{Error, Result};
+use crate::post::table::{self, Line};
 use std::path::{Path, PathBuf};
 
 /// One line of the series.
@@ -66,73 +67,71 @@ pub fn parse_series(text: &str, path: &Path, probe: Option<&str>) -> Result<Seri
     let mut cols: Option<[Option<usize>; 7]> = None;
     let mut chosen = String::new();
     let mut samples: Vec<Sample> = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line_no = k + 1;
-        let s = line.trim();
-        if s.is_empty() {
-            continue;
-        }
-        if let Some(h) = s.strip_prefix('#') {
-            let n: Vec<String> = h.split_whitespace().map(String::from).collect();
-            if n.first().map(String::as_str) != Some("Time") {
-                continue;
-            }
-            let find = |c: &str| n.iter().position(|x| x == c);
-            let need = |c: &str| {
-                find(c).ok_or_else(|| {
-                    perr(
-                        line_no,
-                        format!(
-                            "the header has no column `{c}` (expected: # Time <probes...> {})",
-                            VOLUME_COLUMNS.join(" ")
-                        ),
-                    )
-                })
-            };
-            let first_volume = need("liquidVolume")?;
-            let probes: Vec<String> = n[1..first_volume].to_vec();
-            let name = match probe {
-                Some(p) => p.to_string(),
-                None => match probes.as_slice() {
-                    [one] => one.clone(),
-                    _ => {
-                        return Err(perr(
+    for (line_no, line) in table::lines(text) {
+        let w = match line {
+            Line::Data(w) => w,
+            Line::Header(h) => {
+                let n: Vec<String> = h.split_whitespace().map(String::from).collect();
+                if n.first().map(String::as_str) != Some("Time") {
+                    continue;
+                }
+                let find = |c: &str| n.iter().position(|x| x == c);
+                let need = |c: &str| {
+                    find(c).ok_or_else(|| {
+                        perr(
                             line_no,
                             format!(
-                                "{} probes ({}): choose one with --probe",
-                                probes.len(),
-                                probes.join(" ")
+                                "the header has no column `{c}` (expected: # Time <probes...> {})",
+                                VOLUME_COLUMNS.join(" ")
                             ),
-                        ))
-                    }
-                },
-            };
-            let Some(p) = probes.iter().position(|x| *x == name).map(|i| i + 1) else {
-                return Err(perr(
-                    line_no,
-                    format!(
-                        "no probe `{name}` in the header: the probes are {}",
-                        if probes.is_empty() {
-                            "none".to_string()
-                        } else {
-                            probes.join(" ")
+                        )
+                    })
+                };
+                let first_volume = need("liquidVolume")?;
+                let probes: Vec<String> = n[1..first_volume].to_vec();
+                let name = match probe {
+                    Some(p) => p.to_string(),
+                    None => match probes.as_slice() {
+                        [one] => one.clone(),
+                        _ => {
+                            return Err(perr(
+                                line_no,
+                                format!(
+                                    "{} probes ({}): choose one with --probe",
+                                    probes.len(),
+                                    probes.join(" ")
+                                ),
+                            ))
                         }
-                    ),
-                ));
-            };
-            cols = Some([
-                Some(0),
-                Some(p),
-                Some(first_volume),
-                find("solidVolume"),
-                Some(need("nParticles")?),
-                find("alphaMin"),
-                find("alphaMax"),
-            ]);
-            chosen = name;
-            names = Some(probes);
-            continue;
-        }
+                    },
+                };
+                let Some(p) = probes.iter().position(|x| *x == name).map(|i| i + 1) else {
+                    return Err(perr(
+                        line_no,
+                        format!(
+                            "no probe `{name}` in the header: the probes are {}",
+                            if probes.is_empty() {
+                                "none".to_string()
+                            } else {
+                                probes.join(" ")
+                            }
+                        ),
+                    ));
+                };
+                cols = Some([
+                    Some(0),
+                    Some(p),
+                    Some(first_volume),
+                    find("solidVolume"),
+                    Some(need("nParticles")?),
+                    find("alphaMin"),
+                    find("alphaMax"),
+                ]);
+                chosen = name;
+                names = Some(probes);
+                continue;
+            }
+        };
         let c = cols.ok_or_else(|| {
             perr(
                 line_no,
@@ -141,7 +140,6 @@ pub fn parse_series(text: &str, path: &Path, probe: Option<&str>) -> Result<Seri
                     .into(),
             )
         })?;
-        let w: Vec<&str> = s.split_whitespace().collect();
         let value = |i: Option<usize>| -> Result<f64> {
             let Some(i) = i else { return Ok(f64::NAN) };
             let word = w.get(i).ok_or_else(|| {
@@ -150,8 +148,7 @@ pub fn parse_series(text: &str, path: &Path, probe: Option<&str>) -> Result<Seri
                     format!("{} values, the header names more", w.len()),
                 )
             })?;
-            word.parse::<f64>()
-                .map_err(|_| perr(line_no, format!("`{word}` is not a number")))
+            table::number(word, path, line_no)
         };
         let sample = Sample {
             t: value(c[0])?,

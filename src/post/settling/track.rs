@@ -3,6 +3,7 @@
 
 use crate::post::dictionary::parse_error;
 use crate::post::error::{Error, Result};
+use crate::post::table::{self, Line};
 use std::path::{Path, PathBuf};
 
 /// One line of the track.
@@ -115,18 +116,16 @@ impl Columns {
 pub fn parse_track(text: &str, path: &Path, id: Option<i64>) -> Result<Track> {
     let mut cols: Option<Columns> = None;
     let mut rows: Vec<(i64, TrackSample)> = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let line_no = k + 1;
-        let s = line.trim();
-        if s.is_empty() {
-            continue;
-        }
-        if s.starts_with('#') {
-            if let Some(c) = Columns::of_header(s, path, line_no)? {
-                cols = Some(c);
+    for (line_no, line) in table::lines(text) {
+        let w = match line {
+            Line::Header(h) => {
+                if let Some(c) = Columns::of_header(h, path, line_no)? {
+                    cols = Some(c);
+                }
+                continue;
             }
-            continue;
-        }
+            Line::Data(w) => w,
+        };
         let c = cols.as_ref().ok_or_else(|| {
             parse_error(
                 path,
@@ -135,7 +134,6 @@ pub fn parse_track(text: &str, path: &Path, id: Option<i64>) -> Result<Track> {
                  (# time id x y z vx vy vz ...)",
             )
         })?;
-        let w: Vec<&str> = s.split_whitespace().collect();
         if w.len() < c.n {
             return Err(parse_error(
                 path,
@@ -143,10 +141,7 @@ pub fn parse_track(text: &str, path: &Path, id: Option<i64>) -> Result<Track> {
                 format!("{} values, the header names {} columns", w.len(), c.n),
             ));
         }
-        let num = |i: usize| {
-            w[i].parse::<f64>()
-                .map_err(|_| parse_error(path, line_no, format!("`{}` is not a number", w[i])))
-        };
+        let num = |i: usize| table::number(w[i], path, line_no);
         let vec3 =
             |ix: [usize; 3]| -> Result<[f64; 3]> { Ok([num(ix[0])?, num(ix[1])?, num(ix[2])?]) };
         let idv = num(c.id)?;
