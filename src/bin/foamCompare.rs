@@ -26,7 +26,7 @@
 use cfdem_vof::post::check::{Check, TolSpec};
 use cfdem_vof::post::front::Axis;
 use cfdem_vof::post::report::Pair;
-use cfdem_vof::post::{disturbance, ergun, front, metrics, pouring, settling, Result};
+use cfdem_vof::post::{disturbance, ergun, fields, front, pouring, settling, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -416,7 +416,7 @@ fn run<O>(
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Fields(a) => run(metrics::run, a),
+        Command::Fields(a) => run(fields::run, a),
         Command::Front(a) => run(front::run, a),
         Command::Settling(a) => run(settling::run, a),
         Command::Pouring(a) => run(pouring::run, a),
@@ -505,7 +505,7 @@ impl From<FluidisationArgs> for ergun::FluidisationOptions {
     }
 }
 
-impl From<FieldsArgs> for metrics::Options {
+impl From<FieldsArgs> for fields::Options {
     fn from(a: FieldsArgs) -> Self {
         Self {
             case: a.case,

@@ -141,7 +141,7 @@ pub fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 pub fn run_against_interfoam(
     ours: &Path,
     reference: &Path,
-) -> cfdem_vof::post::metrics::FieldComparison {
+) -> cfdem_vof::post::fields::FieldComparison {
     run_against_interfoam_with(ours, reference, &[])
 }
 
@@ -151,7 +151,7 @@ pub fn run_against_interfoam_with(
     ours: &Path,
     reference: &Path,
     reference_edits: &[Edit],
-) -> cfdem_vof::post::metrics::FieldComparison {
+) -> cfdem_vof::post::fields::FieldComparison {
     use cfdem_vof::post::case::Case;
     set_entry(&ours.join("system/controlDict"), "writePrecision", "17");
     copy_dir(ours, reference);
@@ -165,7 +165,7 @@ pub fn run_against_interfoam_with(
     write_cell_geometry(ours);
     let case = Case::open(ours).unwrap();
     let geometry = case.geometry().unwrap();
-    cfdem_vof::post::metrics::compare_cases(
+    cfdem_vof::post::fields::compare_cases(
         &case,
         &Case::open(reference).unwrap(),
         "alpha.water",
