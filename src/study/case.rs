@@ -130,8 +130,8 @@ pub fn apply(
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| (file.display().to_string(), e.to_string()))?;
             let segs: Vec<&str> = path.iter().map(String::as_str).collect();
-            let new =
-                keypath::set(&text, &segs, value).map_err(|e| (file.display().to_string(), e))?;
+            let new = keypath::set(&text, &segs, value)
+                .map_err(|e| (file.display().to_string(), e.to_string()))?;
             write_atomic(&p, &new).map_err(|e| (file.display().to_string(), e))
         }
         Target::Liggghts(name) => {

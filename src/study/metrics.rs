@@ -5,6 +5,7 @@
 use super::runner::{self, Status};
 use super::spec::{Derived, DerivedOp, Group, Metric, MetricKind, Reduce, Spec};
 use super::variants::Variant;
+use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
 /// One value of the CSV: a variant's metric (at `x` for profiles).
@@ -68,8 +69,13 @@ pub fn glob(case: &Path, pattern: &str) -> Vec<PathBuf> {
 pub use crate::post::table::Table;
 
 /// Reads a whitespace-separated table ([`Table::read`]).
-pub fn read_table(path: &Path) -> std::result::Result<Table, String> {
-    Table::read(path).map_err(|e| e.to_string())
+pub fn read_table(path: &Path) -> Result<Table> {
+    Table::read(path).map_err(|e| usage(e.to_string()))
+}
+
+/// A study error with message `msg`.
+fn usage(msg: impl Into<String>) -> Error {
+    Error::Usage(msg.into())
 }
 
 /// The values of metric `m` for the variant whose case is `case`.
@@ -78,13 +84,13 @@ pub fn collect(
     case: &Path,
     status: &Status,
     last_log: &str,
-) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+) -> Result<Vec<(Option<f64>, f64)>> {
     match m.kind {
         MetricKind::WallTime => Ok(vec![(None, status.wall_time)]),
         MetricKind::CpuTime => Ok(vec![(None, status.cpu_time)]),
         MetricKind::Steps => {
             let log = case.join(last_log);
-            let text = std::fs::read(&log).map_err(|e| format!("{}: {e}", log.display()))?;
+            let text = std::fs::read(&log).map_err(|e| usage(format!("{}: {e}", log.display())))?;
             let n = String::from_utf8_lossy(&text)
                 .lines()
                 .filter(|l| l.starts_with("Time = "))
@@ -95,9 +101,9 @@ pub fn collect(
         MetricKind::Particles => particles(m, case),
         MetricKind::Log => {
             let log = case.join(m.file.as_deref().unwrap_or(last_log));
-            let text = std::fs::read(&log).map_err(|e| format!("{}: {e}", log.display()))?;
-            let re =
-                regex::Regex::new(m.pattern.as_deref().unwrap_or("")).map_err(|e| e.to_string())?;
+            let text = std::fs::read(&log).map_err(|e| usage(format!("{}: {e}", log.display())))?;
+            let re = regex::Regex::new(m.pattern.as_deref().unwrap_or(""))
+                .map_err(|e| usage(e.to_string()))?;
             // x: the time of the step ("Time = t" lines), else the match number
             let (mut t, mut k, mut pts) = (f64::NAN, 0.0, Vec::new());
             for line in String::from_utf8_lossy(&text).lines() {
@@ -114,11 +120,11 @@ pub fn collect(
                 }
             }
             if pts.is_empty() {
-                return Err(format!(
+                return Err(usage(format!(
                     "{}: no line matches `{}`",
                     log.display(),
                     m.pattern.as_deref().unwrap_or("")
-                ));
+                )));
             }
             reduce(m, pts)
         }
@@ -127,19 +133,20 @@ pub fn collect(
 
 /// A quantity of the particles at each write time (VTK/particles.pvd), combined over the
 /// particles by `group` (default mean).
-fn particles(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+fn particles(m: &Metric, case: &Path) -> Result<Vec<(Option<f64>, f64)>> {
     use crate::coupling::vtk;
     let index = case.join("VTK/particles.pvd");
-    let pvd = vtk::PvdIndex::open(&index).map_err(|e| format!("{}: {e}", index.display()))?;
+    let pvd =
+        vtk::PvdIndex::open(&index).map_err(|e| usage(format!("{}: {e}", index.display())))?;
     if pvd.entries().is_empty() {
-        return Err(format!("{}: no particle files", index.display()));
+        return Err(usage(format!("{}: no particle files", index.display())));
     }
     let q = m.quantity.as_deref().unwrap_or("");
     let (base, comp) = q.split_once('_').unwrap_or((q, ""));
     let mut pts = Vec::new();
     for e in pvd.entries() {
         let f = case.join("VTK").join(&e.file);
-        let d = vtk::read_vtp(&f).map_err(|err| format!("{}: {err}", f.display()))?;
+        let d = vtk::read_vtp(&f).map_err(|err| usage(format!("{}: {err}", f.display())))?;
         let axis = |c: &str| ["x", "y", "z"].iter().position(|a| *a == c);
         let values: Vec<f64> = match (base, comp) {
             ("count", _) => vec![d.number_of_points as f64],
@@ -151,7 +158,7 @@ fn particles(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f
                 let a = d
                     .point_data
                     .get(base)
-                    .ok_or_else(|| format!("{}: no array {base}", f.display()))?;
+                    .ok_or_else(|| usage(format!("{}: no array {base}", f.display())))?;
                 let n = a.components.max(1);
                 match axis(comp) {
                     Some(k) if n == 3 => a.values.chunks(3).map(|v| v[k]).collect(),
@@ -180,11 +187,11 @@ fn particles(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f
     reduce(m, pts)
 }
 
-fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+fn series(m: &Metric, case: &Path) -> Result<Vec<(Option<f64>, f64)>> {
     let pattern = m.file.as_deref().unwrap_or("");
     let mut files = glob(case, pattern);
     if files.is_empty() {
-        return Err(format!("no file {pattern} in {}", case.display()));
+        return Err(usage(format!("no file {pattern} in {}", case.display())));
     }
     if m.latest {
         files = files.split_off(files.len() - 1);
@@ -196,7 +203,7 @@ fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)
             Some(toml::Value::Integer(i)) if *i >= 1 => (*i - 1) as usize,
             Some(toml::Value::String(s)) => {
                 t.names.iter().position(|n| n == s).ok_or_else(|| {
-                    format!(
+                    usage(format!(
                         "{}: no column `{s}` (header: {})",
                         f.display(),
                         if t.names.is_empty() {
@@ -204,10 +211,10 @@ fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)
                         } else {
                             t.names.join(" ")
                         }
-                    )
+                    ))
                 })?
             }
-            _ => return Err("`column` must be a name or a number >= 1".into()),
+            _ => return Err(usage("`column` must be a name or a number >= 1")),
         };
         // a restarted run's file replaces the rows from its first x on
         let first = t.rows.first().and_then(|r| r.first()).copied();
@@ -215,9 +222,9 @@ fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)
             pts.retain(|(x, _)| *x < x0);
         }
         for r in &t.rows {
-            let v = *r
-                .get(col)
-                .ok_or_else(|| format!("{}: a row has no column {}", f.display(), col + 1))?;
+            let v = *r.get(col).ok_or_else(|| {
+                usage(format!("{}: a row has no column {}", f.display(), col + 1))
+            })?;
             pts.push((r[0], v));
         }
     }
@@ -247,10 +254,7 @@ fn series(m: &Metric, case: &Path) -> std::result::Result<Vec<(Option<f64>, f64)
 }
 
 /// Applies the metric's abs, window and reduction to the points (x, value).
-fn reduce(
-    m: &Metric,
-    mut pts: Vec<(f64, f64)>,
-) -> std::result::Result<Vec<(Option<f64>, f64)>, String> {
+fn reduce(m: &Metric, mut pts: Vec<(f64, f64)>) -> Result<Vec<(Option<f64>, f64)>> {
     let pattern = m.file.as_deref().or(m.pattern.as_deref()).unwrap_or("");
     if m.abs {
         for p in &mut pts {
@@ -261,12 +265,12 @@ fn reduce(
         pts.retain(|(x, _)| *x >= a && *x <= b);
     }
     if pts.is_empty() {
-        return Err(format!(
+        return Err(usage(format!(
             "{pattern}: no rows{}",
             m.window
                 .map(|w| format!(" in the window {w:?}"))
                 .unwrap_or_default()
-        ));
+        )));
     }
     let vals: Vec<f64> = pts.iter().map(|p| p.1).collect();
     let n = vals.len() as f64;

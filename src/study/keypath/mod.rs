@@ -9,6 +9,7 @@
 //! The new value must have the type of the value it replaces ([`ValueKind`]), so that a
 //! cell count cannot become `2.5` nor a model name a number.
 
+use crate::error::{Error, Result};
 use std::ops::Range;
 
 mod parser;
@@ -133,14 +134,14 @@ impl NewValue {
     }
 
     /// The text replacing a value of kind `kind`, or why the value does not fit it.
-    pub fn text_for(&self, kind: &ValueKind) -> Result<String, String> {
+    pub fn text_for(&self, kind: &ValueKind) -> Result<String> {
         let wrong = || {
-            Err(format!(
+            Err(usage(format!(
                 "the value `{}` is {}, but the entry holds {}",
                 self.label(),
                 self.describe(),
                 kind.describe()
-            ))
+            )))
         };
         match (kind, self) {
             (ValueKind::Integer, NewValue::Integer(i)) => Ok(i.to_string()),
@@ -219,7 +220,7 @@ pub struct Target {
 
 /// Finds `path` (segments) in the dictionary `text`; the error says which segment is missing
 /// and which keys exist there.
-pub fn find(text: &str, path: &[&str]) -> Result<Target, String> {
+pub fn find(text: &str, path: &[&str]) -> Result<Target> {
     let entries = Parser::new(text).entries(false)?;
     let mut node: Option<&Node> = None;
     let mut dict: &[(String, Node)] = &entries;
@@ -242,10 +243,10 @@ pub fn find(text: &str, path: &[&str]) -> Result<Target, String> {
             };
             if let Ok(i) = seg.parse::<usize>() {
                 let it = list.get(i).ok_or_else(|| {
-                    format!(
+                    usage(format!(
                         "{at}: no element {i}: the value has {} elements",
                         list.len()
-                    )
+                    ))
                 })?;
                 if let Some(Item::Atom(p)) = i.checked_sub(1).and_then(|j| list.get(j)) {
                     before.push(text[p.clone()].to_string());
@@ -266,7 +267,7 @@ pub fn find(text: &str, path: &[&str]) -> Result<Target, String> {
             let pos = list
                 .windows(2)
                 .position(|w| matches!(w[1], Item::Dict(..)) && text[w[0].span()].trim() == *seg)
-                .ok_or_else(|| format!("{at}: no element `{seg}` (an index or a `{seg} {{ }}` dictionary of the list)"))?;
+                .ok_or_else(|| usage(format!("{at}: no element `{seg}` (an index or a `{seg} {{ }}` dictionary of the list)")))?;
             if let Item::Dict(_, e) = &list[pos + 1] {
                 dict = e;
             }
@@ -276,7 +277,7 @@ pub fn find(text: &str, path: &[&str]) -> Result<Target, String> {
             continue;
         }
         if node.is_some() && items.is_none() && item.is_some() {
-            return Err(format!("{at}: `{seg}` is below a single value"));
+            return Err(usage(format!("{at}: `{seg}` is below a single value")));
         }
         // an exact key, else the last regular-expression key (`"alpha.water.*"`) matching it
         let found = dict
@@ -291,14 +292,14 @@ pub fn find(text: &str, path: &[&str]) -> Result<Target, String> {
                 .map(|(k, _)| k.as_str())
                 .filter(|k| *k != "FoamFile")
                 .collect();
-            format!(
+            usage(format!(
                 "{at}: no entry `{seg}`; the entries there are: {}",
                 if keys.is_empty() {
                     "(none)".to_string()
                 } else {
                     keys.join(", ")
                 }
-            )
+            ))
         })?;
         node = Some(n);
         item = None;
@@ -316,7 +317,7 @@ pub fn find(text: &str, path: &[&str]) -> Result<Target, String> {
         (Some(it), _) => (it.span(), kind_of(text, std::slice::from_ref(it))),
         (None, Some(Node::Value { span, items })) => (span.clone(), kind_of(text, items)),
         (None, Some(Node::Dict { span, .. })) => (span.clone(), ValueKind::Other),
-        (None, None) => return Err("the key path is empty".into()),
+        (None, None) => return Err(usage("the key path is empty")),
     };
     let kind = match kind {
         ValueKind::Integer if !is_label(path, &before) => ValueKind::Number,
@@ -333,7 +334,7 @@ fn pattern_matches(key: &str, seg: &str) -> bool {
 }
 
 /// The keys of the dictionary at `path` (the top level when empty).
-pub fn keys(text: &str, path: &[&str]) -> Result<Vec<String>, String> {
+pub fn keys(text: &str, path: &[&str]) -> Result<Vec<String>> {
     let entries = Parser::new(text).entries(false)?;
     let mut dict: &[(String, Node)] = &entries;
     for seg in path {
@@ -377,7 +378,7 @@ fn is_label(path: &[&str], before: &[String]) -> bool {
 }
 
 /// Replaces the value at `path` of `text` by `value`, checking its kind.
-pub fn set(text: &str, path: &[&str], value: &NewValue) -> Result<String, String> {
+pub fn set(text: &str, path: &[&str], value: &NewValue) -> Result<String> {
     let t = find(text, path)?;
     let new = value.text_for(&t.kind)?;
     Ok(format!(
@@ -416,4 +417,9 @@ fn kind_of(text: &str, items: &[Item]) -> ValueKind {
         }
         _ => ValueKind::Other,
     }
+}
+
+/// A key-path error with message `msg`.
+pub(super) fn usage(msg: impl Into<String>) -> Error {
+    Error::Usage(msg.into())
 }

@@ -23,16 +23,13 @@ impl<'a> Parser<'a> {
     }
 
     /// `read` one level deeper, refused past [`crate::dict::MAX_NESTING`] levels.
-    pub(super) fn nested<T>(
-        &mut self,
-        read: impl FnOnce(&mut Self) -> Result<T, String>,
-    ) -> Result<T, String> {
+    pub(super) fn nested<T>(&mut self, read: impl FnOnce(&mut Self) -> Result<T>) -> Result<T> {
         if self.depth >= crate::dict::MAX_NESTING {
-            return Err(format!(
+            return Err(usage(format!(
                 "line {}: dictionaries and lists nested deeper than {} levels",
                 self.line(),
                 crate::dict::MAX_NESTING
-            ));
+            )));
         }
         self.depth += 1;
         let r = read(self);
@@ -72,17 +69,17 @@ impl<'a> Parser<'a> {
     }
 
     /// Entries until `}` (when `inner`) or the end of the text.
-    pub(super) fn entries(&mut self, inner: bool) -> Result<Vec<(String, Node)>, String> {
+    pub(super) fn entries(&mut self, inner: bool) -> Result<Vec<(String, Node)>> {
         self.nested(|p| p.entries_here(inner))
     }
 
     /// [`Parser::entries`] at the current depth.
-    pub(super) fn entries_here(&mut self, inner: bool) -> Result<Vec<(String, Node)>, String> {
+    pub(super) fn entries_here(&mut self, inner: bool) -> Result<Vec<(String, Node)>> {
         let mut out = Vec::new();
         loop {
             self.skip();
             match self.peek() {
-                None if inner => return Err(format!("line {}: missing `}}`", self.line())),
+                None if inner => return Err(usage(format!("line {}: missing `}}`", self.line()))),
                 None => return Ok(out),
                 Some(b'}') if inner => {
                     self.pos += 1;
@@ -145,7 +142,7 @@ impl<'a> Parser<'a> {
     pub(super) fn value_until_semicolon(
         &mut self,
         start: usize,
-    ) -> Result<(Range<usize>, Vec<Item>), String> {
+    ) -> Result<(Range<usize>, Vec<Item>)> {
         let mut items = Vec::new();
         let mut first: Option<usize> = None;
         let mut last = self.pos;
@@ -154,7 +151,7 @@ impl<'a> Parser<'a> {
             match self.peek() {
                 None => {
                     self.pos = start;
-                    return Err(format!("line {}: entry without `;`", self.line()));
+                    return Err(usage(format!("line {}: entry without `;`", self.line())));
                 }
                 Some(b';') => {
                     self.pos += 1;
@@ -163,10 +160,10 @@ impl<'a> Parser<'a> {
                 }
                 Some(b'}') => {
                     self.pos = start;
-                    return Err(format!(
+                    return Err(usage(format!(
                         "line {}: entry without `;` before `}}`",
                         self.line()
-                    ));
+                    )));
                 }
                 _ => {
                     let it = self.item()?;
@@ -179,12 +176,12 @@ impl<'a> Parser<'a> {
     }
 
     /// One value item: a list, a dictionary (in a list) or an atom.
-    pub(super) fn item(&mut self) -> Result<Item, String> {
+    pub(super) fn item(&mut self) -> Result<Item> {
         self.nested(Self::item_here)
     }
 
     /// [`Parser::item`] at the current depth.
-    pub(super) fn item_here(&mut self) -> Result<Item, String> {
+    pub(super) fn item_here(&mut self) -> Result<Item> {
         self.skip();
         let start = self.pos;
         match self.peek() {
@@ -199,7 +196,7 @@ impl<'a> Parser<'a> {
                 loop {
                     self.skip();
                     match self.peek() {
-                        None => return Err(format!("line {}: missing `)`", self.line())),
+                        None => return Err(usage(format!("line {}: missing `)`", self.line()))),
                         Some(c) if c == close => {
                             self.pos += 1;
                             return Ok(Item::List(start..self.pos, inner));
@@ -222,7 +219,7 @@ impl<'a> Parser<'a> {
     }
 
     /// A word, number, quoted string, `$macro` or `#directive` (with its `{...}` body).
-    pub(super) fn atom(&mut self) -> Result<Range<usize>, String> {
+    pub(super) fn atom(&mut self) -> Result<Range<usize>> {
         let start = self.pos;
         match self.peek() {
             Some(b'"') => {
@@ -235,7 +232,7 @@ impl<'a> Parser<'a> {
                         return Ok(start..self.pos);
                     }
                 }
-                Err(format!("line {}: unterminated string", self.line()))
+                Err(usage(format!("line {}: unterminated string", self.line())))
             }
             Some(b'$') if self.text[self.pos..].starts_with("${") => {
                 // scoped macro `${..master.patchFields}`, nested `${_${FOAM_EXECUTABLE}}`
@@ -253,19 +250,24 @@ impl<'a> Parser<'a> {
                         _ => {}
                     }
                 }
-                Err(format!("line {}: `${{` without `}}`", self.line()))
+                Err(usage(format!("line {}: `${{` without `}}`", self.line())))
             }
             Some(b'#') if self.text[self.pos..].starts_with("#{") => {
                 let end = self.text[self.pos..]
                     .find("#}")
-                    .ok_or_else(|| format!("line {}: `#{{` without `#}}`", self.line()))?;
+                    .ok_or_else(|| usage(format!("line {}: `#{{` without `#}}`", self.line())))?;
                 self.pos += end + 2;
                 Ok(start..self.pos)
             }
-            Some(c) if b"(){}[];".contains(&c) => {
-                Err(format!("line {}: unexpected `{}`", self.line(), c as char))
-            }
-            None => Err(format!("line {}: unexpected end of file", self.line())),
+            Some(c) if b"(){}[];".contains(&c) => Err(usage(format!(
+                "line {}: unexpected `{}`",
+                self.line(),
+                c as char
+            ))),
+            None => Err(usage(format!(
+                "line {}: unexpected end of file",
+                self.line()
+            ))),
             _ => {
                 let directive = self.peek() == Some(b'#');
                 // braces of a `#eval{...}` body; parentheses of a word like `div(phi,U)`
@@ -300,7 +302,7 @@ impl<'a> Parser<'a> {
                     self.pos = save;
                 }
                 if self.pos == start {
-                    return Err(format!("line {}: unexpected character", self.line()));
+                    return Err(usage(format!("line {}: unexpected character", self.line())));
                 }
                 Ok(start..self.pos)
             }

@@ -60,13 +60,19 @@ fn sets_values_keeping_the_rest_of_the_file() {
 
 #[test]
 fn refuses_missing_keys_and_wrong_types() {
-    let e = find(BLOCK_MESH, &["boundary", "wall", "type"]).unwrap_err();
+    let e = find(BLOCK_MESH, &["boundary", "wall", "type"])
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("no element `wall`"), "{e}");
-    let e = find(BLOCK_MESH, &["SRR"]).unwrap_err();
+    let e = find(BLOCK_MESH, &["SRR"]).unwrap_err().to_string();
     assert!(e.contains("no entry `SRR`") && e.contains("SR, dp"), "{e}");
-    let e = set(BLOCK_MESH, &["blocks", "2", "0"], &NewValue::Number(2.5)).unwrap_err();
+    let e = set(BLOCK_MESH, &["blocks", "2", "0"], &NewValue::Number(2.5))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("an integer"), "{e}");
-    let e = set(BLOCK_MESH, &["dp"], &NewValue::Text("big".into())).unwrap_err();
+    let e = set(BLOCK_MESH, &["dp"], &NewValue::Text("big".into()))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("a number"), "{e}");
     assert!(set(BLOCK_MESH, &["blocks", "9"], &NewValue::Integer(1)).is_err());
 }
@@ -76,7 +82,7 @@ fn refuses_missing_keys_and_wrong_types() {
 #[test]
 fn deeply_nested_lists_are_an_error() {
     for deep in ["k ".to_string() + &"(".repeat(50_000), "a {".repeat(50_000)] {
-        let e = keys(&deep, &[]).unwrap_err();
+        let e = keys(&deep, &[]).unwrap_err().to_string();
         assert!(e.contains("nested deeper than 200 levels"), "{e}");
     }
     let ok = format!("k {}1{};", "(".repeat(150), ")".repeat(150));
