@@ -100,7 +100,7 @@ struct ErgunArgs {
     /// The LIGGGHTS data file of the grains (write_data, atom style granular).
     #[arg(long, value_name = "FILE")]
     grains: PathBuf,
-    /// Pair [m] of the two pressure taps inside the bed (the nearest cell layers).
+    /// Heights [m] of the two pressure taps inside the bed (the nearest cell layers).
     #[arg(long, value_name = "ZA:ZB")]
     taps: Pair,
     /// Check the pressure drop against Ergun's at the write time whose Re is nearest RE
@@ -136,11 +136,11 @@ struct FluidisationArgs {
     /// The LIGGGHTS data file of the grains (write_data, atom style granular).
     #[arg(long, value_name = "FILE")]
     grains: PathBuf,
-    /// Pair [m] of two taps inside the fixed bed: its mean eps_f at the first write time
+    /// Heights [m] of two taps inside the fixed bed: its mean eps_f at the first write time
     /// with inflow.
     #[arg(long, value_name = "ZA:ZB")]
     taps: Pair,
-    /// Pair [m] of the taps under and over the (expanded) bed: the pressure drop across it.
+    /// Heights [m] of the taps under and over the (expanded) bed: the pressure drop across it.
     #[arg(long, value_name = "ZLO:ZHI")]
     span: Pair,
     /// Relative tolerance of U_mf against Wen & Yu.

@@ -27,7 +27,7 @@ pub struct ErgunOptions {
     pub case: PathBuf,
     /// The LIGGGHTS data file of the grains (write_data, atom style granular).
     pub grains: PathBuf,
-    /// Pair [m] of the two pressure taps inside the bed (the nearest cell layers).
+    /// Heights [m] of the two pressure taps inside the bed (the nearest cell layers).
     pub taps: Pair,
     /// Check the pressure drop against Ergun's at the write time whose Re is nearest RE
     /// (within 20 % of it), relative tolerance TOL. Repeatable.
@@ -44,10 +44,10 @@ pub struct FluidisationOptions {
     pub case: PathBuf,
     /// The LIGGGHTS data file of the grains (write_data, atom style granular).
     pub grains: PathBuf,
-    /// Pair [m] of two taps inside the fixed bed: its mean eps_f at the first write time
+    /// Heights [m] of two taps inside the fixed bed: its mean eps_f at the first write time
     /// with inflow.
     pub taps: Pair,
-    /// Pair [m] of the taps under and over the (expanded) bed: the pressure drop across it.
+    /// Heights [m] of the taps under and over the (expanded) bed: the pressure drop across it.
     pub span: Pair,
     /// Relative tolerance of U_mf against Wen & Yu.
     pub tol_umf: f64,
