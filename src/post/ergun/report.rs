@@ -1,4 +1,5 @@
-//! The report of `foamCompare ergun` and `foamCompare fluidisation`: checks the settings, reads the bed and the write times, compares the pressure drop with the laws, prints the INFO lines
+//! The report of `foamCompare ergun` and `foamCompare fluidisation`: checks the settings, reads
+//! the bed and the write times, compares the pressure drop with the laws, prints the INFO lines
 //! and writes the CSV and the plot; returns the checks.
 
 use crate::post::check::Check;

@@ -1,5 +1,6 @@
-//! The report of `foamCompare front`: checks the settings, measures the front and the column height of the case (and of the reference), prints the INFO lines
-//! and writes the CSV and the plot; returns the checks.
+//! The report of `foamCompare front`: checks the settings, measures the front and the column
+//! height of the case (and of the reference), prints the INFO lines and writes the CSV and the
+//! plot; returns the checks.
 
 use super::{Axis, DamBreakLines, FrontSample, Scaling};
 use crate::post::case::Case;

@@ -1,5 +1,6 @@
-//! The report of `foamCompare pouring`: checks the settings, reads the series and the insertion, analyses them, prints the INFO lines
-//! and writes the CSV and the plot; returns the checks.
+//! The report of `foamCompare pouring`: checks the settings, reads the series and the
+//! insertion, analyses them, prints the INFO lines and writes the CSV and the plot; returns the
+//! checks.
 
 use crate::dict;
 use crate::post::check::Check;

@@ -1,5 +1,5 @@
-//! The report of `foamCompare settling`: checks the settings, reads the case and the track, analyses it, prints the INFO lines
-//! and writes the CSV and the plot; returns the checks.
+//! The report of `foamCompare settling`: checks the settings, reads the case and the track,
+//! analyses it, prints the INFO lines and writes the CSV and the plot; returns the checks.
 
 use crate::dict;
 use crate::post::check::Check;
