@@ -4,12 +4,15 @@
 //! at every write time.
 //!
 //! Tolerances. Our VOF is interFoam's algorithm evaluated in another order, so up to 0.2 s
-//! the fields differ by round-off only: measured 1e-16 (mean |d alpha|, V-weighted). The
-//! bar up to 0.2 s is 1e-12: four orders above round-off, seven below the smallest
-//! algorithmic change we know of: interFoam against itself with nLimiterIter 3 instead of 5
-//! differs by 7e-5 at 0.2 s (`limiter_iterations_are_seen` runs exactly that and requires the
-//! check to fail). After 0.2 s the splash is chaotic and round-off grows to 3e-5 at 1 s
-//! (measured; the nLimiterIter change: 2.5e-2), so the bar through 1 s is 1e-3.
+//! the fields differ by round-off only: measured 1.3e-16 (mean |d alpha|, V-weighted; the
+//! alpha-control variants up to 7.7e-16). The bar up to 0.2 s is 1e-12: three orders above
+//! round-off, seven below the smallest algorithmic change we know of: our run against
+//! interFoam with nLimiterIter 3 instead of 5 differs by 6.9e-5 at 0.2 s
+//! (`limiter_iterations_are_seen` runs exactly that and requires the check to fail). The
+//! difference grows from 7.7e-13 at 0.3 s to 8.8e-9 at 0.35 s and 3.0e-5 at 1 s as the splash
+//! amplifies round-off (the nLimiterIter change: 2.5e-2 at 1 s), so the bar through 1 s is
+//! 1e-3. The liquid volumes agree to 6.5e-7 relative through 1 s (tol 1e-3) and to 5e-16 in
+//! the variants to 0.2 s (tol 1e-12).
 
 mod common;
 
