@@ -47,11 +47,11 @@ fn sampled_profile(dir: &Path, t: &str) -> Vec<[f64; 4]> {
     let file = dir.join(format!(
         "postProcessing/profile/{t}/gap_UColumn:columnAverage(U)_UColumn:columnAverage(UMean).xy"
     ));
-    std::fs::read_to_string(&file)
-        .unwrap_or_else(|e| panic!("{}: {e}", file.display()))
-        .lines()
-        .map(|l| {
-            let v: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let t = cfdem_vof::post::table::Table::read(&file).unwrap();
+    t.rows
+        .iter()
+        .map(|v| {
+            assert_eq!(v.len(), 7, "{}: y, U, UMean", file.display());
             // y, then U and UMean (3 components each): the mean
             [v[0], v[4], v[5], v[6]]
         })
@@ -62,10 +62,8 @@ fn couette_at(sr: &str, nx: usize, ny: usize) {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("CFD");
     copy_dir(&repo("tutorials/studies/couette/CFD"), &dir);
-    let coupling = dir.join("constant/couplingProperties");
-    if coupling.exists() {
-        std::fs::remove_file(coupling).unwrap();
-    }
+    // The template is coupled: without its couplingProperties it runs pure fluid.
+    std::fs::remove_file(dir.join("constant/couplingProperties")).unwrap();
     let control = dir.join("system/controlDict");
     for (key, value) in [
         ("endTime", "5"),

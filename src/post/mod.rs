@@ -8,14 +8,17 @@
 
 pub mod case;
 pub mod check;
+pub mod dictionary;
 pub mod disturbance;
 pub mod ergun;
 pub mod error;
+pub mod fields;
 pub mod foamfile;
 pub mod front;
-pub mod metrics;
 pub mod plot;
 pub mod pouring;
+pub mod report;
 pub mod settling;
+pub mod table;
 
 pub use error::{Error, Result};

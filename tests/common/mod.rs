@@ -122,31 +122,42 @@ pub fn upstream_dam_break(dir: &Path) {
 }
 
 /// Header names (`# name ...` line) and rows of a whitespace table written by the solver
-/// (particleTrack.dat, surfaceElevation.dat).
+/// (particleTrack.dat, surfaceElevation.dat), read by the crate's one table reader; a table
+/// without a header naming its columns, or without rows, is a failure.
 pub fn table(file: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(file).unwrap();
-    let mut lines = text.lines();
-    let names = lines
-        .next()
-        .unwrap()
-        .trim_start_matches('#')
-        .split_whitespace()
-        .map(String::from)
-        .collect();
-    let rows = lines
-        .map(|l| l.split_whitespace().map(|v| v.parse().unwrap()).collect())
-        .collect();
-    (names, rows)
+    let t = cfdem_vof::post::table::Table::read(file).unwrap();
+    assert!(
+        !t.names.is_empty() && !t.rows.is_empty(),
+        "{}: no header naming the columns, or no rows",
+        file.display()
+    );
+    (t.names, t.rows)
 }
 
 /// Copies the prepared case `ours` to `reference`, runs the copy with interFoam and `ours`
-/// with cfdemSolverVOF, and compares their alpha.water at every write time.
+/// with cfdemSolverVOF, and compares their alpha.water at every write time. Both write
+/// with `writePrecision 17` (the comparison sees round-off, not the 6 digits of upstream
+/// cases).
 pub fn run_against_interfoam(
     ours: &Path,
     reference: &Path,
-) -> cfdem_vof::post::metrics::FieldComparison {
+) -> cfdem_vof::post::fields::FieldComparison {
+    run_against_interfoam_with(ours, reference, &[])
+}
+
+/// [`run_against_interfoam`] with `reference_edits` applied to interFoam's copy only: a
+/// deliberately different algorithm, to show that a check fails on it.
+pub fn run_against_interfoam_with(
+    ours: &Path,
+    reference: &Path,
+    reference_edits: &[Edit],
+) -> cfdem_vof::post::fields::FieldComparison {
     use cfdem_vof::post::case::Case;
+    set_entry(&ours.join("system/controlDict"), "writePrecision", "17");
     copy_dir(ours, reference);
+    for (file, from, to) in reference_edits {
+        edit(reference, file, from, to);
+    }
     set_application(reference, "interFoam");
     set_application(ours, "cfdemSolverVOF");
     run_ok(reference, "interFoam", &[]);
@@ -154,7 +165,7 @@ pub fn run_against_interfoam(
     write_cell_geometry(ours);
     let case = Case::open(ours).unwrap();
     let geometry = case.geometry().unwrap();
-    cfdem_vof::post::metrics::compare_cases(
+    cfdem_vof::post::fields::compare_cases(
         &case,
         &Case::open(reference).unwrap(),
         "alpha.water",
