@@ -96,6 +96,8 @@ fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=foam-lib/foam_shim.C");
     println!("cargo:rerun-if-changed=foam-lib/foam_shim.h");
+    println!("cargo:rerun-if-changed=foam-lib/foam_internal.H");
+    println!("cargo:rerun-if-changed=foam-lib/foam_parallel.C");
     println!("cargo:rerun-if-env-changed=FOAM_SRC");
     println!("cargo:rerun-if-env-changed=CFDEM_VOF_CACHE");
     println!("cargo:rerun-if-env-changed=HOME");
@@ -147,6 +149,7 @@ fn main() {
         .define("CFDEM_SHIM_ABI", format!("\"{abi}\"").as_str())
         .cpp(true)
         .file("foam-lib/foam_shim.C")
+        .file("foam-lib/foam_parallel.C")
         .include("foam-lib")
         .flag("-std=c++11")
         .flag("-m64")
@@ -227,10 +230,15 @@ fn main() {
     );
 }
 
-/// FNV-1a hash (hex) of foam-lib/foam_shim.h and foam_shim.C.
+/// FNV-1a hash (hex) of the shim's sources (foam-lib/).
 fn shim_abi() -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for f in ["foam-lib/foam_shim.h", "foam-lib/foam_shim.C"] {
+    for f in [
+        "foam-lib/foam_shim.h",
+        "foam-lib/foam_shim.C",
+        "foam-lib/foam_internal.H",
+        "foam-lib/foam_parallel.C",
+    ] {
         let bytes = std::fs::read(f).unwrap_or_else(|e| fail(&format!("cannot read {f}: {e}")));
         for b in bytes {
             h ^= u64::from(b);

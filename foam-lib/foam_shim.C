@@ -26,7 +26,11 @@
 #include "gravityMeshObject.H"
 #include "alphaContactAngleTwoPhaseFvPatchScalarField.H"
 #include "cyclicFvPatch.H"
+#include "processorFvPatch.H"
 #include "IFstream.H"
+#include "EulerDdtScheme.H"
+#include "gaussConvectionScheme.H"
+#include "upwind.H"
 
 #include <map>
 #include <memory>
@@ -37,71 +41,12 @@
 #include <sstream>
 
 #include "foam_shim.h"
+#include "foam_internal.H"
 
 using namespace Foam;
 
 namespace
 {
-std::string lastError;
-
-void setError(const std::string& msg)
-{
-    lastError = msg;
-}
-
-std::string describe(const Foam::error& e)
-{
-    std::string msg = e.message();
-    // Strip OpenFOAM's decoration (leading/trailing blank lines)
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
-    while (!msg.empty() && (msg.front() == '\n' || msg.front() == ' ')) msg.erase(0, 1);
-    return msg;
-}
-
-std::string describe(const Foam::IOerror& e)
-{
-    std::string msg = describe(static_cast<const Foam::error&>(e));
-    std::string file = e.ioFileName();
-    if (!file.empty() && file != "unknown")
-    {
-        msg += "\n    file: " + file;
-        if (e.ioStartLineNumber() >= 0)
-        {
-            msg += " at line " + std::to_string(e.ioStartLineNumber());
-        }
-    }
-    return msg;
-}
-
-template<class F>
-int guarded(F&& f)
-{
-    try
-    {
-        f();
-        std::cout.flush();
-        return 0;
-    }
-    catch (const Foam::IOerror& e)
-    {
-        setError(describe(e));
-    }
-    catch (const Foam::error& e)
-    {
-        setError(describe(e));
-    }
-    catch (const std::exception& e)
-    {
-        setError(e.what());
-    }
-    catch (...)
-    {
-        setError("unknown C++ exception in the OpenFOAM shim");
-    }
-    std::cout.flush();
-    return 1;
-}
-
 int copyOut(const std::string& s, char* buf, int len)
 {
     if (!buf || len <= 0) return -1;
@@ -462,11 +407,18 @@ void openSinglePhase(FoamCase& c)
 } // namespace
 
 
+std::string foamShimLastError;
+
+const Foam::fvMesh& foamCaseMesh(const FoamCase* c)
+{
+    return *c->mesh;
+}
+
 extern "C" {
 
 const char* foam_last_error(void)
 {
-    return lastError.c_str();
+    return foamShimLastError.c_str();
 }
 
 const char* foam_shim_abi(void)
@@ -504,7 +456,6 @@ int foam_open(int argc, char** argv, FoamCase** out)
     *out = nullptr;
     int rc = guarded([&]()
     {
-        argList::noParallel();
         argList::addNote("cfdemSolverVOF: free-surface CFD-DEM solver (Rust VOF on OpenFOAM)");
         c->args = new argList(argc, argv);
         if (!c->args->checkRootCase())
@@ -823,8 +774,10 @@ int foam_patch(const FoamCase* c, int patchi, FoamPatch* out)
         out->coupled = fp.coupled() ? 1 : 0;
         out->face_cells = fp.size() ? fp.faceCells().cdata() : nullptr;
         out->weights = fp.size() ? mesh.weights().boundaryField()[patchi].cdata() : nullptr;
+        out->processor = isA<processorFvPatch>(fp) ? 1 : 0;
         out->neighb_patch = -1;
-        out->parallel = 0;
+        out->parallel = out->processor
+            && refCast<const processorFvPatch>(fp).parallel() ? 1 : 0;
         out->nbr_face_cells = nullptr;
         out->delta = fp.coupled() && fp.size()
             ? reinterpret_cast<const double*>(c->patchDelta[patchi].cdata()) : nullptr;
@@ -1070,6 +1023,28 @@ int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
             eqn.boundaryCoeffs()[patchi] =
                 scalarField(UList<scalar>(const_cast<double*>(boundary_coeffs) + fp.start(), fp.size()));
         }
+        if (getenv("CFDEM_DEBUG_MATRIX"))
+        {
+            const surfaceScalarField& phi = *c->phi;
+            fvScalarMatrix ref
+            (
+                fv::EulerDdtScheme<scalar>(*c->mesh).fvmDdt(alpha1)
+              + fv::gaussConvectionScheme<scalar>(*c->mesh, phi, upwind<scalar>(*c->mesh, phi)).fvmDiv(phi, alpha1)
+            );
+            auto md = [](const scalarField& a, const scalarField& b)
+            {
+                scalar m = 0; forAll(a, i) m = max(m, mag(a[i] - b[i])); return m;
+            };
+            Pout<< "DEBUG diag " << md(ref.diag(), eqn.diag()) << " upper " << md(ref.upper(), eqn.upper())
+                << " lower " << md(ref.lower(), eqn.lower()) << " source " << md(ref.source(), eqn.source()) << endl;
+            forAll(c->mesh->boundary(), patchi)
+            {
+                if (!c->mesh->boundary()[patchi].size()) continue;
+                Pout<< "DEBUG patch " << c->mesh->boundary()[patchi].name() << " ic "
+                    << md(ref.internalCoeffs()[patchi], eqn.internalCoeffs()[patchi]) << " bc "
+                    << md(ref.boundaryCoeffs()[patchi], eqn.boundaryCoeffs()[patchi]) << endl;
+            }
+        }
         solverPerformance sp = eqn.solve();
         perf->initial_residual = sp.initialResidual();
         perf->final_residual = sp.finalResidual();
@@ -1087,6 +1062,10 @@ int foam_alpha1_value_coeffs(FoamCase* c, int patchi, double* vic, double* vbc)
 {
     return guarded([&]()
     {
+        // As the fvMatrix constructor does before fvm::div assembles the patch
+        // coefficients: the condition updated for the current flux (inletOutlet's
+        // valueFraction follows phi; a no-op once updated since the last evaluation).
+        c->mixture->alpha1().boundaryFieldRef()[patchi].updateCoeffs();
         const fvPatchScalarField& psf = c->mixture->alpha1().boundaryField()[patchi];
         const scalarField w(pos0(c->phi->boundaryField()[patchi]));
         const scalarField ic(psf.valueInternalCoeffs(w));

@@ -50,9 +50,12 @@ typedef struct FoamPatch {
     /* A cyclic patch (fvPatch type "cyclic"): the index of its partner patch (face i of the
      * two patches is the same face seen from either side), else -1. */
     int neighb_patch;
-    int parallel;            /* cyclic: the partner is a translation (no rotation) */
+    int parallel;            /* cyclic, processor: the two sides are related by a translation
+                              * (no rotation) */
     const int* nbr_face_cells; /* cyclic: size, the cell across each face, else NULL */
     const double* delta;     /* coupled: 3 * size, fvPatch::delta() (P to N across the face), else NULL */
+    int processor;           /* a processor (or processorCyclic) patch: the cells across are
+                              * on another rank (foam_processor_neighbour) */
 } FoamPatch;
 
 /* One boundary field patch. */
@@ -215,6 +218,28 @@ int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell);
 int foam_dict_read(const char* path);
 int foam_dict_entry(const char* path, const char* key_path, char* buf, int buf_len, int* line);
 int foam_dict_keys(const char* path, const char* dict_path, char* buf, int buf_len);
+
+/* ---- Parallel runs (a decomposed case run with -parallel): OpenFOAM's Pstream ---------
+ * argList initialises MPI (Debian's libPstream for Open MPI) in foam_open; every call
+ * below is collective (all ranks call it, in the same order) once foam_open returned. */
+/* 1 in a parallel run, else 0; this rank (the master is 0) and the number of ranks. */
+int foam_par_run(void);
+int foam_my_proc_no(void);
+int foam_n_procs(void);
+/* Reduce n values across the ranks in place, one by one, with OpenFOAM's reduce (op 0:
+ * sumOp, 1: minOp, 2: maxOp), as gSum/gMin/gMax do; a serial run leaves them. */
+int foam_reduce(double* values, int n, int op);
+/* The values of the cells across the processor patches of a cell field given by its
+ * internal values (ncmpt 1: n_cells values, 3: 3*n_cells), from OpenFOAM's evaluation of
+ * processor patches (patchNeighbourField): written into out (face-indexed, ncmpt values a
+ * face, n_faces faces) at the faces of the processor patches; other entries are left. */
+int foam_processor_neighbour(FoamCase* c, const double* cells, int ncmpt, double* out);
+/* syncTools::syncFaceList(mesh, faces, minEqOp): both sides of every coupled face
+ * (processor and cyclic) take the smaller of their two values; faces: n_faces values. */
+int foam_sync_face_min(FoamCase* c, double* faces);
+/* End the process as argList's destructor does (UPstream::exit): MPI_Finalize for code 0,
+ * MPI_Abort otherwise (which ends the other ranks too), then exit(code). */
+void foam_exit(int code);
 
 /* Flush OpenFOAM's Info stream (Rust and C++ share stdout). */
 void foam_flush(void);

@@ -4,6 +4,7 @@
 
 use crate::dict::{fmt_g, required, typed};
 use crate::error::{Error, Result};
+use crate::foam::parallel::Op;
 use crate::foam::{Case, Mesh};
 
 const CONTROL_DICT: &str = "system/controlDict";
@@ -66,15 +67,18 @@ impl TimeControls {
     }
 }
 
-/// Mean and maximum Courant number of a per-cell sum of face fluxes.
-fn courant_of(mesh: &Mesh, sum_phi: &[f64], dt: f64) -> (f64, f64) {
+/// Mean and maximum Courant number of a per-cell sum of face fluxes, over all ranks
+/// (CourantNo.H: gMax(sumPhi/V), gSum(sumPhi)/gSum(V)).
+fn courant_of(mesh: &Mesh, sum_phi: &[f64], dt: f64) -> Result<(f64, f64)> {
     let mut max = f64::NEG_INFINITY;
     for (s, v) in sum_phi.iter().zip(mesh.cell_volumes) {
         max = max.max(s / v);
     }
-    let sum: f64 = sum_phi.iter().sum();
-    let vol: f64 = mesh.cell_volumes.iter().sum();
-    (0.5 * (sum / vol) * dt, 0.5 * max * dt)
+    let max = mesh.comms.reduced(max, Op::Max)?;
+    let mut sums = [sum_phi.iter().sum(), mesh.cell_volumes.iter().sum()];
+    mesh.comms.reduce(&mut sums, Op::Sum)?;
+    let [sum, vol] = sums;
+    Ok((0.5 * (sum / vol) * dt, 0.5 * max * dt))
 }
 
 /// sum of |phi| over each cell's faces (fvc::surfaceSum(mag(phi))).
@@ -113,26 +117,26 @@ pub fn courant_numbers(
     alpha: Option<&[f64]>,
     dt: f64,
     work: &mut Vec<f64>,
-) -> CourantNumbers {
+) -> Result<CourantNumbers> {
     work.resize(mesh.n_cells, 0.0);
     sum_mag_phi(mesh, phi, work);
-    let (mean, max) = courant_of(mesh, work, dt);
+    let (mean, max) = courant_of(mesh, work, dt)?;
     let (alpha_mean, alpha_max) = match alpha {
         Some(alpha) if mesh.n_internal_faces > 0 => {
             let pos0 = super::vof::interpolation::pos0;
             for (s, a) in work.iter_mut().zip(alpha) {
                 *s *= pos0(a - 0.01) * pos0(0.99 - a);
             }
-            courant_of(mesh, work, dt)
+            courant_of(mesh, work, dt)?
         }
         _ => (0.0, 0.0),
     };
-    CourantNumbers {
+    Ok(CourantNumbers {
         mean,
         max,
         alpha_mean,
         alpha_max,
-    }
+    })
 }
 
 /// Print the Courant lines as interFoam does.

@@ -11,6 +11,7 @@ pub mod error;
 pub mod foam;
 pub mod fuzzing;
 pub mod input;
+pub mod parallel_run;
 pub mod post;
 pub mod probes;
 pub mod restart;

@@ -46,15 +46,20 @@ fn main() -> ExitCode {
         println!("{}", cfdem_vof::solver::banner());
         return ExitCode::SUCCESS;
     }
-    match cfdem_vof::solver::run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
+    let code = match cfdem_vof::solver::run(&args) {
+        Ok(()) => 0,
         Err(e) => {
             cfdem_vof::foam::flush();
+            // Every rank of a parallel run reports its error; the others say which they are.
+            let rank = cfdem_vof::solver::rank_label(&args);
             eprintln!(
-                "\n--> cfdemSolverVOF: error:\n    {}\n",
+                "\n--> cfdemSolverVOF: error{rank}:\n    {}\n",
                 e.to_string().replace('\n', "\n    ")
             );
-            ExitCode::FAILURE
+            1
         }
-    }
+    };
+    // A parallel run ends through MPI (MPI_Finalize, or MPI_Abort after an error)
+    cfdem_vof::foam::parallel::exit_if_parallel(code);
+    ExitCode::from(code as u8)
 }

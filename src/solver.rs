@@ -17,6 +17,8 @@ use crate::courant::{
 use crate::error::Result;
 use crate::foam::{self, Case};
 use crate::input;
+use crate::parallel_run;
+pub use crate::parallel_run::rank_label;
 use crate::probes::SurfaceElevation;
 use crate::vof::{AlphaEqn, Porosity};
 
@@ -96,12 +98,17 @@ fn interface_alpha<'a>(
 
 /// Run the solver on the case named by OpenFOAM-style arguments (`args[0]` = program name).
 pub fn run(args: &[String]) -> Result<()> {
+    parallel_run::quiet_other_ranks(args);
     println!("{}\n", banner());
+    parallel_run::check_serial_only(args)?;
     input::check_dictionaries(args)?;
     if !input::info_only(args) {
-        crate::restart::pass_over_incomplete(&input::case_dir(args))?;
+        if let Some(root) = parallel_run::time_root(args) {
+            crate::restart::pass_over_incomplete(&root)?;
+        }
     }
     let mut case = Case::open(args)?;
+    parallel_run::quiet_other_ranks_now();
     let start_time = case.time_name();
     input::check_fields(&mut case, &start_time)?;
     input::check_writable(std::path::Path::new(&case.path()))?;
@@ -133,7 +140,7 @@ pub fn run(args: &[String]) -> Result<()> {
     case.phi_all_faces(&mut phi)?;
     let interface = interface_alpha(&mut case, vof.is_some(), &mut alpha, &mut alpha_b)?;
     let t0 = case.time()?;
-    let co = courant_numbers(&mesh, &phi, interface, t0.delta_t, &mut work);
+    let co = courant_numbers(&mesh, &phi, interface, t0.delta_t, &mut work)?;
     print_courant(&co, false);
     set_initial_delta_t(&mut case, &tc, co.max)?;
 
@@ -144,7 +151,7 @@ pub fn run(args: &[String]) -> Result<()> {
         case.phi_all_faces(&mut phi)?;
         let interface = interface_alpha(&mut case, vof.is_some(), &mut alpha, &mut alpha_b)?;
         let dt = case.time()?.delta_t;
-        let co = courant_numbers(&mesh, &phi, interface, dt, &mut work);
+        let co = courant_numbers(&mesh, &phi, interface, dt, &mut work)?;
         print_courant(&co, vof.is_some());
         set_delta_t(&mut case, &tc, &co)?;
 

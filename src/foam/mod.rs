@@ -16,6 +16,12 @@ mod ffi {
     include!(concat!(env!("OUT_DIR"), "/foam_bindings.rs"));
 }
 
+mod dict_file;
+pub mod parallel;
+
+pub use dict_file::DictFile;
+pub use parallel::Comms;
+
 use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int};
 use std::ptr::NonNull;
@@ -180,6 +186,16 @@ pub struct Patch {
     /// Coupled patches: the vectors from the face cell to the cell across each face
     /// (fvPatch::delta); empty for the other patches.
     pub delta: &'static [[f64; 3]],
+    /// A processor (or processorCyclic) patch of a decomposed case: the cells across are on
+    /// another rank, their values come from OpenFOAM's processor patch evaluation.
+    pub processor: Option<Processor>,
+}
+
+/// A processor patch: how the two sides are related.
+#[derive(Debug, Clone, Copy)]
+pub struct Processor {
+    /// The two sides are related by a translation or coincide (no rotation).
+    pub parallel: bool,
 }
 
 /// The pairing of a cyclic patch with its partner: face `i` of the two patches is the same
@@ -228,6 +244,8 @@ pub struct Mesh {
     pub weights: &'static [f64],
     /// Boundary patches in order.
     pub patches: Vec<Patch>,
+    /// The other ranks of a parallel run (processor patches, reductions).
+    pub comms: Comms,
 }
 
 /// One boundary patch of a volume or surface field.
@@ -316,73 +334,6 @@ fn lookup(f: impl FnOnce(*mut c_char, c_int) -> c_int) -> Result<Option<String>>
     }
 }
 
-/// A dictionary file read with OpenFOAM's own parser (`#include`, `$macro`, regular
-/// expression keys), with or without a case: the solver checks the case's dictionaries
-/// with it before OpenFOAM builds anything from them. Files are read once per process.
-#[derive(Debug, Clone)]
-pub struct DictFile {
-    path: CString,
-}
-
-impl DictFile {
-    /// Read the file; `Ok(None)` if there is no such file, an error for a syntax error.
-    pub fn read(path: &std::path::Path) -> Result<Option<DictFile>> {
-        load()?;
-        let d = DictFile::at(path);
-        // SAFETY: valid string.
-        match unsafe { sh().foam_dict_read(d.path.as_ptr()) } {
-            0 => Ok(Some(d)),
-            1 => Ok(None),
-            _ => Err(last_error()),
-        }
-    }
-
-    /// A file already read by [`DictFile::read`].
-    fn at(path: &std::path::Path) -> DictFile {
-        use std::os::unix::ffi::OsStrExt;
-        DictFile {
-            path: CString::new(path.as_os_str().as_bytes()).expect("path without NUL"),
-        }
-    }
-
-    /// Whether the file starts with a `FoamFile` header dictionary.
-    pub fn has_header(&self) -> bool {
-        matches!(self.entry("FoamFile"), Ok(Some((t, _))) if t == "{dictionary}")
-    }
-
-    /// An entry (`a/b/key` path) as text, and its line in the file; a sub-dictionary reads
-    /// `{dictionary}`.
-    pub fn entry(&self, key_path: &str) -> Result<Option<(String, i32)>> {
-        let k = CString::new(key_path).expect("key without NUL");
-        let mut line: c_int = -1;
-        let text = lookup(|b, n| {
-            // SAFETY: valid strings and buffer.
-            unsafe { sh().foam_dict_entry(self.path.as_ptr(), k.as_ptr(), b, n, &mut line) }
-        })?;
-        Ok(text.map(|t| (t, line)))
-    }
-
-    /// The keys of the dictionary at `dict_path` ("" = top level); sub-dictionaries end
-    /// with '/'.
-    pub fn keys(&self, dict_path: &str) -> Result<Vec<String>> {
-        let d = CString::new(dict_path).expect("path without NUL");
-        let mut buf = vec![0 as c_char; 16384];
-        // SAFETY: valid strings and buffer.
-        check(unsafe {
-            sh().foam_dict_keys(
-                self.path.as_ptr(),
-                d.as_ptr(),
-                buf.as_mut_ptr(),
-                buf.len() as c_int,
-            )
-        })?;
-        Ok(cstr(buf.as_ptr())
-            .split_whitespace()
-            .map(str::to_string)
-            .collect())
-    }
-}
-
 static OPENED: AtomicBool = AtomicBool::new(false);
 
 /// An open OpenFOAM case (interFoam's createFields plus the porosity field).
@@ -459,6 +410,9 @@ impl Case {
                         // SAFETY: as face_cells.
                         neighbour_cells: unsafe { slice(p.nbr_face_cells, p.size as usize) },
                     }),
+                processor: (p.processor != 0).then_some(Processor {
+                    parallel: p.parallel != 0,
+                }),
             });
         }
         // SAFETY: the static mesh's arrays live as long as the process; Vector is 3 doubles.
@@ -476,6 +430,7 @@ impl Case {
                 mag_face_areas: slice(m.mag_face_areas, nf),
                 weights: slice(m.weights, ni),
                 patches,
+                comms: Comms::of(raw),
             })
         }
     }

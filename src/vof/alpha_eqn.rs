@@ -8,11 +8,15 @@
 use super::alpha_controls::AlphaControls;
 use super::flux_correction::{FluxCorrection, PatchKind};
 use super::interface::{delta_n, n_hatf};
-use super::interpolation::{coupling_faces, gauss_grad, interpolate, linear, pos0, Scheme};
+use super::interpolation::{
+    across, couples, coupling_faces, gauss_grad, interpolate, linear, pos0, CellField, Gradient,
+    Scheme,
+};
 use super::mules::{Correction, Mules, PatchLimit};
 use super::mules_explicit::ExplicitSolve;
 use crate::dict::fmt_g;
 use crate::error::{Error, Result};
+use crate::foam::parallel::Op;
 use crate::foam::{Case, LduSystem, Mesh};
 
 /// Boundary conditions of alpha1 the VOF has been checked with.
@@ -28,6 +32,8 @@ pub const SUPPORTED_ALPHA_BCS: &[&str] = &[
     "wedge",
     "calculated",
     "cyclic",
+    "processor",
+    "processorCyclic",
 ];
 
 /// The alpha equation and its work arrays.
@@ -55,6 +61,9 @@ pub struct AlphaEqn {
     alpha_start: Vec<f64>,
     grad: Vec<[f64; 3]>,
     grad2: Vec<[f64; 3]>,
+    /// The gradients of the cells across the processor patches (face-indexed).
+    grad_b: Vec<[f64; 3]>,
+    grad2_b: Vec<[f64; 3]>,
     diag: Vec<f64>,
     source: Vec<f64>,
     eps_sub_old: Vec<f64>,
@@ -109,15 +118,27 @@ impl AlphaEqn {
             let fp = case.alpha1_patch(i)?;
             let key = format!("boundaryField/{}/type", patch.name);
             let cyclic = patch.kind == "cyclic" && fp.kind == "cyclic";
-            if (fp.coupled || patch.coupled) && !cyclic {
+            let processor = patch.processor.is_some() && fp.coupled;
+            if (fp.coupled || patch.coupled) && !cyclic && !processor {
                 return Err(Error::input(
                     &file,
                     &key,
                     format!(
-                        "coupled (`{}`) patches are not supported by the VOF yet",
+                        "coupled (`{}`) patches other than cyclic and processor patches are not supported by the VOF",
                         fp.kind
                     ),
-                    "run serially on a mesh without processor patches (cyclic patches are supported)",
+                    "use cyclic patches (translational) or a mesh decomposed by decomposePar",
+                ));
+            }
+            if patch.processor.is_some_and(|p| !p.parallel) {
+                return Err(Error::input(
+                    &file,
+                    &key,
+                    format!(
+                        "processor patch `{}` joins the two sides of a rotational cyclic: only translational cyclics are supported by the VOF",
+                        patch.name
+                    ),
+                    "use cyclic patches related by a translation (transform translational or none)",
                 ));
             }
             if cyclic && !patch.cyclic.is_some_and(|c| c.parallel) {
@@ -142,6 +163,8 @@ impl AlphaEqn {
                     format!("use one of: {}", SUPPORTED_ALPHA_BCS.join(", ")),
                 ));
             }
+            // The flux correction runs for porous cases only, which are serial (refused under
+            // -parallel by check_parallel): processor patches are never corrected.
             correction_patches.push(if cyclic {
                 PatchKind::Cyclic
             } else if pressure_imposed {
@@ -149,8 +172,8 @@ impl AlphaEqn {
             } else {
                 PatchKind::Closed
             });
-            patch_limits.push(if cyclic {
-                PatchLimit::Cyclic
+            patch_limits.push(if cyclic || processor {
+                PatchLimit::Coupled
             } else if patch.kind == "wedge" {
                 PatchLimit::Wedge
             } else if fp.fixes_value {
@@ -163,7 +186,7 @@ impl AlphaEqn {
         let cells = || vec![0.0; nc];
         let faces = || vec![0.0; nf];
         Ok(AlphaEqn {
-            delta_n: delta_n(&mesh),
+            delta_n: delta_n(&mesh)?,
             controls,
             alpha1_name,
             rho1,
@@ -180,6 +203,8 @@ impl AlphaEqn {
             alpha_start: cells(),
             grad: vec![[0.0; 3]; nc],
             grad2: vec![[0.0; 3]; nc],
+            grad_b: vec![[0.0; 3]; nf],
+            grad2_b: vec![[0.0; 3]; nf],
             diag: cells(),
             source: cells(),
             eps_sub_old: cells(),
@@ -227,14 +252,17 @@ impl AlphaEqn {
         Ok(case.phi_all_faces(&mut self.phi)?)
     }
 
-    fn print_phase_fraction(&self, mesh: &Mesh) {
-        let sum_v: f64 = mesh.cell_volumes.iter().sum();
-        let sum_va: f64 = mesh
-            .cell_volumes
-            .iter()
-            .zip(&self.alpha)
-            .map(|(v, a)| v * a)
-            .sum();
+    /// interFoam's phase-fraction line: weightedAverage (gSum(V alpha1)/gSum(V)), gMin and
+    /// gMax of the cells and the boundary values (all ranks).
+    fn print_phase_fraction(&self, mesh: &Mesh) -> Result<()> {
+        let mut sums = [
+            mesh.cell_volumes
+                .iter()
+                .zip(&self.alpha)
+                .map(|(v, a)| v * a)
+                .sum(),
+            mesh.cell_volumes.iter().sum(),
+        ];
         let mut mn = f64::INFINITY;
         let mut mx = f64::NEG_INFINITY;
         let boundary = mesh
@@ -245,6 +273,10 @@ impl AlphaEqn {
             mn = mn.min(*a);
             mx = mx.max(*a);
         }
+        mesh.comms.reduce(&mut sums, Op::Sum)?;
+        let [sum_va, sum_v] = sums;
+        let mn = mesh.comms.reduced(mn, Op::Min)?;
+        let mx = mesh.comms.reduced(mx, Op::Max)?;
         println!(
             "Phase-1 volume fraction = {}  Min({n}) = {}  Max({n}) = {}",
             fmt_g(sum_va / sum_v),
@@ -252,6 +284,7 @@ impl AlphaEqn {
             fmt_g(mx),
             n = self.alpha1_name
         );
+        Ok(())
     }
 
     /// Solve the alpha equation for the current time step (called inside the PIMPLE loop
@@ -264,7 +297,18 @@ impl AlphaEqn {
             self.alpha_old.copy_from_slice(case.alpha1_mut());
             self.last_time_index = Some(time.time_index);
             self.eps_changed = [self.eps_changed[1], eps.old != eps.new];
-            self.porous = self.eps_changed.contains(&true) || eps.new.iter().any(|e| *e != 1.0);
+            let porous = self.eps_changed.contains(&true) || eps.new.iter().any(|e| *e != 1.0);
+            // one decision for all ranks (the flux correction is collective)
+            let comms = case.mesh().comms;
+            self.porous = comms.reduced(f64::from(u8::from(porous)), Op::Max)? > 0.0;
+            if self.porous && comms.parallel() {
+                return Err(Error::input(
+                    &format!("{}/voidfraction", case.time_name()),
+                    "internalField",
+                    "eps_f < 1 (a porous VOF) in a parallel run: the flux correction of porous cases is serial for now",
+                    "run without -parallel",
+                ));
+            }
         }
         self.load_phi(case)?;
         let mesh = case.mesh().clone();
@@ -388,7 +432,7 @@ impl AlphaEqn {
                 boundary_coeffs: &self.boundary_coeffs,
             })?;
             self.load_alpha(case)?;
-            self.print_phase_fraction(mesh);
+            self.print_phase_fraction(mesh)?;
             // alphaPhi10 = the predictor's upwind flux (fvMatrix::flux)
             for f in 0..ni {
                 self.alpha_phi10[f] = self.upper[f] * self.alpha[nei[f] as usize]
@@ -398,9 +442,11 @@ impl AlphaEqn {
                 for (j, f) in p.faces().enumerate() {
                     let (ic, bc) = (self.internal_coeffs[f], self.boundary_coeffs[f]);
                     let internal = ic * self.alpha[p.face_cells[j] as usize];
-                    self.alpha_phi10[f] = match &p.cyclic {
-                        Some(c) => internal - bc * self.alpha[c.neighbour_cells[j] as usize],
-                        None => internal - bc,
+                    self.alpha_phi10[f] = if couples(p) {
+                        // psi.patchNeighbourField() on coupled patches (fvMatrix::flux)
+                        internal - bc * across(p, j, f, &self.alpha, &self.alpha_b)
+                    } else {
+                        internal - bc
                     };
                 }
             }
@@ -418,7 +464,7 @@ impl AlphaEqn {
         }
 
         for a_corr in 0..self.controls.n_alpha_corr {
-            self.alpha_flux(mesh);
+            self.alpha_flux(mesh)?;
             if !self.controls.mules_corr {
                 self.explicit_solve(case, mesh, rdt, alpha_old, eps)?;
                 continue;
@@ -441,7 +487,7 @@ impl AlphaEqn {
                     phi_corr: &mut self.corr,
                 },
                 &self.controls.limiter,
-            );
+            )?;
             println!("MULES: Correcting {}", self.alpha1_name);
             self.store_alpha(case)?;
             if a_corr == 0 {
@@ -461,8 +507,7 @@ impl AlphaEqn {
             self.rho_phi[f] =
                 self.alpha_phi10[f] * (self.rho1 - self.rho2) + self.phi[f] * self.rho2;
         }
-        self.print_phase_fraction(mesh);
-        Ok(())
+        self.print_phase_fraction(mesh)
     }
 
     /// One explicit MULES corrector (MULESCorr no): alphaPhi10 = the unlimited flux, then
@@ -493,7 +538,7 @@ impl AlphaEqn {
                 phi_psi: &mut self.alpha_phi10,
             },
             &self.controls.limiter,
-        );
+        )?;
         println!("MULES: Solving for {}", self.alpha1_name);
         self.store_alpha(case)?;
         self.load_alpha(case)
@@ -530,7 +575,7 @@ impl AlphaEqn {
 
     /// The unlimited high-order alpha flux: phi*alpha_f(vanLeer) plus the compression flux
     /// phirb*alpha_f with phirb = -(-phir*alpha2_f), phir = phic*nHatf.
-    fn alpha_flux(&mut self, mesh: &Mesh) {
+    fn alpha_flux(&mut self, mesh: &Mesh) -> Result<()> {
         for c in 0..mesh.n_cells {
             self.alpha2[c] = 1.0 - self.alpha[c];
         }
@@ -542,9 +587,16 @@ impl AlphaEqn {
         // Gauss linear gradient of alpha1 (used by the normal and by vanLeer)
         linear(mesh, &self.alpha, &self.alpha_b, &mut self.af);
         gauss_grad(mesh, &self.af, &mut self.grad);
+        // the gradient's processor patches evaluated (gGrad.correctBoundaryConditions)
+        mesh.comms
+            .processor_neighbour_vector(mesh, &self.grad, &mut self.grad_b)?;
+        let grad = Gradient {
+            cells: &self.grad,
+            halo: &self.grad_b,
+        };
         n_hatf(
             mesh,
-            &self.grad,
+            grad,
             self.delta_n,
             &mut self.gradf,
             &mut self.n_hat,
@@ -559,15 +611,11 @@ impl AlphaEqn {
         }
 
         // phi*interpolate(alpha1) with vanLeer
-        interpolate(
-            mesh,
-            Scheme::VanLeer,
-            &self.phi,
-            &self.alpha,
-            &self.alpha_b,
-            &self.grad,
-            &mut self.af,
-        );
+        let alpha = CellField {
+            cells: &self.alpha,
+            bvals: &self.alpha_b,
+        };
+        interpolate(mesh, Scheme::VanLeer, &self.phi, alpha, grad, &mut self.af);
         for f in 0..mesh.n_faces {
             self.un[f] = self.phi[f] * self.af[f];
         }
@@ -576,31 +624,26 @@ impl AlphaEqn {
         if scheme == Scheme::VanLeer {
             linear(mesh, &self.alpha2, &self.alpha2_b, &mut self.a2f);
             gauss_grad(mesh, &self.a2f, &mut self.grad2);
+            mesh.comms
+                .processor_neighbour_vector(mesh, &self.grad2, &mut self.grad2_b)?;
         }
-        interpolate(
-            mesh,
-            scheme,
-            &self.minus_phir,
-            &self.alpha2,
-            &self.alpha2_b,
-            &self.grad2,
-            &mut self.a2f,
-        );
+        let alpha2 = CellField {
+            cells: &self.alpha2,
+            bvals: &self.alpha2_b,
+        };
+        let grad2 = Gradient {
+            cells: &self.grad2,
+            halo: &self.grad2_b,
+        };
+        interpolate(mesh, scheme, &self.minus_phir, alpha2, grad2, &mut self.a2f);
         for f in 0..mesh.n_faces {
             self.phirb[f] = -(self.minus_phir[f] * self.a2f[f]);
         }
-        interpolate(
-            mesh,
-            scheme,
-            &self.phirb,
-            &self.alpha,
-            &self.alpha_b,
-            &self.grad,
-            &mut self.af,
-        );
+        interpolate(mesh, scheme, &self.phirb, alpha, grad, &mut self.af);
         for f in 0..mesh.n_faces {
             self.un[f] += self.phirb[f] * self.af[f];
         }
         // unused entries of empty patches stay zero
+        Ok(())
     }
 }

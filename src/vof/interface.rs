@@ -2,27 +2,30 @@
 //! linear face interpolate of the Gauss linear gradient of alpha1, normalised with the
 //! stabilisation deltaN = 1e-8/cbrt(mean cell volume), dotted with Sf.
 
-use super::interpolation::{coupling_faces, linear_vector};
-use crate::foam::Mesh;
+use super::interpolation::{coupling_faces, linear_vector, Gradient};
+use crate::foam::parallel::Op;
+use crate::foam::{Mesh, Result};
 
-/// Stabilisation of the normal: 1e-8/average(V)^(1/3).
-pub fn delta_n(mesh: &Mesh) -> f64 {
-    let sum: f64 = mesh.cell_volumes.iter().sum();
-    let mean = sum / mesh.n_cells as f64;
-    1e-8 / mean.powf(1.0 / 3.0)
+/// Stabilisation of the normal: 1e-8/average(V)^(1/3), the average over all ranks' cells
+/// (gAverage: gSum(V)/nTotalCells).
+pub fn delta_n(mesh: &Mesh) -> Result<f64> {
+    let mut sums = [mesh.cell_volumes.iter().sum(), mesh.n_cells as f64];
+    mesh.comms.reduce(&mut sums, Op::Sum)?;
+    let mean = sums[0] / sums[1];
+    Ok(1e-8 / mean.powf(1.0 / 3.0))
 }
 
-/// nHatf on the internal and the cyclic faces (face-indexed) from the cell gradient of
+/// nHatf on the internal and the coupled faces (face-indexed) from the cell gradient of
 /// alpha1 (non-coupled boundary faces carry no compression flux, so their normal is not
 /// needed and their entries are left as they are).
 pub fn n_hatf(
     mesh: &Mesh,
-    grad: &[[f64; 3]],
+    grad: Gradient<'_>,
     delta_n: f64,
     gradf: &mut [[f64; 3]],
     out: &mut [f64],
 ) {
-    linear_vector(mesh, grad, gradf);
+    linear_vector(mesh, grad.cells, grad.halo, gradf);
     for f in coupling_faces(mesh) {
         let g = &gradf[f];
         let m = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt() + delta_n;

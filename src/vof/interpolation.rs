@@ -4,9 +4,13 @@
 //!
 //! Face fields are indexed by global face: internal faces first, then each patch's faces at
 //! `patch.start..patch.start + patch.size`. Boundary values of a cell field are given in the
-//! same face-indexed layout (only the patch entries are read). Cyclic patch faces couple the
-//! cells on either side as internal faces do: there a face value is interpolated from the
-//! two cells (the patch's own weights and deltas), never taken from the boundary values.
+//! same face-indexed layout (only the patch entries are read). Coupled patch faces (cyclic,
+//! and the processor patches of a decomposed case) couple the cells on either side as
+//! internal faces do: there a face value is interpolated from the two cells (the patch's own
+//! weights and deltas), as OpenFOAM does on coupled patches (patchInternalField and
+//! patchNeighbourField). The cell across a cyclic face is on this rank; across a processor
+//! face its value is the processor patch value, which OpenFOAM's evaluation of the patch
+//! (Pstream) made the neighbour cell's.
 
 use crate::foam::{Mesh, Patch};
 
@@ -55,17 +59,33 @@ impl Scheme {
     }
 }
 
-/// The faces that couple two cells: the internal faces, then the faces of the cyclic
+/// Whether the VOF treats the patch as coupled: a cyclic or a processor patch.
+pub fn couples(p: &Patch) -> bool {
+    p.cyclic.is_some() || p.processor.is_some()
+}
+
+/// The value of the cell across face `i` (face index `f`) of a coupled patch: the partner
+/// cell's on a cyclic patch, `remote[f]` on a processor patch (for a field's boundary values
+/// after OpenFOAM evaluated them, or the exchange of [`crate::foam::Comms`]).
+#[inline]
+pub fn across<T: Copy>(p: &Patch, i: usize, f: usize, cells: &[T], remote: &[T]) -> T {
+    match &p.cyclic {
+        Some(c) => cells[c.neighbour_cells[i] as usize],
+        None => remote[f],
+    }
+}
+
+/// The faces that couple two cells: the internal faces, then the faces of the coupled
 /// patches (face indices).
 pub fn coupling_faces(mesh: &Mesh) -> impl Iterator<Item = usize> + '_ {
-    let cyclic = mesh.patches.iter().filter(|p| p.cyclic.is_some());
+    let coupled = mesh.patches.iter().filter(|p| couples(p));
     std::iter::once(0..mesh.n_internal_faces)
-        .chain(cyclic.map(Patch::faces))
+        .chain(coupled.map(Patch::faces))
         .flatten()
 }
 
 /// The patch faces of a face field: non-coupled patches take the boundary values; on
-/// cyclic patches `lambda(patch, i)` weighs the face cell of face `i` against the cell
+/// coupled patches `lambda(patch, i)` weighs the face cell of face `i` against the cell
 /// across, lambda*vP + (1 - lambda)*vN (surfaceInterpolationScheme on coupled patches).
 fn patch_values(
     mesh: &Mesh,
@@ -75,15 +95,15 @@ fn patch_values(
     out: &mut [f64],
 ) {
     for p in &mesh.patches {
-        let Some(cyclic) = &p.cyclic else {
+        if !couples(p) {
             let r = p.faces();
             out[r.clone()].copy_from_slice(&bvals[r]);
             continue;
-        };
+        }
         for (i, f) in p.faces().enumerate() {
             let (vp, vn) = (
                 cells[p.face_cells[i] as usize],
-                cells[cyclic.neighbour_cells[i] as usize],
+                across(p, i, f, cells, bvals),
             );
             let l = lambda(p, i, f);
             out[f] = l * vp + (1.0 - l) * vn;
@@ -92,7 +112,7 @@ fn patch_values(
 }
 
 /// Linear interpolation to faces: w*(vP - vN) + vN; non-coupled boundary faces take the
-/// patch values, cyclic faces w*vP + (1 - w)*vN.
+/// patch values, coupled faces w*vP + (1 - w)*vN.
 pub fn linear(mesh: &Mesh, cells: &[f64], bvals: &[f64], out: &mut [f64]) {
     for f in 0..mesh.n_internal_faces {
         let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
@@ -101,9 +121,10 @@ pub fn linear(mesh: &Mesh, cells: &[f64], bvals: &[f64], out: &mut [f64]) {
     patch_values(mesh, cells, bvals, |p, i, _| p.weights[i], out);
 }
 
-/// Linear interpolation of a vector field to the internal and the cyclic faces (the
-/// entries of the other patch faces are left as they are).
-pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], out: &mut [[f64; 3]]) {
+/// Linear interpolation of a vector field to the internal and the coupled faces (the
+/// entries of the other patch faces are left as they are); `halo`: the values across the
+/// processor patches (face-indexed).
+pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], halo: &[[f64; 3]], out: &mut [[f64; 3]]) {
     for f in 0..mesh.n_internal_faces {
         let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
         let w = mesh.weights[f];
@@ -111,12 +132,11 @@ pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], out: &mut [[f64; 3]]) {
             out[f][k] = w * (cells[p][k] - cells[n][k]) + cells[n][k];
         }
     }
-    for p in &mesh.patches {
-        let Some(cyclic) = &p.cyclic else { continue };
+    for p in mesh.patches.iter().filter(|p| couples(p)) {
         for (i, f) in p.faces().enumerate() {
             let (cp, cn) = (
                 &cells[p.face_cells[i] as usize],
-                &cells[cyclic.neighbour_cells[i] as usize],
+                &across(p, i, f, cells, halo),
             );
             let w = p.weights[i];
             for k in 0..3 {
@@ -178,17 +198,37 @@ fn van_leer_limiter(
     (r + r.abs()) / (1.0 + r.abs())
 }
 
-/// Interpolation of `cells` to faces with `scheme`, upwinded by `flux` where the scheme
-/// needs it. `grad` is the Gauss linear gradient of `cells` (used by vanLeer).
+/// A cell field with its boundary values (face-indexed; on processor patches the values
+/// of the cells across).
+#[derive(Clone, Copy)]
+pub struct CellField<'a> {
+    /// Cell values.
+    pub cells: &'a [f64],
+    /// Boundary values (face-indexed).
+    pub bvals: &'a [f64],
+}
+
+/// The Gauss linear gradient of a cell field and its values across the processor patches
+/// (face-indexed).
+#[derive(Clone, Copy)]
+pub struct Gradient<'a> {
+    /// Cell gradients.
+    pub cells: &'a [[f64; 3]],
+    /// The gradients of the cells across the processor patches (face-indexed).
+    pub halo: &'a [[f64; 3]],
+}
+
+/// Interpolation of `field` to faces with `scheme`, upwinded by `flux` where the scheme
+/// needs it. `grad` is the Gauss linear gradient of the field (used by vanLeer).
 pub fn interpolate(
     mesh: &Mesh,
     scheme: Scheme,
     flux: &[f64],
-    cells: &[f64],
-    bvals: &[f64],
-    grad: &[[f64; 3]],
+    field: CellField<'_>,
+    grad: Gradient<'_>,
     out: &mut [f64],
 ) {
+    let (cells, bvals) = (field.cells, field.bvals);
     match scheme {
         Scheme::Linear => linear(mesh, cells, bvals, out),
         Scheme::VanLeer => {
@@ -196,23 +236,20 @@ pub fn interpolate(
             for f in 0..mesh.n_internal_faces {
                 let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
                 let d = [c[n][0] - c[p][0], c[n][1] - c[p][1], c[n][2] - c[p][2]];
-                let lim = van_leer_limiter(flux[f], cells[p], cells[n], &grad[p], &grad[n], &d);
+                let g = grad.cells;
+                let lim = van_leer_limiter(flux[f], cells[p], cells[n], &g[p], &g[n], &d);
                 let w = lim * mesh.weights[f] + (1.0 - lim) * pos0(flux[f]);
                 out[f] = w * (cells[p] - cells[n]) + cells[n];
             }
-            // Cyclic faces: the limiter of the two cells with the patch's delta vector
+            // Coupled faces: the limiter of the two cells with the patch's delta vector
             let lambda = |p: &Patch, i: usize, f: usize| {
-                let cyclic = p
-                    .cyclic
-                    .as_ref()
-                    .expect("only cyclic faces are interpolated");
-                let (cp, cn) = (p.face_cells[i] as usize, cyclic.neighbour_cells[i] as usize);
+                let cp = p.face_cells[i] as usize;
                 let lim = van_leer_limiter(
                     flux[f],
                     cells[cp],
-                    cells[cn],
-                    &grad[cp],
-                    &grad[cn],
+                    across(p, i, f, cells, bvals),
+                    &grad.cells[cp],
+                    &across(p, i, f, grad.cells, grad.halo),
                     &p.delta[i],
                 );
                 lim * p.weights[i] + (1.0 - lim) * pos0(flux[f])

@@ -6,7 +6,8 @@
 //! interFoam's to round-off. The pieces the explicit MULES limiter shares with it (local
 //! extrema, limiter iterations, face sums) are here too.
 
-use crate::foam::Mesh;
+use super::interpolation::across;
+use crate::foam::{Mesh, Result};
 
 const SMALL: f64 = 1e-15;
 const ROOTVSMALL: f64 = 1e-150;
@@ -33,9 +34,9 @@ pub enum PatchLimit {
     FixesValue,
     /// Other non-coupled patches: outflow faces limited by the cell.
     Free,
-    /// A cyclic patch: the cell across bounds the face cell, every face is limited by its
-    /// cell and takes the smaller limiter of the two sides.
-    Cyclic,
+    /// A coupled (cyclic or processor) patch: the cell across bounds the face cell, every
+    /// face is limited by its cell and takes the smaller limiter of the two sides.
+    Coupled,
 }
 
 /// Work arrays of the limiter, kept between calls.
@@ -181,9 +182,9 @@ impl Mules {
         for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
             for (i, f) in patch.faces().enumerate() {
                 let cell = patch.face_cells[i] as usize;
-                if *limit == PatchLimit::Cyclic {
-                    let cyclic = patch.cyclic.as_ref().expect("a cyclic patch");
-                    let nb = psi[cyclic.neighbour_cells[i] as usize];
+                if *limit == PatchLimit::Coupled {
+                    // psiPf.patchNeighbourField()
+                    let nb = across(patch, i, f, psi, psi_b);
                     self.psi_maxn[cell] = self.psi_maxn[cell].max(nb);
                     self.psi_minn[cell] = self.psi_minn[cell].min(nb);
                 } else if *limit == PatchLimit::FixesValue {
@@ -218,9 +219,10 @@ impl Mules {
     }
 
     /// The limiter iterations: with psi_maxn/psi_minn holding the flux each cell may still
-    /// take in/give out, reduce lambda face by face. Wedge faces get lambda = 0; cyclic
+    /// take in/give out, reduce lambda face by face. Wedge faces get lambda = 0; coupled
     /// faces are limited by their cell, then both sides of a face take the smaller lambda
-    /// (syncTools::syncFaceList with minEqOp); with `outlet_flux` (limiterCorr) the outflow
+    /// (syncTools::syncFaceList with minEqOp: the cyclic pairs here, the processor patches,
+    /// in a parallel run, through OpenFOAM); with `outlet_flux` (limiterCorr) the outflow
     /// faces of the other patches are limited by their cell, without it (limiter) the
     /// other boundary faces keep their lambda.
     pub(super) fn limit_lambda(
@@ -230,7 +232,7 @@ impl Mules {
         patch_limits: &[PatchLimit],
         n_limiter_iter: usize,
         outlet_flux: Option<&[f64]>,
-    ) {
+    ) -> Result<()> {
         let (own, nei) = (mesh.owner, mesh.neighbour);
         let ni = mesh.n_internal_faces;
         for _ in 0..n_limiter_iter {
@@ -291,7 +293,7 @@ impl Mules {
                         lambdam[cell]
                     }
                 };
-                if *limit == PatchLimit::Cyclic {
+                if *limit == PatchLimit::Coupled {
                     for (i, f) in patch.faces().enumerate() {
                         self.lambda[f] = self.lambda[f].min(bound(i, f));
                     }
@@ -306,12 +308,14 @@ impl Mules {
                 }
             }
             sync_cyclic_min(mesh, &mut self.lambda);
+            mesh.comms.sync_face_min(mesh, &mut self.lambda)?;
         }
+        Ok(())
     }
 
     /// limitCorr + correct: limit `phi_corr` so that alpha1 stays in [0, 1], then update
     /// alpha1 = (rho*alpha1/dt - div(phi_corr))/(rho/dt).
-    pub fn limit_and_correct(&mut self, c: Correction<'_>, ctl: &LimiterControls) {
+    pub fn limit_and_correct(&mut self, c: Correction<'_>, ctl: &LimiterControls) -> Result<()> {
         let mesh = c.mesh;
         self.resize(mesh.n_cells, mesh.n_faces);
         let rdt = c.r_delta_t;
@@ -330,7 +334,7 @@ impl Mules {
             c.patch_limits,
             ctl.n_limiter_iter,
             Some(c.phi),
-        );
+        )?;
 
         // phiCorr *= lambda
         for r in fv_face_ranges(mesh) {
@@ -345,5 +349,6 @@ impl Mules {
             let psi_if = self.psi_if[i] / v[i];
             *psi = (c.rho[i] * *psi * rdt - psi_if) / (c.rho[i] * rdt);
         }
+        Ok(())
     }
 }

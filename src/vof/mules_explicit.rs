@@ -6,9 +6,9 @@
 //! Operation order follows MULESTemplates.C (with Sp = Su = 0, psiMax = 1, psiMin = 0 as
 //! interFoam calls it) so that with eps_f = 1 the result is interFoam's to round-off.
 
-use super::interpolation::pos0;
+use super::interpolation::{across, couples, pos0};
 use super::mules::{face_sum, fv_face_ranges, LimiterControls, Mules, PatchLimit};
-use crate::foam::Mesh;
+use crate::foam::{Mesh, Result};
 
 /// Inputs of one explicit solve.
 pub struct ExplicitSolve<'a> {
@@ -38,7 +38,7 @@ impl Mules {
     /// MULES::explicitSolve(rho, psi, phi, phiPsi, Sp, Su, psiMax, psiMin) without the
     /// boundary-condition updates (the caller corrects them before and after): limit
     /// phiPsi, then psi = (rho0*psi0/dt - div(phiPsi))/(rho/dt).
-    pub fn limit_and_solve(&mut self, c: ExplicitSolve<'_>, ctl: &LimiterControls) {
+    pub fn limit_and_solve(&mut self, c: ExplicitSolve<'_>, ctl: &LimiterControls) -> Result<()> {
         let mesh = c.mesh;
         self.resize(mesh.n_cells, mesh.n_faces);
         let rdt = c.r_delta_t;
@@ -53,13 +53,13 @@ impl Mules {
         }
         for patch in &mesh.patches {
             let r = patch.faces();
-            let Some(cyclic) = &patch.cyclic else {
+            if !couples(patch) {
                 self.phi_bd[r.clone()].copy_from_slice(&c.phi_psi[r]);
                 continue;
-            };
+            }
             for (i, f) in r.enumerate() {
                 let p = c.psi[patch.face_cells[i] as usize];
-                let n = c.psi[cyclic.neighbour_cells[i] as usize];
+                let n = across(patch, i, f, c.psi, c.psi_b);
                 let w = pos0(c.phi[f]);
                 self.phi_bd[f] = c.phi[f] * (w * p + (1.0 - w) * n);
             }
@@ -82,7 +82,7 @@ impl Mules {
             self.psi_minn[i] =
                 v[i] * (-(rho_rdt * self.psi_minn[i]) + rho0_psi0_rdt) - self.sum_phi_bd[i];
         }
-        self.limit_lambda(mesh, phi_corr, c.patch_limits, ctl.n_limiter_iter, None);
+        self.limit_lambda(mesh, phi_corr, c.patch_limits, ctl.n_limiter_iter, None)?;
 
         // phiPsi = phiBD + lambda*phiCorr
         for r in fv_face_ranges(mesh) {
@@ -98,6 +98,7 @@ impl Mules {
             let psi_if = self.psi_if[i] / v[i];
             *psi = (c.rho_old[i] * c.psi0[i] * rdt - psi_if) / (c.rho[i] * rdt);
         }
+        Ok(())
     }
 }
 
@@ -123,6 +124,7 @@ pub(super) mod tests {
             mag_face_areas: leak(vec![1.0; nf]),
             weights: leak(vec![0.5; nf]),
             patches: Vec::new(),
+            comms: crate::foam::Comms::serial(),
         }
     }
 
@@ -151,7 +153,8 @@ pub(super) mod tests {
                 phi_psi,
             },
             &ctl,
-        );
+        )
+        .expect("a serial solve");
         psi
     }
 

@@ -1,0 +1,80 @@
+//! What a parallel run (`mpirun -np N cfdemSolverVOF -parallel` on a case decomposed by
+//! decomposePar) does besides the serial one: the log from the master alone, the checks of
+//! what is serial for now, the processor directory of this rank for the restart checks.
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::foam::parallel::{launcher_rank, parallel_requested, rank, silence_stdout};
+use crate::input;
+
+/// The fix of the features that are serial for now.
+const SERIAL_FIX: &str = "run without -parallel (on the undecomposed case)";
+
+/// Before anything is printed: in a parallel run only the master (rank 0 of the launcher)
+/// writes the log; the other ranks' standard output goes to /dev/null.
+pub fn quiet_other_ranks(args: &[String]) {
+    if parallel_requested(args) && launcher_rank().is_some_and(|r| r != 0) {
+        silence_stdout();
+    }
+}
+
+/// Once OpenFOAM has initialised MPI: the same with OpenFOAM's own rank.
+pub fn quiet_other_ranks_now() {
+    if rank() != 0 {
+        silence_stdout();
+    }
+}
+
+/// Refuse, before OpenFOAM opens the case, what a parallel run cannot do yet: coupled
+/// CFD-DEM runs (LIGGGHTS) and the surface elevation probes. Nothing to check in a serial
+/// run.
+pub fn check_serial_only(args: &[String]) -> Result<()> {
+    if !parallel_requested(args) || input::info_only(args) {
+        return Ok(());
+    }
+    let case = input::case_dir(args);
+    let serial_only = [
+        (
+            "constant/couplingProperties",
+            "coupled runs (CFD-DEM with LIGGGHTS) are serial for now",
+        ),
+        (
+            crate::probes::surface_elevation::FILE,
+            "the surface elevation probes are serial for now",
+        ),
+    ];
+    for (rel, problem) in serial_only {
+        if case.join(rel).is_file() {
+            return Err(Error::input(rel, "-parallel", problem, SERIAL_FIX));
+        }
+    }
+    Ok(())
+}
+
+/// The folder whose time directories this process reads and writes: the case, or in a
+/// parallel run `processor<rank>` of it (`None` when the launcher gave no rank).
+pub fn time_root(args: &[String]) -> Option<PathBuf> {
+    let case = input::case_dir(args);
+    if !parallel_requested(args) {
+        return Some(case);
+    }
+    let r = launcher_rank()?;
+    Some(Path::new(&case).join(format!("processor{r}")))
+}
+
+/// ` (rank N)` for the messages of a rank other than the master, else empty.
+pub fn rank_label(args: &[String]) -> String {
+    let r = if crate::foam::parallel::par_run() {
+        rank()
+    } else if parallel_requested(args) {
+        launcher_rank().unwrap_or(0)
+    } else {
+        0
+    };
+    if r == 0 {
+        String::new()
+    } else {
+        format!(" (rank {r})")
+    }
+}
