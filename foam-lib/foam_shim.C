@@ -28,9 +28,6 @@
 #include "cyclicFvPatch.H"
 #include "processorFvPatch.H"
 #include "IFstream.H"
-#include "EulerDdtScheme.H"
-#include "gaussConvectionScheme.H"
-#include "upwind.H"
 
 #include <map>
 #include <memory>
@@ -1022,28 +1019,6 @@ int foam_solve_alpha1(FoamCase* c, const double* diag, const double* upper,
                 scalarField(UList<scalar>(const_cast<double*>(internal_coeffs) + fp.start(), fp.size()));
             eqn.boundaryCoeffs()[patchi] =
                 scalarField(UList<scalar>(const_cast<double*>(boundary_coeffs) + fp.start(), fp.size()));
-        }
-        if (getenv("CFDEM_DEBUG_MATRIX"))
-        {
-            const surfaceScalarField& phi = *c->phi;
-            fvScalarMatrix ref
-            (
-                fv::EulerDdtScheme<scalar>(*c->mesh).fvmDdt(alpha1)
-              + fv::gaussConvectionScheme<scalar>(*c->mesh, phi, upwind<scalar>(*c->mesh, phi)).fvmDiv(phi, alpha1)
-            );
-            auto md = [](const scalarField& a, const scalarField& b)
-            {
-                scalar m = 0; forAll(a, i) m = max(m, mag(a[i] - b[i])); return m;
-            };
-            Pout<< "DEBUG diag " << md(ref.diag(), eqn.diag()) << " upper " << md(ref.upper(), eqn.upper())
-                << " lower " << md(ref.lower(), eqn.lower()) << " source " << md(ref.source(), eqn.source()) << endl;
-            forAll(c->mesh->boundary(), patchi)
-            {
-                if (!c->mesh->boundary()[patchi].size()) continue;
-                Pout<< "DEBUG patch " << c->mesh->boundary()[patchi].name() << " ic "
-                    << md(ref.internalCoeffs()[patchi], eqn.internalCoeffs()[patchi]) << " bc "
-                    << md(ref.boundaryCoeffs()[patchi], eqn.boundaryCoeffs()[patchi]) << endl;
-            }
         }
         solverPerformance sp = eqn.solve();
         perf->initial_residual = sp.initialResidual();

@@ -6,13 +6,14 @@ use super::interpolation::{coupling_faces, linear_vector, Gradient};
 use crate::foam::parallel::Op;
 use crate::foam::{Mesh, Result};
 
-/// Stabilisation of the normal: 1e-8/average(V)^(1/3), the average over all ranks' cells
-/// (gAverage: gSum(V)/nTotalCells).
+/// Stabilisation of the normal: 1e-8/cbrt(average(V)), the average over all ranks' cells
+/// (gAverage: gSum(V)/nTotalCells); cbrt as interfaceProperties (pow(x, 1/3) differs from
+/// it in the last digit).
 pub fn delta_n(mesh: &Mesh) -> Result<f64> {
     let mut sums = [mesh.cell_volumes.iter().sum(), mesh.n_cells as f64];
     mesh.comms.reduce(&mut sums, Op::Sum)?;
     let mean = sums[0] / sums[1];
-    Ok(1e-8 / mean.powf(1.0 / 3.0))
+    Ok(1e-8 / mean.cbrt())
 }
 
 /// nHatf on the internal and the coupled faces (face-indexed) from the cell gradient of
