@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Idempotent set-up for cfdemSolverVOF on Debian 12:
-#  1. installs the Debian packages (OpenFOAM v1912, LIGGGHTS 3.8, libclang for bindgen),
+#  1. installs the Debian packages (OpenFOAM v1912, LIGGGHTS 3.8, libclang for bindgen,
+#     Open MPI's mpirun for parallel runs),
 #  2. fetches the OpenFOAM headers from the Debian *source* package of the installed version
 #     into a cache outside the git tree ($CFDEM_VOF_CACHE, default ~/.cache/cfdemSolverVOF),
 #  3. builds the lnInclude trees the shim compiles against.
@@ -9,7 +10,7 @@ set -euo pipefail
 
 CACHE="${CFDEM_VOF_CACHE:-$HOME/.cache/cfdemSolverVOF}"
 PKGS=(openfoam libopenfoam openfoam-examples liggghts libliggghts3 libliggghts-dev
-      libclang-dev clang dpkg-dev python3 fonts-dejavu-core)
+      libclang-dev clang dpkg-dev python3 fonts-dejavu-core openmpi-bin)
 
 log() { printf '[setup] %s\n' "$*"; }
 

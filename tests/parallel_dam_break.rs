@@ -1,0 +1,191 @@
+//! Parallel runs (`mpirun -np 2 cfdemSolverVOF -parallel` on a case decomposed by
+//! decomposePar, simple (2 1 1)) against interFoam run the same way, both reconstructed by
+//! reconstructPar and compared at every write time like the serial parity tests.
+//!
+//! - damBreak (upstream, to 0.2 s, writePrecision 17): mean |d alpha| <= 1e-12 at every
+//!   write time. Measured: 0 (bit for bit) at 0.05 ... 0.2 s. For scale: a processor face
+//!   whose MULES limiter is not synchronised, or a gradient taken without its neighbour
+//!   across the processor patch, gives differences of 1e-6 and more within a few steps;
+//!   a last-digit difference anywhere (deltaN with pow instead of cbrt) grew to 6e-10 by
+//!   0.2 s, above the bar.
+//! - periodicBlob (tests/cases: a drop carried across both cyclic pairs of a periodic box,
+//!   0.3 s): split in x, each rank has a processor patch beside the y cyclic pair and a
+//!   processorCyclic patch for the x pair. Bar 1e-11: measured 2.6e-13 at 0.3 s, the
+//!   round-off level the serial cyclic test measures against serial interFoam (2.6e-13);
+//!   a missing synchronisation of the limiter gives 9e-4 there.
+//! - a coupled case under -parallel is refused before the first step (coupled runs are
+//!   serial for now).
+//!
+//! mpirun (Debian's openmpi-bin, installed by scripts/setup.sh) is required: without it
+//! the tests fail, naming the fix.
+
+mod common;
+
+use cfdem_vof::post::check::TolSpec;
+use common::*;
+use std::path::Path;
+use std::process::{Command, Output};
+use std::sync::{Mutex, MutexGuard};
+
+/// One parallel run at a time: Open MPI's ranks poll while they wait, so two 2-rank runs
+/// side by side on the 2 cores of the machine slow each other down several times over.
+static MPI: Mutex<()> = Mutex::new(());
+
+/// Fail with the fix when mpirun is missing; hold the machine's cores for this test.
+fn require_mpirun() -> MutexGuard<'static, ()> {
+    let guard = MPI.lock().unwrap_or_else(|e| e.into_inner());
+    let ok = Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "mpirun not found: the parallel tests need Open MPI's launcher\n  fix: run ./scripts/setup.sh (it installs openmpi-bin)"
+    );
+    guard
+}
+
+/// `mpirun -np 2 PROGRAM -parallel` in `dir` (as root with --allow-run-as-root).
+fn mpirun(dir: &Path, program: &str) -> Output {
+    Command::new("mpirun")
+        .args(["--allow-run-as-root", "-np", "2", program, "-parallel"])
+        .current_dir(dir)
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
+}
+
+/// Run `program` on 2 ranks, require success, keep its log.
+fn mpirun_ok(dir: &Path, program: &str) -> Output {
+    let out = mpirun(dir, program);
+    std::fs::write(dir.join("log.mpirun"), &out.stdout).unwrap();
+    assert!(
+        out.status.success(),
+        "mpirun {program} failed in {}:\n{}\n{}",
+        dir.display(),
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// Decompose a prepared case in 2 (simple, 2 1 1), results written at 17 digits.
+fn decompose(case: &Path) {
+    std::fs::write(
+        case.join("system/decomposeParDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
+         numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n",
+    )
+    .unwrap();
+    set_entry(&case.join("system/controlDict"), "writePrecision", "17");
+    run_ok(case, "decomposePar", &[]);
+}
+
+/// Runs the decomposed case `ours` with cfdemSolverVOF and a copy `reference` with
+/// interFoam, both on 2 ranks, reconstructs both and compares alpha.water.
+fn parallel_against_interfoam(
+    ours: &Path,
+    reference: &Path,
+) -> cfdem_vof::post::metrics::FieldComparison {
+    use cfdem_vof::post::case::Case;
+    copy_dir(ours, reference);
+    set_application(reference, "interFoam");
+    set_application(ours, "cfdemSolverVOF");
+    mpirun_ok(reference, "interFoam");
+    let out = mpirun_ok(ours, solver().to_str().unwrap());
+    // The log comes from the master alone: one banner, one End
+    let log = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(log.matches("(Rust three-phase VOF)").count(), 1, "one banner:\n{log}");
+    assert_eq!(log.matches("\nEnd\n").count(), 1, "one End:\n{log}");
+    run_ok(reference, "reconstructPar", &[]);
+    run_ok(ours, "reconstructPar", &[]);
+    write_cell_geometry(ours);
+    let case = Case::open(ours).unwrap();
+    let geometry = case.geometry().unwrap();
+    cfdem_vof::post::metrics::compare_cases(
+        &case,
+        &Case::open(reference).unwrap(),
+        "alpha.water",
+        &geometry,
+    )
+    .unwrap()
+}
+
+#[test]
+fn parallel_dam_break_matches_interfoam_parallel() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let ours = tmp.path().join("ours");
+    upstream_dam_break(&ours);
+    set_entry(&ours.join("system/controlDict"), "endTime", "0.2");
+    decompose(&ours);
+    let cmp = parallel_against_interfoam(&ours, &tmp.path().join("interFoam"));
+    println!("{}", cmp.table());
+    assert_eq!(cmp.rows.len(), 5, "write times 0, 0.05, ..., 0.2");
+    assert!(
+        cmp.only_case.is_empty() && cmp.only_ref.is_empty(),
+        "same write times"
+    );
+    let mean = cmp.check_mean(TolSpec {
+        tol: 1e-12,
+        t_max: None,
+    });
+    println!("{mean}");
+    assert!(mean.passed(), "parity with interFoam -parallel broken");
+}
+
+#[test]
+fn parallel_processor_beside_cyclic_matches_interfoam_parallel() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let ours = tmp.path().join("ours");
+    copy_dir(&repo("tests/cases/periodicBlob"), &ours);
+    mesh_and_set_fields(&ours);
+    decompose(&ours);
+    let boundary =
+        std::fs::read_to_string(ours.join("processor0/constant/polyMesh/boundary")).unwrap();
+    for kind in ["type            processor;", "type            processorCyclic;"] {
+        assert!(boundary.contains(kind), "processor0 has a `{kind}` patch");
+    }
+    let cmp = parallel_against_interfoam(&ours, &tmp.path().join("interFoam"));
+    println!("{}", cmp.table());
+    assert_eq!(cmp.rows.len(), 7, "write times 0, 0.05, ..., 0.3");
+    let mean = cmp.check_mean(TolSpec {
+        tol: 1e-11,
+        t_max: None,
+    });
+    println!("{mean}");
+    assert!(mean.passed(), "parity with interFoam -parallel broken");
+}
+
+#[test]
+fn parallel_coupled_case_is_refused() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join("coupled");
+    upstream_dam_break(&case);
+    decompose(&case);
+    std::fs::write(
+        case.join("constant/couplingProperties"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object couplingProperties; }\n\
+         couplingInterval 100;\n",
+    )
+    .unwrap();
+    set_application(&case, "cfdemSolverVOF");
+    let out = mpirun(&case, solver().to_str().unwrap());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert!(!out.status.success(), "a coupled -parallel run must fail");
+    for e in [
+        "constant/couplingProperties",
+        "coupled runs",
+        "serial for now",
+        "fix: run without -parallel",
+    ] {
+        assert!(stderr.contains(e), "the error names `{e}`");
+    }
+    assert!(
+        !case.join("processor0/0.001").exists() && !case.join("processor0/0.05").exists(),
+        "no time directory written"
+    );
+}
