@@ -81,34 +81,36 @@ fn decompose(case: &Path) {
     run_ok(case, "decomposePar", &[]);
 }
 
-/// Runs the decomposed case `ours` with cfdemSolverVOF and a copy `reference` with
-/// interFoam, both on 2 ranks, reconstructs both and compares alpha.water.
-fn parallel_against_interfoam(
-    ours: &Path,
-    reference: &Path,
-) -> cfdem_vof::post::metrics::FieldComparison {
-    use cfdem_vof::post::case::Case;
-    copy_dir(ours, reference);
-    set_application(reference, "interFoam");
+/// Runs the decomposed case `ours` with cfdemSolverVOF and a copy with interFoam, both on
+/// 2 ranks, reconstructs both and checks alpha.water: `n_rows` write times, the same in
+/// both, mean |d alpha| <= `tol` at every one.
+fn check_parallel_parity(ours: &Path, n_rows: usize, tol: f64) {
+    let reference = ours.with_file_name("interFoam");
+    copy_dir(ours, &reference);
+    set_application(&reference, "interFoam");
     set_application(ours, "cfdemSolverVOF");
-    mpirun_ok(reference, "interFoam");
+    mpirun_ok(&reference, "interFoam");
     let out = mpirun_ok(ours, solver().to_str().unwrap());
     // The log comes from the master alone: one banner, one End
     let log = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(log.matches("(Rust three-phase VOF)").count(), 1, "one banner:\n{log}");
+    assert_eq!(
+        log.matches("(Rust three-phase VOF)").count(),
+        1,
+        "one banner:\n{log}"
+    );
     assert_eq!(log.matches("\nEnd\n").count(), 1, "one End:\n{log}");
-    run_ok(reference, "reconstructPar", &[]);
+    run_ok(&reference, "reconstructPar", &[]);
     run_ok(ours, "reconstructPar", &[]);
-    write_cell_geometry(ours);
-    let case = Case::open(ours).unwrap();
-    let geometry = case.geometry().unwrap();
-    cfdem_vof::post::metrics::compare_cases(
-        &case,
-        &Case::open(reference).unwrap(),
-        "alpha.water",
-        &geometry,
-    )
-    .unwrap()
+    let cmp = compare_alpha(ours, &reference);
+    println!("{}", cmp.table());
+    assert_eq!(cmp.rows.len(), n_rows, "write times 0, 0.05, ...");
+    assert!(
+        cmp.only_case.is_empty() && cmp.only_ref.is_empty(),
+        "same write times"
+    );
+    let mean = cmp.check_mean(TolSpec { tol, t_max: None });
+    println!("{mean}");
+    assert!(mean.passed(), "parity with interFoam -parallel broken");
 }
 
 #[test]
@@ -119,19 +121,7 @@ fn parallel_dam_break_matches_interfoam_parallel() {
     upstream_dam_break(&ours);
     set_entry(&ours.join("system/controlDict"), "endTime", "0.2");
     decompose(&ours);
-    let cmp = parallel_against_interfoam(&ours, &tmp.path().join("interFoam"));
-    println!("{}", cmp.table());
-    assert_eq!(cmp.rows.len(), 5, "write times 0, 0.05, ..., 0.2");
-    assert!(
-        cmp.only_case.is_empty() && cmp.only_ref.is_empty(),
-        "same write times"
-    );
-    let mean = cmp.check_mean(TolSpec {
-        tol: 1e-12,
-        t_max: None,
-    });
-    println!("{mean}");
-    assert!(mean.passed(), "parity with interFoam -parallel broken");
+    check_parallel_parity(&ours, 5, 1e-12);
 }
 
 #[test]
@@ -144,18 +134,13 @@ fn parallel_processor_beside_cyclic_matches_interfoam_parallel() {
     decompose(&ours);
     let boundary =
         std::fs::read_to_string(ours.join("processor0/constant/polyMesh/boundary")).unwrap();
-    for kind in ["type            processor;", "type            processorCyclic;"] {
+    for kind in [
+        "type            processor;",
+        "type            processorCyclic;",
+    ] {
         assert!(boundary.contains(kind), "processor0 has a `{kind}` patch");
     }
-    let cmp = parallel_against_interfoam(&ours, &tmp.path().join("interFoam"));
-    println!("{}", cmp.table());
-    assert_eq!(cmp.rows.len(), 7, "write times 0, 0.05, ..., 0.3");
-    let mean = cmp.check_mean(TolSpec {
-        tol: 1e-11,
-        t_max: None,
-    });
-    println!("{mean}");
-    assert!(mean.passed(), "parity with interFoam -parallel broken");
+    check_parallel_parity(&ours, 7, 1e-11);
 }
 
 #[test]

@@ -594,13 +594,7 @@ impl AlphaEqn {
             cells: &self.grad,
             halo: &self.grad_b,
         };
-        n_hatf(
-            mesh,
-            grad,
-            self.delta_n,
-            &mut self.gradf,
-            &mut self.n_hat,
-        );
+        n_hatf(mesh, grad, self.delta_n, &mut self.gradf, &mut self.n_hat);
         for p in &mesh.patches {
             self.minus_phir[p.faces()]
                 .iter_mut()

@@ -139,22 +139,23 @@ pub(super) mod tests {
         };
         let eps = vec![eps; psi0.len()];
         let mut psi = psi0.to_vec();
-        Mules::default().limit_and_solve(
-            ExplicitSolve {
-                mesh,
-                r_delta_t: 1.0,
-                rho_old: &eps,
-                rho: &eps,
-                psi: &mut psi,
-                psi0,
-                psi_b: &[],
-                patch_limits: &[],
-                phi,
-                phi_psi,
-            },
-            &ctl,
-        )
-        .expect("a serial solve");
+        Mules::default()
+            .limit_and_solve(
+                ExplicitSolve {
+                    mesh,
+                    r_delta_t: 1.0,
+                    rho_old: &eps,
+                    rho: &eps,
+                    psi: &mut psi,
+                    psi0,
+                    psi_b: &[],
+                    patch_limits: &[],
+                    phi,
+                    phi_psi,
+                },
+                &ctl,
+            )
+            .expect("a serial solve");
         psi
     }
 

@@ -145,12 +145,18 @@ pub fn run_against_interfoam(
     ours: &Path,
     reference: &Path,
 ) -> cfdem_vof::post::metrics::FieldComparison {
-    use cfdem_vof::post::case::Case;
     copy_dir(ours, reference);
     set_application(reference, "interFoam");
     set_application(ours, "cfdemSolverVOF");
     run_ok(reference, "interFoam", &[]);
     run_ok(ours, solver().to_str().unwrap(), &[]);
+    compare_alpha(ours, reference)
+}
+
+/// alpha.water of two runs on the same mesh at every write time (the cell geometry is
+/// written into `ours` first).
+pub fn compare_alpha(ours: &Path, reference: &Path) -> cfdem_vof::post::metrics::FieldComparison {
+    use cfdem_vof::post::case::Case;
     write_cell_geometry(ours);
     let case = Case::open(ours).unwrap();
     let geometry = case.geometry().unwrap();
