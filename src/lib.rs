@@ -14,6 +14,7 @@ pub mod input;
 pub mod parallel_run;
 pub mod post;
 pub mod probes;
+pub mod progress;
 pub mod restart;
 pub mod solver;
 pub mod study;

@@ -4,10 +4,6 @@
 //! ([`Case::single_phase`]) has no VOF: no alpha field, no interface Courant number, no
 //! VOF step (the timers' VOF phase stays 0).
 
-use std::io::IsTerminal;
-
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::coupling::cycle::Coupling;
 use crate::coupling::properties::CouplingProperties;
 use crate::coupling::timers::{Phase, Timers};
@@ -20,6 +16,7 @@ use crate::input;
 use crate::parallel_run;
 pub use crate::parallel_run::rank_label;
 use crate::probes::SurfaceElevation;
+use crate::progress::progress_bar;
 use crate::vof::{AlphaEqn, Porosity};
 
 /// Versions printed at start-up.
@@ -31,20 +28,6 @@ pub fn banner() -> String {
         env!("CFDEM_OPENFOAM_DEB"),
         env!("CFDEM_LIGGGHTS_DEB"),
     )
-}
-
-fn progress_bar(start: f64, end: f64) -> Option<ProgressBar> {
-    // The log goes to stdout; the bar goes to stderr when stderr is a terminal and the log
-    // is redirected (as by Allrun's runApplication), so the two do not interleave.
-    if !std::io::stderr().is_terminal() || std::io::stdout().is_terminal() || end <= start {
-        return None;
-    }
-    let pb = ProgressBar::new(1000);
-    pb.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg} (ETA {eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    Some(pb)
 }
 
 /// `cfdemSolverVOF check [-case DIR]`: the preflight check of a coupled case alone (the
