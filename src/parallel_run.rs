@@ -26,9 +26,9 @@ pub fn quiet_other_ranks_now() {
     }
 }
 
-/// Refuse, before OpenFOAM opens the case, what a parallel run cannot do yet: coupled
-/// CFD-DEM runs (LIGGGHTS) and the surface elevation probes. Nothing to check in a serial
-/// run.
+/// Refuse, before OpenFOAM opens the case, what a parallel run cannot do yet (coupled
+/// CFD-DEM runs with LIGGGHTS, the surface elevation probes) and a case that is not
+/// decomposed. Nothing to check in a serial run.
 pub fn check_serial_only(args: &[String]) -> Result<()> {
     if !parallel_requested(args) || input::info_only(args) {
         return Ok(());
@@ -48,6 +48,15 @@ pub fn check_serial_only(args: &[String]) -> Result<()> {
         if case.join(rel).is_file() {
             return Err(Error::input(rel, "-parallel", problem, SERIAL_FIX));
         }
+    }
+    if case.is_dir() && !case.join("processor0").is_dir() {
+        return Err(Error::input(
+            "processor0",
+            "-parallel",
+            "the case is not decomposed: it has no processor directories",
+            "run decomposePar first (system/decomposeParDict: numberOfSubdomains N, method \
+             simple or hierarchical), then mpirun -np N cfdemSolverVOF -parallel",
+        ));
     }
     Ok(())
 }

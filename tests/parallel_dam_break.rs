@@ -174,3 +174,23 @@ fn parallel_coupled_case_is_refused() {
         "no time directory written"
     );
 }
+
+#[test]
+fn parallel_undecomposed_case_is_refused() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let case = tmp.path().join("undecomposed");
+    upstream_dam_break(&case);
+    set_application(&case, "cfdemSolverVOF");
+    let out = mpirun(&case, solver().to_str().unwrap());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    println!("{stderr}");
+    assert!(
+        !out.status.success(),
+        "-parallel without processor directories must fail"
+    );
+    for e in ["processor0", "not decomposed", "fix: run decomposePar"] {
+        assert!(stderr.contains(e), "the error names `{e}`");
+    }
+    assert!(!case.join("0.001").exists(), "no time directory written");
+}
