@@ -3,11 +3,10 @@
 //! reconstructPar and compared at every write time like the serial parity tests.
 //!
 //! - damBreak (upstream, to 0.2 s, writePrecision 17): mean |d alpha| <= 1e-12 at every
-//!   write time. Measured: 0 (bit for bit) at 0.05 ... 0.2 s. For scale: a processor face
-//!   whose MULES limiter is not synchronised, or a gradient taken without its neighbour
-//!   across the processor patch, gives differences of 1e-6 and more within a few steps;
-//!   a last-digit difference anywhere (deltaN with pow instead of cbrt) grew to 6e-10 by
-//!   0.2 s, above the bar.
+//!   write time. Measured: 0 (bit for bit) at 0.05 ... 0.2 s. For scale: leaving out the
+//!   synchronisation of the MULES limiter across the processor patch gives 1.5e-9 at
+//!   0.05 s and 9.6e-4 at 0.2 s (the liquid volume off by 2.3e-3); a last-digit difference
+//!   anywhere (deltaN with pow instead of cbrt) grew to 6.4e-10 by 0.2 s, above the bar.
 //! - periodicBlob (tests/cases: a drop carried across both cyclic pairs of a periodic box,
 //!   0.3 s): split in x, each rank has a processor patch beside the y cyclic pair and a
 //!   processorCyclic patch for the x pair. Bar 1e-11: measured 2.6e-13 at 0.3 s, the
