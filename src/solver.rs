@@ -4,10 +4,6 @@
 //! ([`Case::single_phase`]) has no VOF: no alpha field, no interface Courant number, no
 //! VOF step (the timers' VOF phase stays 0).
 
-use std::io::IsTerminal;
-
-use indicatif::{ProgressBar, ProgressStyle};
-
 use crate::coupling::cycle::Coupling;
 use crate::coupling::properties::CouplingProperties;
 use crate::coupling::timers::{Phase, Timers};
@@ -17,7 +13,10 @@ use crate::courant::{
 use crate::error::Result;
 use crate::foam::{self, Case};
 use crate::input;
+use crate::parallel_run;
+pub use crate::parallel_run::rank_label;
 use crate::probes::SurfaceElevation;
+use crate::progress::progress_bar;
 use crate::vof::{AlphaEqn, Porosity};
 
 /// Versions printed at start-up.
@@ -29,20 +28,6 @@ pub fn banner() -> String {
         env!("CFDEM_OPENFOAM_DEB"),
         env!("CFDEM_LIGGGHTS_DEB"),
     )
-}
-
-fn progress_bar(start: f64, end: f64) -> Option<ProgressBar> {
-    // The log goes to stdout; the bar goes to stderr when stderr is a terminal and the log
-    // is redirected (as by Allrun's runApplication), so the two do not interleave.
-    if !std::io::stderr().is_terminal() || std::io::stdout().is_terminal() || end <= start {
-        return None;
-    }
-    let pb = ProgressBar::new(1000);
-    pb.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg} (ETA {eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    Some(pb)
 }
 
 /// `cfdemSolverVOF check [-case DIR]`: the preflight check of a coupled case alone (the
@@ -96,12 +81,17 @@ fn interface_alpha<'a>(
 
 /// Run the solver on the case named by OpenFOAM-style arguments (`args[0]` = program name).
 pub fn run(args: &[String]) -> Result<()> {
+    parallel_run::quiet_other_ranks(args);
     println!("{}\n", banner());
+    parallel_run::check_serial_only(args)?;
     input::check_dictionaries(args)?;
     if !input::info_only(args) {
-        crate::restart::pass_over_incomplete(&input::case_dir(args))?;
+        if let Some(root) = parallel_run::time_root(args) {
+            crate::restart::pass_over_incomplete(&root)?;
+        }
     }
     let mut case = Case::open(args)?;
+    parallel_run::quiet_other_ranks_now();
     let start_time = case.time_name();
     input::check_fields(&mut case, &start_time)?;
     input::check_writable(std::path::Path::new(&case.path()))?;
@@ -133,7 +123,7 @@ pub fn run(args: &[String]) -> Result<()> {
     case.phi_all_faces(&mut phi)?;
     let interface = interface_alpha(&mut case, vof.is_some(), &mut alpha, &mut alpha_b)?;
     let t0 = case.time()?;
-    let co = courant_numbers(&mesh, &phi, interface, t0.delta_t, &mut work);
+    let co = courant_numbers(&mesh, &phi, interface, t0.delta_t, &mut work)?;
     print_courant(&co, false);
     set_initial_delta_t(&mut case, &tc, co.max)?;
 
@@ -144,7 +134,7 @@ pub fn run(args: &[String]) -> Result<()> {
         case.phi_all_faces(&mut phi)?;
         let interface = interface_alpha(&mut case, vof.is_some(), &mut alpha, &mut alpha_b)?;
         let dt = case.time()?.delta_t;
-        let co = courant_numbers(&mesh, &phi, interface, dt, &mut work);
+        let co = courant_numbers(&mesh, &phi, interface, dt, &mut work)?;
         print_courant(&co, vof.is_some());
         set_delta_t(&mut case, &tc, &co)?;
 

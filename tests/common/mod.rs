@@ -152,7 +152,6 @@ pub fn run_against_interfoam_with(
     reference: &Path,
     reference_edits: &[Edit],
 ) -> cfdem_vof::post::fields::FieldComparison {
-    use cfdem_vof::post::case::Case;
     set_entry(&ours.join("system/controlDict"), "writePrecision", "17");
     copy_dir(ours, reference);
     for (file, from, to) in reference_edits {
@@ -162,6 +161,13 @@ pub fn run_against_interfoam_with(
     set_application(ours, "cfdemSolverVOF");
     run_ok(reference, "interFoam", &[]);
     run_ok(ours, solver().to_str().unwrap(), &[]);
+    compare_alpha(ours, reference)
+}
+
+/// alpha.water of two runs on the same mesh at every write time (the cell geometry is
+/// written into `ours` first).
+pub fn compare_alpha(ours: &Path, reference: &Path) -> cfdem_vof::post::fields::FieldComparison {
+    use cfdem_vof::post::case::Case;
     write_cell_geometry(ours);
     let case = Case::open(ours).unwrap();
     let geometry = case.geometry().unwrap();
