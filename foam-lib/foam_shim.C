@@ -1243,6 +1243,62 @@ int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell)
     });
 }
 
+const int* foam_face_owner_all(const FoamCase* c)
+{
+    return c->mesh->faceOwner().cdata();
+}
+
+int foam_face_planes(const FoamCase* c, double* warp, double* own_out, double* nei_out)
+{
+    return guarded([&]()
+    {
+        const fvMesh& mesh = *c->mesh;
+        const pointField& pts = mesh.points();
+        const faceList& faces = mesh.faces();
+        const vectorField& cf = mesh.faceCentres();
+        const vectorField& sf = mesh.faceAreas();
+        const labelList& own = mesh.faceOwner();
+        const labelListList& cellPts = mesh.cellPoints();
+        forAll(faces, facei)
+        {
+            own_out[facei] = -GREAT;
+            nei_out[facei] = -GREAT;
+            const scalar a = mag(sf[facei]);
+            if (a < VSMALL)
+            {
+                warp[facei] = GREAT;
+                continue;
+            }
+            const vector n = sf[facei]/a;
+            scalar w = 0;
+            for (const label pointi : faces[facei])
+            {
+                w = max(w, mag((pts[pointi] - cf[facei]) & n));
+            }
+            warp[facei] = w;
+        }
+        forAll(mesh.cells(), celli)
+        {
+            for (const label facei : mesh.cells()[celli])
+            {
+                const scalar a = mag(sf[facei]);
+                const bool isOwn = own[facei] == celli;
+                double& out = isOwn ? own_out[facei] : nei_out[facei];
+                if (a < VSMALL)
+                {
+                    out = GREAT;
+                    continue;
+                }
+                const vector n = (isOwn ? 1 : -1)*sf[facei]/a;
+                for (const label pointi : cellPts[celli])
+                {
+                    out = max(out, (pts[pointi] - cf[facei]) & n);
+                }
+            }
+        }
+    });
+}
+
 namespace
 {
 // Dictionary files read by foam_dict_read, by path, for the life of the process.

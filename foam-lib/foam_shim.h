@@ -202,6 +202,14 @@ const double* foam_rho(const FoamCase* c);
 int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p);
 /* The cell holding point x (3 values), searched from `hint` (or -1); *cell = -1 outside. */
 int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell);
+/* For the walking locate (src/coupling/locate.rs): the owner cell of every face (internal
+ * and boundary, polyMesh::faceOwner); and per face, into caller buffers of n_faces values,
+ * its warp (the largest distance of its points from the plane through its centre normal to
+ * its area vector) and how far the points of its owner (own_out) and of its neighbour
+ * (nei_out; -GREAT for a boundary face) reach beyond that plane, outwards from each cell;
+ * GREAT for all three for a face of zero area. */
+const int* foam_face_owner_all(const FoamCase* c);
+int foam_face_planes(const FoamCase* c, double* warp, double* own_out, double* nei_out);
 
 /* ---- Dictionary files, read with OpenFOAM's parser (no case needed) -------------------
  * path: a dictionary file, e.g. "<case>/constant/couplingProperties" (read once, cached for

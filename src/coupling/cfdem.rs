@@ -576,6 +576,10 @@ pub const OUR_KEYS: &[(&str, &str)] = &[
     ("smoothingModel", "smoothingModel"),
     ("useDDTvoidfraction", "useDDTvoidfraction"),
     ("preflightCheck", "none: CFDEM has no preflight check"),
+    (
+        "particleTrack",
+        "none: CFDEM's IOModel writes no particle track",
+    ),
 ];
 
 /// The fix for an unknown top-level key: the nearest valid key (ours or CFDEM's) with its

@@ -4,8 +4,6 @@
 //! the fluid and the particles' dragforce. The VOF and PISO of the step then use eps_f.
 
 use std::collections::HashMap;
-use std::fs::File;
-use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::dem::{
@@ -14,12 +12,12 @@ use super::dem::{
 use super::fluid_velocity::{Kernel, Sample};
 use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
 use super::health::ParticleHealth;
+use super::locate::{locate_particles, MeshWalk, WalkLocator};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
 use super::timers::{Phase, Timers};
-use super::void_fraction::{
-    locate_periodic, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace,
-};
+use super::track::{ParticleTrack, TrackRows, TrackSelection};
+use super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle, PeriodicFace};
 use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
 use crate::error::{Error, Result};
 use crate::foam::{Case, CouplingFields, Mesh};
@@ -63,6 +61,8 @@ pub struct Coupling {
     props: CouplingProperties,
     dem: Dem,
     topo: MeshTopology,
+    /// The walking locate over the mesh.
+    walk: MeshWalk,
     mapping: Mapping,
     particles: ParticleData,
     located: Vec<Particle>,
@@ -86,7 +86,7 @@ pub struct Coupling {
     /// Per particle id: the slip u_f - u_p of the previous coupling step (kept only when a
     /// force model uses the slip rate, virtualMassForce).
     slip_history: HashMap<i32, [f64; 3]>,
-    track: Option<BufWriter<File>>,
+    track: ParticleTrack,
     lost_total: usize,
     /// Speed bound, non-finite values and particles dropped by LIGGGHTS.
     health: ParticleHealth,
@@ -154,14 +154,6 @@ pub fn momentum_exchange(
     }
 }
 
-/// The columns of the particle track (postProcessing/particles/<start>/particleTrack.dat):
-/// Uf is the fluid velocity the drag law saw, Us the self-induced disturbance added to the
-/// cell velocity (fluidVelocityModel; 0 for cellAverage).
-pub const TRACK_COLUMNS: &[&str] = &[
-    "time", "id", "x", "y", "z", "vx", "vy", "vz", "Fx", "Fy", "Fz", "eps", "Ufx", "Ufy", "Ufz",
-    "Usx", "Usy", "Usz",
-];
-
 /// What a restart cannot take over from the run that wrote the time (printed at a restart;
 /// docs/reliability.md).
 const RESTART_LOSSES: &str =
@@ -169,9 +161,6 @@ const RESTART_LOSSES: &str =
 region (LIGGGHTS re-seeds it: grains inserted after the restart are placed elsewhere than in \
 the uninterrupted run; their number and times are kept), the fluidVelocityModel's history of \
 each particle (rebuilt from zero), and the counts of the log (lost, dropped, limited particles)";
-
-/// Largest particle count for which the per-step particle track is written.
-const TRACK_MAX_PARTICLES: usize = 1000;
 
 fn to_err(file: &Path, e: std::io::Error) -> Error {
     Error::Usage(format!("cannot write {}: {e}", file.display()))
@@ -188,6 +177,7 @@ impl Coupling {
         mut props: CouplingProperties,
         start_time: &str,
     ) -> Result<Coupling> {
+        let track = ParticleTrack::new(TrackSelection::read(case)?);
         let case_dir = PathBuf::from(case.path());
         let script = case_dir.join(&props.liggghts_script);
         let info = check_script(&script)?;
@@ -250,6 +240,7 @@ impl Coupling {
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
         }
         let topo = topology(case.mesh());
+        let walk = MeshWalk::new(case)?;
         let scene = super::preflight::scene(case, &props)?;
         for line in super::auto::choose(&scene, &mut props, is_3d(case.mesh())) {
             println!("{line}");
@@ -315,6 +306,7 @@ impl Coupling {
             props,
             dem,
             topo,
+            walk,
             mapping: Mapping::new(),
             particles: ParticleData::default(),
             located: Vec::new(),
@@ -331,7 +323,7 @@ impl Coupling {
             exchange_velocity: Vec::new(),
             limited_total: 0,
             slip_history: HashMap::new(),
-            track: None,
+            track,
             lost_total: 0,
             health,
             has_insertion: info.has_insertion,
@@ -462,23 +454,23 @@ impl Coupling {
     /// taken at its periodic image inside the mesh.
     fn locate(&mut self, case: &Case) -> Result<()> {
         let p = &self.particles;
-        self.located.clear();
-        let locator = FoamLocator(case);
-        for i in 0..p.id.len() {
-            let hint = self.last_cell.get(&p.id[i]).copied();
-            let found = if self.topo.translations.is_empty() {
-                case.find_cell(p.x[i], hint)?.map(|c| (c, p.x[i]))
-            } else {
-                locate_periodic(&locator, &self.topo.translations, p.x[i], hint)
-            };
-            if let Some((c, _)) = found {
-                self.last_cell.insert(p.id[i], c);
+        let foam = FoamLocator(case);
+        let locator = WalkLocator::new(&self.walk, &foam);
+        let last = &self.last_cell;
+        let hint = |i: usize| last.get(&p.id[i]).copied();
+        let translations = &self.topo.translations;
+        locate_particles(
+            &locator,
+            translations,
+            &p.x,
+            &p.radius,
+            hint,
+            &mut self.located,
+        );
+        for (id, q) in p.id.iter().zip(&self.located) {
+            if let Some(c) = q.cell {
+                self.last_cell.insert(*id, c);
             }
-            self.located.push(Particle {
-                position: found.map_or(p.x[i], |(_, x)| x),
-                radius: p.radius[i],
-                cell: found.map(|(c, _)| c),
-            });
         }
         Ok(())
     }
@@ -486,9 +478,10 @@ impl Coupling {
     /// Porosity of the located particles into eps_mapped (and eps_new when the fluid sees
     /// the particles).
     fn map_porosity(&mut self, case: &Case) {
+        let foam = FoamLocator(case);
         self.props.void_fraction.map(
             &self.topo,
-            &FoamLocator(case),
+            &WalkLocator::new(&self.walk, &foam),
             &self.located,
             &mut self.mapping,
         );
@@ -755,42 +748,20 @@ impl Coupling {
         Ok(())
     }
 
-    /// Append this step's particles to postProcessing/particles/<start>/particleTrack.dat.
+    /// Append this step's particles to postProcessing/particles/<start>/particleTrack.dat
+    /// (all up to 1000 particles, or the `particleTrack` subset: [`super::track`]).
     pub fn write_track(&mut self, case: &Case, start_time: &str) -> Result<()> {
-        if self.particles.id.len() > TRACK_MAX_PARTICLES {
-            return Ok(());
-        }
-        if self.track.is_none() {
-            let dir = PathBuf::from(case.path())
-                .join("postProcessing/particles")
-                .join(start_time);
-            std::fs::create_dir_all(&dir).map_err(|e| to_err(&dir, e))?;
-            let file = dir.join("particleTrack.dat");
-            let f = File::create(&file).map_err(|e| to_err(&file, e))?;
-            let mut w = BufWriter::new(f);
-            writeln!(w, "# {}", TRACK_COLUMNS.join(" ")).map_err(|e| to_err(&file, e))?;
-            self.track = Some(w);
-        }
+        let rows = TrackRows {
+            id: &self.particles.id,
+            x: &self.particles.x,
+            v: &self.particles.v,
+            force: &self.total_force,
+            fluid: &self.particle_fluid,
+            self_velocity: &self.self_velocity,
+        };
         let t = case.time()?.value;
-        let w = self.track.as_mut().expect("track opened above");
-        for i in 0..self.forces.len() {
-            let (x, v, f, pf, us) = (
-                self.particles.x[i],
-                self.particles.v[i],
-                self.total_force[i],
-                &self.particle_fluid[i],
-                self.self_velocity[i],
-            );
-            writeln!(
-                w,
-                "{t:.9e} {} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e} {:.9e}",
-                self.particles.id[i], x[0], x[1], x[2], v[0], v[1], v[2], f[0], f[1], f[2], pf.eps, pf.u[0], pf.u[1], pf.u[2], us[0], us[1], us[2]
-            )
-            .map_err(|e| Error::Usage(format!("cannot write the particle track: {e}")))?;
-        }
-        w.flush()
-            .map_err(|e| Error::Usage(format!("cannot write the particle track: {e}")))?;
-        Ok(())
+        self.track
+            .write(Path::new(&case.path()), start_time, t, &rows)
     }
 }
 

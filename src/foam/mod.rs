@@ -15,6 +15,7 @@
 mod ffi {
     include!(concat!(env!("OUT_DIR"), "/foam_bindings.rs"));
 }
+pub mod locate;
 
 use std::ffi::{CStr, CString};
 use std::os::raw::{c_char, c_int};
@@ -384,7 +385,6 @@ impl DictFile {
 }
 
 static OPENED: AtomicBool = AtomicBool::new(false);
-
 /// An open OpenFOAM case (interFoam's createFields plus the porosity field).
 pub struct Case {
     raw: NonNull<ffi::FoamCase>,

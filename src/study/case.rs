@@ -31,7 +31,7 @@ const SOLVER_OUTPUTS: &[(&str, &str)] = &[
 ];
 
 /// The columns of the particle track.
-pub use crate::coupling::cycle::TRACK_COLUMNS;
+pub use crate::coupling::track::TRACK_COLUMNS;
 
 /// Resolves `target` (a key path under `case` or `liggghts:NAME`).
 pub fn resolve(case: &Path, target: &str) -> std::result::Result<Target, String> {
