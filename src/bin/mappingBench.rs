@@ -328,6 +328,19 @@ impl Tally {
     }
 }
 
+/// FNV-1a's offset basis.
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// FNV-1a over the bytes of `words`, from `hash`.
+fn fnv(mut hash: u64, words: impl Iterator<Item = u64>) -> u64 {
+    for w in words {
+        for b in w.to_le_bytes() {
+            hash = (hash ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    hash
+}
+
 /// A mapping as bits: (skipped, capped, weights, solid volume).
 type MappingBits = (usize, usize, Vec<Vec<(usize, u64)>>, Vec<u64>);
 
@@ -405,6 +418,7 @@ fn verify(case: &Case, o: &Options) -> Result<bool> {
         one(x, nb, &mut tally);
     }
     let locate_checked = tally.checked;
+    let mut hash = FNV_OFFSET;
     // every model with either locator over three steps of moving particles, SR 1 and 4
     for name in MODEL_NAMES {
         for sr in [1.0, 4.0] {
@@ -441,6 +455,9 @@ fn verify(case: &Case, o: &Options) -> Result<bool> {
                 mb.void_fraction(&topo.volumes, 0.3, &mut eb);
                 let eps = |e: &[f64]| e.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
                 tally.check(&format!("{what}: eps_f"), eps(&ea), eps(&eb));
+                let (_, _, w, solid) = bits(&ma);
+                let words = w.iter().flatten().flat_map(|&(c, f)| [c as u64, f]);
+                hash = fnv(hash, words.chain(solid).chain(eps(&ea)));
                 shake(&mut x, &mut rng, 0.7 * h, lo, hi, -r);
             }
         }
@@ -458,6 +475,7 @@ fn verify(case: &Case, o: &Options) -> Result<bool> {
         MODEL_NAMES.len(),
         tally.differ
     );
+    println!("mapping hash: {hash:016x} (weights, solid volumes and eps_f of every model and step, bits)");
     println!(
         "walk: {in_hint} in the hint cell, {walked} walked ({steps} steps), {fallback} left to findCell"
     );
