@@ -46,7 +46,9 @@ fn verify(dir: &Path, grading: &str, cyclic: &str, warp: &str, n: &str) -> Strin
 
 /// The number after `label` in `text` (`label 123 ...`).
 fn count(text: &str, label: &str) -> u64 {
-    let at = text.find(label).unwrap_or_else(|| panic!("`{label}` in:\n{text}"));
+    let at = text
+        .find(label)
+        .unwrap_or_else(|| panic!("`{label}` in:\n{text}"));
     text[..at]
         .split_whitespace()
         .last()

@@ -11,4 +11,4 @@ tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
 "$here/mesh.sh" "$tmp/case" "$n"
 export WM_PROJECT_DIR="${WM_PROJECT_DIR:-/usr/share/openfoam}"
-"$bin" bench -case "$tmp/case" "$@" | grep -v '^\(/\*\|\\\\\|  \\\\\| *\\\\/\|[|]\|Build\|Arch\|Exec\|Date\|Time\|Host\|PID\|I/O\|Case\|nProcs\|trapFpe\|fileModificationChecking\|allowSystemOperations\|Create\|$\)'
+"$bin" bench -case "$tmp/case" "$@" | grep --line-buffered -v '^\(/\*\|\\\\\|  \\\\\| *\\\\/\|[|]\|Build\|Arch\|Exec\|Date\|Time\|Host\|PID\|I/O\|Case\|nProcs\|trapFpe\|fileModificationChecking\|allowSystemOperations\|Create\|$\)'

@@ -3,11 +3,13 @@
 //!
 //! ```text
 //! mappingBench bench  -case DIR [--particles 1000,10000] [--sr 1,4] [--models centre,divided,porousSphere,kernel]
-//!                               [--steps 5] [--move 0.1] [--a 4] [--locator walk|foam] [--seed 1]
+//!                               [--steps 5] [--move 0.1] [--a 4] [--locator walk|foam] [--order sorted|random] [--seed 1]
 //! mappingBench verify -case DIR [--points 20000] [--seed 1]
 //! ```
 //!
-//! `bench`: random particles in the mesh's bounding box (d = cell size / SR), located once
+//! `bench`: random particles in the mesh's bounding box (d = cell size / SR; in spatial
+//! order, bins of one cell by z, y, x, as LIGGGHTS' atom sort keeps them, or in random
+//! order with `--order random`), located once
 //! without hints, then `--steps` coupling steps, each moving every particle by up to
 //! `--move` cell sizes: locate (from the last cell), map (the model's weights and solid
 //! volume), eps_f, and the fluid at the particles plus the momentum exchange (implicit, a
@@ -109,7 +111,7 @@ impl Options {
 fn usage(problem: &str) -> Error {
     Error::Usage(format!(
         "{problem}\n    usage: mappingBench bench|verify -case DIR [--particles N,N] [--sr S,S] \
-         [--models m,m] [--steps N] [--move H] [--a A] [--locator walk|foam] [--points N] [--seed N]"
+         [--models m,m] [--steps N] [--move H] [--a A] [--locator walk|foam] [--order sorted|random] [--points N] [--seed N]"
     ))
 }
 
@@ -210,6 +212,11 @@ fn bench(case: &Case, o: &Options) -> Result<()> {
     let models = o.text("models", "centre,divided,porousSphere,kernel");
     let (steps, step): (usize, f64) = (o.number("steps", "5")?, o.number("move", "0.1")?);
     let (a, seed): (f64, u64) = (o.number("a", "4")?, o.number("seed", "1")?);
+    let sorted = match o.text("order", "sorted").as_str() {
+        "sorted" => true,
+        "random" => false,
+        other => return Err(usage(&format!("--order: `{other}`: sorted or random"))),
+    };
     let use_walk = match o.text("locator", "walk").as_str() {
         "walk" => true,
         "foam" => false,
@@ -225,8 +232,9 @@ fn bench(case: &Case, o: &Options) -> Result<()> {
         .collect();
     println!(
         "mesh: {n_cells} cells, cell size {h:.4e} m; {steps} steps of up to {step} cells per \
-         direction; locator {}",
-        if use_walk { "walk" } else { "foam (findCell)" }
+         direction; locator {}; particles in {} order",
+        if use_walk { "walk" } else { "foam (findCell)" },
+        if sorted { "spatial" } else { "random" }
     );
     println!(
         "{:<13} {:>3} {:>7} {:>7} {:>9} {:>9} {:>9} {:>9} {:>9} {:>10} {:>8}",
@@ -251,6 +259,12 @@ fn bench(case: &Case, o: &Options) -> Result<()> {
                 let mut x: Vec<[f64; 3]> = (0..n)
                     .map(|_| [0, 1, 2].map(|i| rng.uniform(lo[i] + r, hi[i] - r)))
                     .collect();
+                if sorted {
+                    // LIGGGHTS keeps its atoms sorted by space (atom_modify sort): by bins
+                    // of one cell, z, then y, then x
+                    let bin = |p: &[f64; 3]| [2, 1, 0].map(|i| ((p[i] - lo[i]) / h) as i64);
+                    x.sort_by_key(bin);
+                }
                 let radius = vec![r; n];
                 let mut model = new_model(name, &props(a))
                     .map_err(|e| usage(&format!("--models {name}: {e}")))?;

@@ -32,8 +32,9 @@ pub struct InfraKey {
     pub refused: &'static [(&'static str, &'static str)],
 }
 
-const LOCATE: &str = "no effect: particles are located with OpenFOAM's fvMesh::findCell from \
-                      their cell of the previous step, which is what CFDEM's search models do";
+const LOCATE: &str = "no effect: particles are located by walking from their cell of the \
+                      previous step to the neighbours towards them (OpenFOAM's fvMesh::findCell \
+                      where the walk cannot decide), which is what CFDEM's search models do";
 const OUTPUT: &str = "no effect: the outputs are the fields voidfraction, Ksl, Us at the write \
                       times, postProcessing/particles/<time>/particleTrack.dat and VTK/particles";
 const EXCHANGE: &str = "mapped: LIGGGHTS runs in this process through its library, as with \
@@ -437,7 +438,7 @@ pub fn infra_props_rule(model: &str, key: &str) -> Option<Rule> {
             Rule::NoEffect("the particle arrays grow as needed")
         }
         ("engine" | "turboEngine" | "standard" | "turboEngineM2M" | "engineSearchMany2Many", _) => {
-            Rule::NoEffect("particles are located with OpenFOAM's findCell")
+            Rule::NoEffect("particles are located by a walk from their previous cell")
         }
         ("implicitCouple" | "explicitCouple", k) => {
             return FIELD_NAMES

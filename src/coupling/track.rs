@@ -64,20 +64,14 @@ impl TrackSelection {
     pub fn parse(entries: &[(String, String, i32)]) -> Result<TrackSelection> {
         let mut issues = Vec::new();
         let mut sel = TrackSelection::default();
-        let at = |key: &str, line: i32| {
-            if line >= 0 {
-                format!("{KEY}/{key} (line {line})")
-            } else {
-                format!("{KEY}/{key}")
-            }
-        };
-        for (key, text, line) in entries {
+        let at = |key: &str| format!("{KEY}/{key}");
+        for (key, text, _) in entries {
             let t = text.trim();
             match key.as_str() {
                 "ids" => match parse_ids(t) {
                     Some(ids) if !ids.is_empty() => sel.ids = ids,
                     _ => issues.push(Issue {
-                        key: at(key, *line),
+                        key: at(key),
                         problem: format!("expected a list of positive particle ids, found `{t}`"),
                         fix: "write `ids (1 5 9);` (LIGGGHTS atom ids)".into(),
                     }),
@@ -85,13 +79,13 @@ impl TrackSelection {
                 "every" => match t.parse::<u32>() {
                     Ok(n) if n >= 1 => sel.every = Some(n),
                     _ => issues.push(Issue {
-                        key: at(key, *line),
+                        key: at(key),
                         problem: format!("expected a positive integer, found `{t}`"),
                         fix: "write `every 100;` (ids 1, 101, 201, ...)".into(),
                     }),
                 },
                 _ => issues.push(Issue {
-                    key: at(key, *line),
+                    key: at(key),
                     problem: format!("unknown key `{key}`"),
                     fix: format!("valid keys of {KEY}: {}", KEYS.join(", ")),
                 }),
@@ -107,13 +101,26 @@ impl TrackSelection {
                 ),
             });
         }
-        if issues.is_empty() {
-            Ok(sel)
-        } else {
-            Err(Error::Inputs {
+        match issues.len() {
+            0 => Ok(sel),
+            1 => {
+                // one bad entry: named with its line, as the other keys of the file are
+                let i = issues.remove(0);
+                let line = entries
+                    .iter()
+                    .find(|(k, _, _)| at(k) == i.key)
+                    .map_or(-1, |e| e.2);
+                let file = if line >= 0 {
+                    format!("{FILE} (line {line})")
+                } else {
+                    FILE.to_string()
+                };
+                Err(Error::input(&file, &i.key, i.problem, i.fix))
+            }
+            _ => Err(Error::Inputs {
                 file: FILE.into(),
                 issues,
-            })
+            }),
         }
     }
 
@@ -323,16 +330,23 @@ mod tests {
         .to_string();
         for part in [
             "constant/couplingProperties",
-            "particleTrack/ids (line 7)",
+            "particleTrack/ids",
             "`(1 -5 x)`",
             "write `ids (1 5 9);`",
-            "particleTrack/every (line 7)",
+            "particleTrack/every",
             "write `every 100;`",
             "unknown key `evry`",
             "valid keys of particleTrack: ids, every",
         ] {
             assert!(err.contains(part), "`{part}` missing in:\n{err}");
         }
+        let one = TrackSelection::parse(&entries(&[("ids", "(x)")]))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            one.starts_with("constant/couplingProperties (line 7): `particleTrack/ids`: "),
+            "{one}"
+        );
         let empty = TrackSelection::parse(&[]).unwrap_err().to_string();
         assert!(empty.contains("selects no particle"), "{empty}");
         for bad in ["()", "1 2", "(1.5)", "(0)"] {
