@@ -25,34 +25,13 @@ use cfdem_vof::coupling::cycle::{momentum_exchange, topology, FoamLocator};
 use cfdem_vof::coupling::forces::ParticleForce;
 use cfdem_vof::coupling::locate::{locate_particles, LocateStats, MeshWalk, WalkLocator};
 use cfdem_vof::coupling::properties::MomCouple;
+use cfdem_vof::coupling::void_fraction::rng::Rng;
 use cfdem_vof::coupling::void_fraction::{
     locate_periodic, new_model, CellLocator, KernelShape, Mapping, MeshTopology, Particle,
     VoidFractionProps, MODEL_NAMES,
 };
 use cfdem_vof::error::{Error, Result};
 use cfdem_vof::foam::{Case, CouplingFields};
-
-/// splitmix64.
-struct Rng(u64);
-
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-
-    fn below(&mut self, n: usize) -> usize {
-        ((self.next_f64() * n as f64) as usize).min(n.saturating_sub(1))
-    }
-}
 
 /// The options after the mode.
 struct Options {
@@ -255,7 +234,7 @@ fn bench(case: &Case, o: &Options) -> Result<()> {
         for &sr in &srs {
             for &n in &counts {
                 let r = 0.5 * h / sr;
-                let mut rng = Rng(seed);
+                let mut rng = Rng::new(seed);
                 let mut x: Vec<[f64; 3]> = (0..n)
                     .map(|_| [0, 1, 2].map(|i| rng.uniform(lo[i] + r, hi[i] - r)))
                     .collect();
@@ -379,7 +358,7 @@ fn verify(case: &Case, o: &Options) -> Result<bool> {
     let walker = WalkLocator::new(&walk, &foam);
     let (lo, hi, h) = extent(case);
     let tr = &topo.translations;
-    let mut rng = Rng(seed);
+    let mut rng = Rng::new(seed);
     let mut tally = Tally::default();
     let one = |p: [f64; 3], hint: Option<usize>, tally: &mut Tally| {
         let before = tally.differ;

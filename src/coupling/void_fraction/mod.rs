@@ -28,6 +28,7 @@ mod divided;
 mod flood_fill;
 mod kernel;
 mod porous_sphere;
+pub mod rng;
 #[cfg(test)]
 mod test_mesh;
 
