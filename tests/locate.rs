@@ -10,11 +10,12 @@
 //! Per mesh, 4000 random points in the bounding box grown by 5 % (some outside), each with a
 //! hint near it (up to 3 cells), a random hint and none; every face centre and points
 //! 1e-13 m and 1e-9 cells off it on either side, from both of its cells; every cell centre.
-//! Then centre, divided, porousSphere and kernel on 2000 particles at SR 1 and 4 for three
-//! steps of moving particles, located and mapped with either locator: particle cells,
-//! weights, solid volumes and eps_f compared bit for bit (`to_bits`), and their hash against
-//! the value recorded before the walk existed (the models' code as of main e52dbdb), so a
-//! change of the models' arithmetic fails here too.
+//! Then every void fraction model on 2000 particles at SR 1 and 4 for three steps of moving
+//! particles, located and mapped with either locator: particle cells, weights, solid volumes
+//! and eps_f compared bit for bit (`to_bits`), and their hash against recorded values, so a
+//! change of the models' arithmetic fails here too: up to the kernel (centre, divided,
+//! porousSphere, bigParticle, kernel) the value of the models' code of main e52dbdb, before
+//! the walk; with overlap (added on main since), the value of main d093bd8.
 
 mod common;
 
@@ -56,9 +57,12 @@ fn count(text: &str, label: &str) -> u64 {
         .unwrap_or_else(|| panic!("a count before `{label}` in:\n{text}"))
 }
 
-fn check(text: &str, hash: &str) {
+fn check(text: &str, kernel: &str, overlap: &str) {
     assert!(text.contains(": 0 differences"), "{text}");
-    assert!(text.contains(&format!("mapping hash: {hash}")), "{text}");
+    for (model, hash) in [("kernel", kernel), ("overlap", overlap)] {
+        let line = format!("mapping hash after {model}: {hash}");
+        assert!(text.contains(&line), "`{line}` in:\n{text}");
+    }
     // the walk decides most points itself (else this would compare findCell with itself)
     let (in_hint, walked) = (count(text, "in the hint cell"), count(text, "walked"));
     let fallback = count(text, "left to findCell");
@@ -72,12 +76,12 @@ fn check(text: &str, hash: &str) {
 fn walk_equals_find_cell_on_graded_warped_mesh() {
     let tmp = tempfile::tempdir().unwrap();
     let text = verify(&tmp.path().join("graded"), "4 0.25 2", "", "warp", "12");
-    check(&text, "e972fa95e3d97502");
+    check(&text, "e972fa95e3d97502", "091f2a7872cb7645");
 }
 
 #[test]
 fn walk_equals_find_cell_across_cyclic_patches() {
     let tmp = tempfile::tempdir().unwrap();
     let text = verify(&tmp.path().join("cyclic"), "1 2 0.5", "cyclic", "", "10");
-    check(&text, "a925387a72c48238");
+    check(&text, "a925387a72c48238", "c24f06c71b1b4efe");
 }

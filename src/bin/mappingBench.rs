@@ -18,6 +18,8 @@
 //! the whole step. `verify`: the walking locate against OpenFOAM's findCell (the old
 //! locate) on random points with hints near, far and none, on face and cell centres, and the
 //! mappings of every model with either locator, bit for bit; exit status 1 on a difference.
+//! `mapping hash after MODEL`: FNV-1a of the bits of the weights, solid volumes and eps_f of
+//! every step of the models up to MODEL (in the order of `MODEL_NAMES`).
 
 use std::process::ExitCode;
 
@@ -25,7 +27,7 @@ use cfdem_vof::coupling::cycle::{momentum_exchange, topology, FoamLocator};
 use cfdem_vof::coupling::forces::ParticleForce;
 use cfdem_vof::coupling::locate::{locate_particles, LocateStats, MeshWalk, WalkLocator};
 use cfdem_vof::coupling::properties::MomCouple;
-use cfdem_vof::coupling::void_fraction::rng::Rng;
+use cfdem_vof::coupling::rng::Rng;
 use cfdem_vof::coupling::void_fraction::{
     locate_periodic, new_model, CellLocator, KernelShape, Mapping, MeshTopology, Particle,
     VoidFractionProps, MODEL_NAMES,
@@ -454,6 +456,7 @@ fn verify(case: &Case, o: &Options) -> Result<bool> {
                 shake(&mut x, &mut rng, 0.7 * h, lo, hi, -r);
             }
         }
+        println!("mapping hash after {name}: {hash:016x}");
     }
     let LocateStats {
         in_hint,
@@ -468,7 +471,6 @@ fn verify(case: &Case, o: &Options) -> Result<bool> {
         MODEL_NAMES.len(),
         tally.differ
     );
-    println!("mapping hash: {hash:016x} (weights, solid volumes and eps_f of every model and step, bits)");
     println!(
         "walk: {in_hint} in the hint cell, {walked} walked ({steps} steps), {fallback} left to findCell"
     );

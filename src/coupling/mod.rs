@@ -13,6 +13,7 @@ pub mod locate;
 pub mod particle_state;
 pub mod preflight;
 pub mod properties;
+pub mod rng;
 pub mod smoothing;
 pub mod timers;
 pub mod track;
