@@ -15,6 +15,7 @@
 mod ffi {
     include!(concat!(env!("OUT_DIR"), "/foam_bindings.rs"));
 }
+pub mod locate;
 
 mod dict_file;
 pub mod parallel;
@@ -335,7 +336,6 @@ fn lookup(f: impl FnOnce(*mut c_char, c_int) -> c_int) -> Result<Option<String>>
 }
 
 static OPENED: AtomicBool = AtomicBool::new(false);
-
 /// An open OpenFOAM case (interFoam's createFields plus the porosity field).
 pub struct Case {
     raw: NonNull<ffi::FoamCase>,
