@@ -86,3 +86,70 @@ impl FloodFill {
         capped
     }
 }
+
+/// The shifts of a cell centre's periodic images: 0 and the distinct sums of up to three of
+/// `translations` (both directions of each cyclic pair are in the list).
+fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let scale: f64 = translations
+        .iter()
+        .map(|t| t.iter().map(|x| x * x).sum::<f64>())
+        .fold(0.0, f64::max);
+    let mut shifts = vec![[0.0; 3]];
+    for _ in 0..3 {
+        let mut next = shifts.clone();
+        for s in &shifts {
+            for t in translations {
+                let u = [0, 1, 2].map(|i| s[i] + t[i]);
+                let known = next
+                    .iter()
+                    .any(|v| (0..3).map(|i| (v[i] - u[i]).powi(2)).sum::<f64>() <= 1e-18 * scale);
+                if !known {
+                    next.push(u);
+                }
+            }
+        }
+        shifts = next;
+    }
+    shifts
+}
+
+/// A [`FloodFill`] for the models that sum each cell's periodic images (kernel, overlap): the
+/// image shifts of the mesh's translations, rebuilt when the mesh changes, and the cell cap.
+#[derive(Debug, Clone)]
+pub(crate) struct ImageFill {
+    /// Cell cap per particle.
+    max_cells: usize,
+    /// The flood fill over the cells.
+    fill: FloodFill,
+    /// The periodic image shifts (zero first) and the translations they were built from.
+    images: (Vec<[f64; 3]>, Vec<[f64; 3]>),
+}
+
+impl ImageFill {
+    /// A fill of at most `max_cells` cells (at least 1).
+    pub(crate) fn new(max_cells: usize) -> Self {
+        ImageFill {
+            max_cells: max_cells.max(1),
+            fill: FloodFill::default(),
+            images: (vec![[0.0; 3]], Vec::new()),
+        }
+    }
+
+    /// [`FloodFill::fill`] from `cell` with `weight(c, shifts)`, the raw weight of cell `c`
+    /// summed over its images at the given shifts of its centre.
+    pub(crate) fn fill(
+        &mut self,
+        topo: &MeshTopology,
+        cell: usize,
+        weights: &mut Vec<(usize, f64)>,
+        mut weight: impl FnMut(usize, &[[f64; 3]]) -> Option<f64>,
+    ) -> bool {
+        if self.images.1 != topo.translations {
+            self.images = (image_shifts(&topo.translations), topo.translations.clone());
+        }
+        let shifts = &self.images.0;
+        self.fill.fill(topo, cell, self.max_cells, weights, |c, _| {
+            weight(c, shifts)
+        })
+    }
+}

@@ -3,7 +3,8 @@
 //! particle positions (with the `smoothStep` and `quadratic` shapes, continuously
 //! differentiable).
 
-use super::{CellLocator, FloodFill, MeshTopology, Particle, VoidFractionModel};
+use super::flood_fill::ImageFill;
+use super::{CellLocator, MeshTopology, Particle, VoidFractionModel};
 
 /// The 1-D shape of the kernel, in units of the width w.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,38 +92,8 @@ impl KernelShape {
 pub struct Kernel {
     /// The 1-D shape.
     shape: KernelShape,
-    /// Cell cap per particle.
-    max_cells: usize,
-    /// The flood fill over the cells.
-    fill: FloodFill,
-    /// The periodic image shifts (zero first) and the translations they were built from.
-    images: (Vec<[f64; 3]>, Vec<[f64; 3]>),
-}
-
-/// The shifts of a cell centre's periodic images: 0 and the distinct sums of up to three of
-/// `translations` (both directions of each cyclic pair are in the list).
-pub(super) fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    let scale: f64 = translations
-        .iter()
-        .map(|t| t.iter().map(|x| x * x).sum::<f64>())
-        .fold(0.0, f64::max);
-    let mut shifts = vec![[0.0; 3]];
-    for _ in 0..3 {
-        let mut next = shifts.clone();
-        for s in &shifts {
-            for t in translations {
-                let u = [0, 1, 2].map(|i| s[i] + t[i]);
-                let known = next
-                    .iter()
-                    .any(|v| (0..3).map(|i| (v[i] - u[i]).powi(2)).sum::<f64>() <= 1e-18 * scale);
-                if !known {
-                    next.push(u);
-                }
-            }
-        }
-        shifts = next;
-    }
-    shifts
+    /// The flood fill over the cells, with the periodic images and the cell cap.
+    fill: ImageFill,
 }
 
 impl Kernel {
@@ -130,9 +101,7 @@ impl Kernel {
     pub fn new(shape: KernelShape, max_cells: usize) -> Self {
         Kernel {
             shape,
-            max_cells: max_cells.max(1),
-            fill: FloodFill::default(),
-            images: (vec![[0.0; 3]], Vec::new()),
+            fill: ImageFill::new(max_cells),
         }
     }
 }
@@ -150,13 +119,10 @@ impl VoidFractionModel for Kernel {
         cell: usize,
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
-        if self.images.1 != topo.translations {
-            self.images = (image_shifts(&topo.translations), topo.translations.clone());
-        }
         let w = topo.volumes[cell].cbrt().max(particle.radius);
         let p = particle.position;
-        let (shape, shifts) = (self.shape, &self.images.0);
-        self.fill.fill(topo, cell, self.max_cells, weights, |c, _| {
+        let shape = self.shape;
+        self.fill.fill(topo, cell, weights, |c, shifts| {
             // every image, measured from the unshifted centre (the fill's image is one of them)
             let x = topo.centres[c];
             let k: f64 = shifts

@@ -2,8 +2,8 @@
 //! the sphere's marginal distributions over the cell's box, so that eps_f is a continuously
 //! differentiable function of the positions and nothing is spread beyond the particle.
 
-use super::kernel::image_shifts;
-use super::{CellLocator, FloodFill, MeshTopology, Particle, VoidFractionModel};
+use super::flood_fill::ImageFill;
+use super::{CellLocator, MeshTopology, Particle, VoidFractionModel};
 
 /// The fraction of a sphere's volume (radius 1, centre 0) below the plane `x = u`: 0 below
 /// -1, 1 above 1, `(u + 1)^2 (2 - u) / 4` between (the integral of the marginal density
@@ -45,21 +45,15 @@ pub fn box_weight(lo: [f64; 3], hi: [f64; 3], p: [f64; 3], r: f64) -> f64 {
 /// couplingProperties are read). Periodic images are summed as in the kernel model.
 #[derive(Debug, Clone)]
 pub struct Overlap {
-    /// Cell cap per particle.
-    max_cells: usize,
-    /// The flood fill over the cells.
-    fill: FloodFill,
-    /// The periodic image shifts (zero first) and the translations they were built from.
-    images: (Vec<[f64; 3]>, Vec<[f64; 3]>),
+    /// The flood fill over the cells, with the periodic images and the cell cap.
+    fill: ImageFill,
 }
 
 impl Overlap {
     /// The model with at most `max_cells` cells per particle.
     pub fn new(max_cells: usize) -> Self {
         Overlap {
-            max_cells: max_cells.max(1),
-            fill: FloodFill::default(),
-            images: (vec![[0.0; 3]], Vec::new()),
+            fill: ImageFill::new(max_cells),
         }
     }
 }
@@ -83,12 +77,8 @@ impl VoidFractionModel for Overlap {
             weights.push((cell, 1.0));
             return false;
         };
-        if self.images.1 != topo.translations {
-            self.images = (image_shifts(&topo.translations), topo.translations.clone());
-        }
         let (p, r) = (particle.position, particle.radius);
-        let shifts = &self.images.0;
-        self.fill.fill(topo, cell, self.max_cells, weights, |c, _| {
+        self.fill.fill(topo, cell, weights, |c, shifts| {
             let [lo, hi] = boxes[c];
             let w: f64 = shifts
                 .iter()
