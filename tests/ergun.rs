@@ -13,6 +13,15 @@
 //! taps three layers in see about 1 % of it; dropping Ergun's inertial term is -18 % at this
 //! Re, the viscous term -82 %, eps_f = 1 in the drag law (ignoring the packing) gives a
 //! different branch (Wen & Yu) at -90 %. The write times 0.05 s and 0.1 s agree to 0.5 %.
+//!
+//! `overlap_model_cuts_grains_at_the_faces`: the same with the lattice moved up by half a
+//! spacing, so that every third grain layer sits across a horizontal cell face, and
+//! `voidFractionModel overlap`: the halves of the cut grains must add up to 27 grains' volume
+//! in every bed cell between the taps (eps_f 1 - pi/6 to 1e-9), and the pressure drop must be
+//! Ergun's within the same 3 %. (Any model that is a partition of unity passes the eps_f part
+//! on this periodic lattice, divided too; the overlap weights themselves are checked by hand
+//! in the unit tests of src/coupling/void_fraction/overlap.rs.) Measured at 0.1 s: -0.015 %
+//! from Ergun (the aligned lattice with divided: -0.000 %).
 
 mod common;
 
@@ -31,8 +40,8 @@ region          domain block 0 0.012 0 0.012 0 0.096 units box
 create_box      1 domain
 neighbor        0.0004 bin
 neigh_modify    delay 0
-lattice         sc 0.002 origin 0.5 0.5 0.5
-region          bed block 0 0.012 0 0.012 0.012 0.072 units box
+lattice         sc 0.002 origin 0.5 0.5 ORIGIN_Z
+region          bed block 0 0.012 0 0.012 BED_LO BED_HI units box
 create_atoms    1 region bed
 set             group all diameter 0.002 density 2500
 timestep        5e-3
@@ -44,6 +53,17 @@ thermo          1000
 
 #[test]
 fn fixed_lattice_bed_gives_ergun_pressure_drop() {
+    fixed_bed("divided", "0.5", "0.012", "0.072");
+}
+
+#[test]
+fn overlap_model_cuts_grains_at_the_faces() {
+    fixed_bed("overlap", "0.0", "0.0125", "0.0725");
+}
+
+/// The fixed lattice bed with `model`, the lattice's z origin (in spacings) and the bed
+/// region's z range (m).
+fn fixed_bed(model: &str, origin_z: &str, bed_lo: &str, bed_hi: &str) {
     let tmp = tempfile::tempdir().unwrap();
     let case = tmp.path().join("CFD");
     // The case files only (the tutorial folder may hold the results of a run).
@@ -54,7 +74,11 @@ fn fixed_lattice_bed_gives_ergun_pressure_drop() {
         );
     }
     std::fs::create_dir_all(tmp.path().join("DEM")).unwrap();
-    std::fs::write(tmp.path().join("DEM/in.lattice"), LATTICE).unwrap();
+    let script = LATTICE
+        .replace("ORIGIN_Z", origin_z)
+        .replace("BED_LO", bed_lo)
+        .replace("BED_HI", bed_hi);
+    std::fs::write(tmp.path().join("DEM/in.lattice"), &script).unwrap();
     let cp = case.join("constant/couplingProperties");
     let text = std::fs::read_to_string(&cp).unwrap();
     let text: String = text
@@ -64,6 +88,7 @@ fn fixed_lattice_bed_gives_ergun_pressure_drop() {
         .collect();
     std::fs::write(&cp, text).unwrap();
     set_entry(&cp, "liggghtsScript", "\"../DEM/in.lattice\"");
+    set_entry(&cp, "voidFractionModel", model);
     let u = case.join("0/U");
     let text = std::fs::read_to_string(&u).unwrap();
     let (head, rest) = text.split_once("uniformValue    table").unwrap();
