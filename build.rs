@@ -49,6 +49,21 @@ const LIBS: &[&str] = &[
 
 const FOAM_LIB_DIR: &str = "/usr/lib";
 
+/// The shim's translation units (foam-lib/), split as interFoam v1912 is.
+const SHIM_SOURCES: &[&str] = &[
+    "foam_shim.C",
+    "createFields.C",
+    "UEqn.C",
+    "pEqn.C",
+    "alphaEqn.C",
+    "time.C",
+    "dictionary.C",
+    "foam_parallel.C",
+];
+
+/// The shim's headers: the C interface and what its translation units share.
+const SHIM_HEADERS: &[&str] = &["foam_shim.h", "foam_internal.H"];
+
 /// File name of the shared library holding the shim and its OpenFOAM links.
 const SHIM_LIB: &str = "libcfdem_foam_shim.so";
 
@@ -94,10 +109,9 @@ fn package_version(pkg: &str) -> String {
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
-    println!("cargo:rerun-if-changed=foam-lib/foam_shim.C");
-    println!("cargo:rerun-if-changed=foam-lib/foam_shim.h");
-    println!("cargo:rerun-if-changed=foam-lib/foam_internal.H");
-    println!("cargo:rerun-if-changed=foam-lib/foam_parallel.C");
+    for f in SHIM_SOURCES.iter().chain(SHIM_HEADERS) {
+        println!("cargo:rerun-if-changed=foam-lib/{f}");
+    }
     println!("cargo:rerun-if-env-changed=FOAM_SRC");
     println!("cargo:rerun-if-env-changed=CFDEM_VOF_CACHE");
     println!("cargo:rerun-if-env-changed=HOME");
@@ -148,8 +162,7 @@ fn main() {
     build
         .define("CFDEM_SHIM_ABI", format!("\"{abi}\"").as_str())
         .cpp(true)
-        .file("foam-lib/foam_shim.C")
-        .file("foam-lib/foam_parallel.C")
+        .files(SHIM_SOURCES.iter().map(|f| format!("foam-lib/{f}")))
         .include("foam-lib")
         .flag("-std=c++11")
         .flag("-m64")
@@ -233,13 +246,9 @@ fn main() {
 /// FNV-1a hash (hex) of the shim's sources (foam-lib/).
 fn shim_abi() -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for f in [
-        "foam-lib/foam_shim.h",
-        "foam-lib/foam_shim.C",
-        "foam-lib/foam_internal.H",
-        "foam-lib/foam_parallel.C",
-    ] {
-        let bytes = std::fs::read(f).unwrap_or_else(|e| fail(&format!("cannot read {f}: {e}")));
+    for f in SHIM_HEADERS.iter().chain(SHIM_SOURCES) {
+        let f = format!("foam-lib/{f}");
+        let bytes = std::fs::read(&f).unwrap_or_else(|e| fail(&format!("cannot read {f}: {e}")));
         for b in bytes {
             h ^= u64::from(b);
             h = h.wrapping_mul(0x0100_0000_01b3);

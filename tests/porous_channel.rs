@@ -1,4 +1,4 @@
-//! fvc::ddtCorr with eps_f (foam-lib/foam_shim.C, pEqn): water flowing uniformly at
+//! fvc::ddtCorr with eps_f (foam-lib/pEqn.C): water flowing uniformly at
 //! U = 0.2 m/s through a uniform porous medium, eps_f = 0.8 from a voidfraction file, in the
 //! periodic channel of tests/cases/periodicChannel (cyclic in x, slip walls, 40 x 20 cells
 //! of 2.5 mm, alpha1 = 1 everywhere), 0.3 s. Nothing acts on the flow: the exact solution

@@ -1,0 +1,116 @@
+/*
+ * pEqn.C -- interFoam's pEqn.H (one pass of the pressure corrector loop) and
+ * continuityErrs.H, with the porosity: the flux of HbyA and the pressure Laplacian carry
+ * eps_f, ddtCorr is taken on the interstitial old flux and the continuity equation has
+ * d(eps_f)/dt (docs/coupling.md).
+ */
+
+#include "foam_internal.H"
+
+using namespace Foam;
+
+// continuityErrs.H: the volume-weighted continuity error of the step, accumulated.
+void printContinuityErrors(FoamCase& c, const volScalarField& contErr)
+{
+    const scalar dt = c.runTime->deltaTValue();
+    const scalar sumLocalContErr = dt*mag(contErr)().weightedAverage(c.mesh->V()).value();
+    const scalar globalContErr = dt*contErr.weightedAverage(c.mesh->V()).value();
+    c.cumulativeContErrIO->value() += globalContErr;
+    Info<< "time step continuity errors : sum local = " << sumLocalContErr
+        << ", global = " << globalContErr
+        << ", cumulative = " << c.cumulativeContErrIO->value() << endl;
+}
+
+// pEqn.H: one pass of the pressure corrector loop, on the UEqn of UEqn.C.
+void correctPressure(FoamCase* c, fvVectorMatrix& UEqn)
+{
+    fvMesh& mesh = *c->mesh;
+    pimpleControl& pimple = *c->pimple;
+    volVectorField& U = *c->U;
+    volScalarField& p_rgh = *c->p_rgh;
+    volScalarField& p = *c->p;
+    surfaceScalarField& phi = *c->phi;
+    const volScalarField& rho = *c->rho;
+    const volScalarField& eps = *c->voidfraction;
+    const volScalarField& gh = *c->gh;
+    fv::options& fvOptions = *c->fvOptions;
+
+    volScalarField rAU(1.0/UEqn.A());
+    surfaceScalarField rAUf("rAUf", fvc::interpolate(rAU));
+    volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p_rgh));
+    const surfaceScalarField epsf("voidfractionf", fvc::interpolate(eps));
+    // ddtCorr compares the old face flux with the old velocity interpolated to the
+    // faces: both must be interstitial, phi.oldTime()/eps_f,old and U (phi itself is
+    // superficial), with the weight of the ddt term in HbyA, rho*eps_f,old*rAU
+    // (docs/coupling.md, "ddtCorr with eps_f"). With eps_f = 1: interFoam's term.
+    const volScalarField& eps0 = eps.oldTime();
+    const surfaceScalarField phiByEps0
+    (
+        "phiByVoidfraction", phi.oldTime()/fvc::interpolate(eps0)
+    );
+    surfaceScalarField phiHbyA
+    (
+        "phiHbyA",
+        epsf*
+        (
+            fvc::flux(HbyA)
+          + fvc::interpolate(rho*eps0*rAU)*fvc::ddtCorr(U, phiByEps0)
+        )
+    );
+
+    if (p_rgh.needReference())
+    {
+        adjustPhi(phiHbyA, U, p_rgh);
+    }
+
+    surfaceScalarField phig
+    (
+        interfaceAndBuoyancy(*c)*rAUf*mesh.magSf()
+    );
+
+    phiHbyA += epsf*epsf*phig;
+
+    // The pressure Laplacian carries eps_f^2/a_P; boundary fluxes are eps_f*U.
+    const surfaceScalarField rAUfEps("rAUf", epsf*epsf*rAUf);
+    const volVectorField epsU("U", eps*U);
+    constrainPressure(p_rgh, epsU, phiHbyA, rAUfEps);
+
+    while (pimple.correctNonOrthogonal())
+    {
+        fvScalarMatrix p_rghEqn
+        (
+            fvm::laplacian(rAUfEps, p_rgh)
+         == fvc::div(phiHbyA)
+          + scalar(c->useDDTvoidfraction ? 1 : 0)*fvc::ddt(eps)
+        );
+
+        p_rghEqn.setReference(c->pRefCell, getRefCellValue(p_rgh, c->pRefCell));
+
+        p_rghEqn.solve(mesh.solver(p_rgh.select(pimple.finalInnerIter())));
+
+        if (pimple.finalNonOrthogonalIter())
+        {
+            phi = phiHbyA - p_rghEqn.flux();
+
+            p_rgh.relax();
+
+            U = HbyA
+              + rAU*eps*fvc::reconstruct((epsf*epsf*phig - p_rghEqn.flux())/rAUfEps);
+            U.correctBoundaryConditions();
+            fvOptions.correct(U);
+        }
+    }
+
+    printContinuityErrors(*c, fvc::div(phi) + fvc::ddt(eps));
+
+    p == p_rgh + rho*gh;
+
+    if (p_rgh.needReference())
+    {
+        p += dimensionedScalar
+        (
+            "p", p.dimensions(), c->pRefValue - getRefCellValue(p, c->pRefCell)
+        );
+        p_rgh = p - rho*gh;
+    }
+}
