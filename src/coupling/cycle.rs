@@ -7,7 +7,8 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use super::dem::{
-    check_script, preflight, restart_script, run_init, Dem, ParticleData, RESTART_FILE,
+    check_conventions, check_script, couple_every_line, preflight, restart_script, run_init,
+    without_trailing_run, Dem, ParticleData, RESTART_FILE,
 };
 use super::fluid_velocity::{Kernel, Sample};
 use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
@@ -181,6 +182,7 @@ impl Coupling {
         let case_dir = PathBuf::from(case.path());
         let script = case_dir.join(&props.liggghts_script);
         let info = check_script(&script)?;
+        check_conventions(&script)?;
         let start_dir = case_dir.join(start_time);
         let restart = start_dir.join(RESTART_FILE);
         let run_script = if restart.is_file() {
@@ -202,20 +204,11 @@ impl Coupling {
                     "LIGGGHTS: no {RESTART_FILE} in {start_time}: the particles are created again by the script"
                 );
             }
-            script.clone()
+            without_trailing_run(&script, &case_dir.join("log.liggghts.run.in"))?
         };
+        let restarted = restart.is_file();
         if let Some(n) = info.couple_every {
-            if n != props.coupling_interval {
-                return Err(Error::input(
-                    &script.display().to_string(),
-                    "couple/cfd couple_every",
-                    format!(
-                        "couple_every {n} differs from couplingInterval {} of {FILE}",
-                        props.coupling_interval
-                    ),
-                    "use the same number in both",
-                ));
-            }
+            couple_every_line(&script, n, info.mpi, props.coupling_interval)?;
         }
         let t = case.time()?;
         let adjust = case
@@ -230,12 +223,9 @@ impl Coupling {
             ));
         }
         let screen = case_dir.join("log.liggghts");
-        if let Some(init) = props
-            .liggghts_init_script
-            .as_ref()
-            .filter(|_| run_script == script)
-        {
+        if let Some(init) = props.liggghts_init_script.as_ref().filter(|_| !restarted) {
             let init = case_dir.join(init);
+            check_conventions(&init)?;
             println!("LIGGGHTS: running the init script {}", init.display());
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
         }
@@ -363,7 +353,7 @@ impl Coupling {
         }
         c.map_porosity(case);
         c.eps_old.copy_from_slice(&c.eps_new);
-        if run_script != script {
+        if restarted {
             c.restore_particle_state(&start_dir)?;
         }
         if c.props.mom_couple != MomCouple::Off {

@@ -24,6 +24,8 @@ pub const INIT_FLAG: &str = "--liggghts-init";
 pub struct ScriptInfo {
     /// couple_every of `fix ... couple/cfd`.
     pub couple_every: Option<usize>,
+    /// The data exchange of `fix ... couple/cfd` is `mpi` (the word after couple_every N).
+    pub mpi: bool,
     /// Whether `couple/cfd/force` (or its implicit variant) is there.
     pub has_force_fix: bool,
     /// Whether an insertion fix (`insert/...`) may add particles during the run.
@@ -53,6 +55,7 @@ pub fn check_script(path: &Path) -> Result<ScriptInfo> {
 /// The text checks of [`check_script`] on the commands of the script at `path`.
 pub fn script_info(commands: &[super::dem_script::Command], path: &Path) -> Result<ScriptInfo> {
     let mut couple_every = None;
+    let mut mpi = true;
     let mut has_cfd_fix = false;
     let mut has_force_fix = false;
     let mut has_insertion = false;
@@ -65,6 +68,10 @@ pub fn script_info(commands: &[super::dem_script::Command], path: &Path) -> Resu
             "couple/cfd" => {
                 has_cfd_fix = true;
                 couple_every = c.after("couple_every").and_then(|w| w.parse().ok());
+                let at = c.words.iter().position(|w| w == "couple_every");
+                mpi = at
+                    .and_then(|i| c.words.get(i + 2))
+                    .is_none_or(|m| m == "mpi");
             }
             "couple/cfd/force" => has_force_fix = true,
             "couple/cfd/force/implicit" => {
@@ -85,10 +92,79 @@ pub fn script_info(commands: &[super::dem_script::Command], path: &Path) -> Resu
     }
     Ok(ScriptInfo {
         couple_every,
+        mpi,
         has_force_fix,
         has_insertion,
         implicit_drag,
     })
+}
+
+/// The checks of [`super::cfdem_script::check`] (`processors`, seeds) on the script at
+/// `path`, before LIGGGHTS sees it.
+pub fn check_conventions(path: &Path) -> Result<()> {
+    let commands = super::dem_script::read(path).map_err(|e| {
+        Error::input(
+            &display(path),
+            "liggghtsScript / liggghtsInitScript",
+            format!("cannot read the LIGGGHTS script: {e}"),
+            "correct the script's path in constant/couplingProperties",
+        )
+    })?;
+    super::cfdem_script::check(&commands, path, super::cfdem_script::LIGGGHTS_RANKS)
+}
+
+/// The run script as it runs: the script itself, or, if it ends with `run N` (CFDEM's
+/// `run 1`), a copy at `out` with that command commented out (the solver's `run 0` sets up
+/// the fixes, and the DEM time stays the CFD time), with a log line.
+pub fn without_trailing_run(script: &Path, out: &Path) -> Result<PathBuf> {
+    let text = std::fs::read_to_string(script).map_err(|e| {
+        Error::input(
+            &display(script),
+            "liggghtsScript",
+            format!("cannot read the LIGGGHTS script: {e}"),
+            "set `liggghtsScript` in constant/couplingProperties to the DEM input",
+        )
+    })?;
+    let commands = super::dem_script::parse(&text);
+    let Some(run) = super::cfdem_script::trailing_run(&commands) else {
+        return Ok(script.to_path_buf());
+    };
+    println!(
+        "LIGGGHTS: {} line {}: `{}` at the end of the script: left out (CFDEM's twoWayMPI \
+         runs it, one DEM step before the coupling starts; here the DEM time stays the CFD \
+         time): {}",
+        display(script),
+        run.line,
+        run.words.join(" "),
+        display(out)
+    );
+    std::fs::write(out, super::cfdem_script::comment_out(&text, run.line))
+        .map_err(|e| Error::Usage(format!("cannot write {}: {e}", display(out))))?;
+    Ok(out.to_path_buf())
+}
+
+/// couple_every `n` of `fix couple/cfd` against `interval` (couplingInterval): in `mpi`
+/// mode (CFDEM's twoWayMPI) the CFD side runs `run couplingInterval` and exchanges the data
+/// itself, so couple_every sets no schedule: a different number gets a log line. Another
+/// mode (`file`: CFDEM's twoWayFiles) is refused.
+pub fn couple_every_line(script: &Path, n: usize, mpi: bool, interval: usize) -> Result<()> {
+    if !mpi {
+        return Err(Error::input(
+            &display(script),
+            "couple/cfd couple_every",
+            "the data exchange of `fix couple/cfd` is not `mpi` (CFDEM's twoWayFiles is not supported)",
+            format!("write `fix cfd all couple/cfd couple_every {interval} mpi`"),
+        ));
+    }
+    if n != interval {
+        println!(
+            "LIGGGHTS: {}: couple_every {n} differs from couplingInterval {interval}: no effect \
+             (mpi mode, as CFDEM's twoWayMPI: the solver runs couplingInterval DEM steps per \
+             CFD step and exchanges the data itself)",
+            display(script)
+        );
+    }
+    Ok(())
 }
 
 /// Run the script in a child process (the solver binary with [`PREFLIGHT_FLAG`]) so that a
@@ -103,7 +179,7 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
             liggghts_bridge::INSTALL_HINT,
         )
     })?;
-    run_child(PREFLIGHT_FLAG, script, screen)
+    run_child(PREFLIGHT_FLAG, script, screen, None)
 }
 
 /// Run the optional init script (packing, insertion, `write_restart` before the coupled
@@ -118,13 +194,22 @@ pub fn run_init(script: &Path, screen: &Path) -> Result<()> {
             "correct `liggghtsInitScript` in constant/couplingProperties or remove it",
         )
     })?;
-    run_child(INIT_FLAG, script, screen)
+    // CFDEM's Allrun runs the init script in DEM/ (`cd DEM; liggghts < in.liggghts_init`):
+    // its relative paths (read_data, include, write_restart) resolve from its own folder
+    let script = std::path::absolute(script)
+        .map_err(|e| Error::Usage(format!("cannot resolve {}: {e}", display(script))))?;
+    let dir = script.parent().map(Path::to_path_buf);
+    run_child(INIT_FLAG, &script, screen, dir.as_deref())
 }
 
-fn run_child(flag: &str, script: &Path, screen: &Path) -> Result<()> {
+fn run_child(flag: &str, script: &Path, screen: &Path, dir: Option<&Path>) -> Result<()> {
     let exe = std::env::current_exe()
         .map_err(|e| Error::Usage(format!("cannot find the solver binary: {e}")))?;
-    let out = Command::new(exe)
+    let mut cmd = Command::new(exe);
+    if let Some(d) = dir {
+        cmd.current_dir(d);
+    }
+    let out = cmd
         .arg(flag)
         .arg(script)
         .output()

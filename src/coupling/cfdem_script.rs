@@ -1,0 +1,218 @@
+//! LIGGGHTS scripts as CFDEMcoupling writes them (docs/cfdem.md, "LIGGGHTS scripts"): the
+//! checks made before LIGGGHTS sees a script, because LIGGGHTS ends the whole process on
+//! them: `processors` grids that need more ranks than LIGGGHTS runs on, and random seeds
+//! of the insertion templates that LIGGGHTS 3.8 refuses (not a prime above 10000). And the
+//! `run 1` that ends CFDEM's run scripts, which is left out here (the solver's `run 0`
+//! sets up the fixes; the DEM time stays the CFD time).
+
+use std::path::Path;
+
+use super::dem_script::Command;
+use crate::error::{Error, Result};
+
+/// LIGGGHTS runs on one rank: coupled runs are serial (docs/parallel.md).
+pub const LIGGGHTS_RANKS: usize = 1;
+
+/// The smallest seed LIGGGHTS 3.8 accepts is above this (and must be prime).
+pub const MIN_SEED: u64 = 10000;
+
+/// The commands with a random seed, and where the seed is: after the word `seed`, or the
+/// word at this index.
+const SEEDED: &[(&str, Option<usize>)] = &[
+    ("particletemplate/sphere", Some(4)),
+    ("particletemplate/multisphere", Some(4)),
+    ("particledistribution/discrete", Some(4)),
+    ("insert/pack", None),
+    ("insert/stream", None),
+    ("insert/rate/region", None),
+    ("insert/pack/dense", None),
+];
+
+/// Whether `n` is prime.
+pub fn is_prime(n: u64) -> bool {
+    if n < 2 {
+        return false;
+    }
+    let mut d = 2;
+    while d * d <= n {
+        if n % d == 0 {
+            return false;
+        }
+        d += 1;
+    }
+    true
+}
+
+/// The smallest prime above both `n` and [`MIN_SEED`].
+pub fn next_seed(n: u64) -> u64 {
+    let mut p = n.max(MIN_SEED) + 1;
+    while !is_prime(p) {
+        p += 1;
+    }
+    p
+}
+
+/// Refuse what LIGGGHTS would end the process on: a `processors` grid needing more than
+/// `ranks` ranks (or a product that is not `ranks`), and a seed that is not a prime above
+/// [`MIN_SEED`]. `path` names the script in the errors.
+pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<()> {
+    let file = path.display().to_string();
+    for c in commands {
+        let w = |i: usize| c.words.get(i).map(String::as_str).unwrap_or("");
+        let text = c.words.join(" ");
+        if w(0) == "processors" {
+            let dims: Vec<Option<usize>> = (1..4)
+                .map(|i| if w(i) == "*" { None } else { w(i).parse().ok() })
+                .collect();
+            let fixed: usize = dims.iter().flatten().product();
+            let any_free = dims.iter().any(Option::is_none);
+            let fits = if any_free {
+                fixed > 0 && ranks % fixed == 0
+            } else {
+                fixed == ranks
+            };
+            // words that are neither numbers nor `*` (variables LIGGGHTS resolves) pass
+            let readable = (1..4).all(|i| w(i) == "*" || w(i).parse::<usize>().is_ok());
+            if readable && !fits {
+                return Err(Error::input(
+                    &file,
+                    "processors",
+                    format!(
+                        "line {}: `{text}` needs {fixed} ranks for LIGGGHTS, which runs on {ranks} here (coupled runs are serial)",
+                        c.line
+                    ),
+                    "write `processors * * *` (LIGGGHTS chooses the grid) or `processors 1 1 1`, or remove the line",
+                ));
+            }
+        }
+        if w(0) != "fix" {
+            continue;
+        }
+        let Some((_, at)) = SEEDED.iter().find(|(s, _)| *s == w(3)) else {
+            continue;
+        };
+        let word = match at {
+            Some(i) => w(*i),
+            None => c.after("seed").unwrap_or(""),
+        };
+        // a variable LIGGGHTS resolves (not substituted here) is left to LIGGGHTS
+        let Ok(seed) = word.parse::<i64>() else {
+            continue;
+        };
+        if seed <= MIN_SEED as i64 || !is_prime(seed as u64) {
+            let fix = next_seed(seed.max(0) as u64);
+            return Err(Error::input(
+                &file,
+                &format!("fix {} seed", w(3)),
+                format!(
+                    "line {}: seed {seed} of `{text}`: LIGGGHTS 3.8 needs a prime number above {MIN_SEED} (it would stop the run)",
+                    c.line
+                ),
+                format!("use a prime above {MIN_SEED}, e.g. {fix}; CFDEM's tutorials use 15485863, 32452843, 86028121"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The `run N` that ends the script (CFDEM's run scripts end with `run 1`), if the last
+/// command is one.
+pub fn trailing_run(commands: &[Command]) -> Option<&Command> {
+    commands.last().filter(|c| c.words[0] == "run")
+}
+
+/// A copy of the script `text` with the command starting at line `line` (and its `&`
+/// continuation lines) commented out; the other lines keep their numbers.
+pub fn comment_out(text: &str, line: usize) -> String {
+    let mut out = String::with_capacity(text.len() + 64);
+    let mut inside = false;
+    for (i, l) in text.lines().enumerate() {
+        if i + 1 == line {
+            inside = true;
+        }
+        if inside {
+            out += "# (left out by cfdemSolverVOF, which runs the DEM steps itself) ";
+            inside = l.trim_end().ends_with('&');
+        }
+        out += l;
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::coupling::dem_script::parse;
+
+    fn err(text: &str, ranks: usize) -> String {
+        match check(&parse(text), Path::new("DEM/in.x"), ranks) {
+            Ok(()) => String::new(),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    #[test]
+    fn processors_fit_the_ranks() {
+        for ok in [
+            "processors 1 1 1",
+            "processors * * *",
+            "processors 1 * 1",
+            "processors ${a} 1 1",
+        ] {
+            assert_eq!(err(ok, 1), "", "{ok}");
+        }
+        assert_eq!(err("processors 2 1 1", 2), "");
+        assert_eq!(err("processors 2 * *", 4), "");
+        let e = err("units si\nprocessors 2 2 1\n", 1);
+        assert!(
+            e.contains("DEM/in.x") && e.contains("line 2") && e.contains("needs 4 ranks"),
+            "{e}"
+        );
+        assert!(e.contains("processors * * *"), "{e}");
+        assert!(err("processors 3 * *", 2).contains("needs 3 ranks"));
+    }
+
+    #[test]
+    fn seeds_are_primes_above_10000() {
+        let good = "variable s index 86028121\n\
+                    fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001\n\
+                    fix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0\n\
+                    fix ins all insert/pack seed ${s} distributiontemplate pdd1\n\
+                    fix ins2 all insert/stream seed ${unknown} distributiontemplate pdd1\n";
+        assert_eq!(err(good, 1), "");
+        let e = err(
+            "fix pts1 all particletemplate/sphere 12345 atom_type 1\n",
+            1,
+        );
+        assert!(
+            e.contains("line 1") && e.contains("seed 12345") && e.contains("12347"),
+            "{e}"
+        );
+        let e = err(
+            "\nfix ins all insert/stream seed 5000 distributiontemplate pdd1\n",
+            1,
+        );
+        assert!(e.contains("line 2") && e.contains("e.g. 10007"), "{e}");
+        let e = err(
+            "fix pdd1 all particledistribution/discrete 10000 1 pts1 1.0\n",
+            1,
+        );
+        assert!(e.contains("seed 10000"), "{e}");
+        assert!(!is_prime(10001) && is_prime(10007) && next_seed(15485863) > 15485863);
+    }
+
+    #[test]
+    fn the_trailing_run_is_commented_out() {
+        let text = "units si\nrun 10\nfix a all nve/sphere\nrun &\n 1\n";
+        let c = parse(text);
+        let last = trailing_run(&c).unwrap();
+        assert_eq!((last.line, last.words.join(" ")), (4, "run 1".to_string()));
+        let out = comment_out(text, last.line);
+        let c2 = parse(&out);
+        assert_eq!(c2.len(), 3);
+        assert_eq!(c2[1].words, ["run", "10"]);
+        assert_eq!(out.lines().count(), 5);
+        assert!(trailing_run(&parse("run 1\nunits si\n")).is_none());
+    }
+}
