@@ -1,7 +1,7 @@
 //! LIGGGHTS scripts as CFDEMcoupling writes them (docs/cfdem.md, "LIGGGHTS scripts"), on the
-//! small settling case (tests/cases/settlingSmall): a run script in CFDEM's style (`processors
-//! * * *`, couple_every different from couplingInterval in mpi mode, `run 1` at the end) gives
-//! the same particle track as the case's own script; an init script runs in DEM/ and what it
+//! small settling case (tests/cases/settlingSmall): a run script in CFDEM's style
+//! (`processors * * *`, couple_every different from couplingInterval in mpi mode, `run 1` at
+//! the end) gives the same particle track as the case's own script; an init script runs in DEM/ and what it
 //! writes there is read by the run script; `processors` grids and seeds that LIGGGHTS would
 //! stop on are refused before LIGGGHTS sees them.
 

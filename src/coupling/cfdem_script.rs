@@ -35,7 +35,7 @@ pub fn is_prime(n: u64) -> bool {
     }
     let mut d = 2;
     while d * d <= n {
-        if n % d == 0 {
+        if n.is_multiple_of(d) {
             return false;
         }
         d += 1;
@@ -67,7 +67,7 @@ pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<()> {
             let fixed: usize = dims.iter().flatten().product();
             let any_free = dims.iter().any(Option::is_none);
             let fits = if any_free {
-                fixed > 0 && ranks % fixed == 0
+                fixed > 0 && ranks.is_multiple_of(fixed)
             } else {
                 fixed == ranks
             };
