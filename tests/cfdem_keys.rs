@@ -97,14 +97,7 @@ const CFDEM_KEYS: &[&str] = &[
 fn run_short(props: Option<&str>) -> (String, String) {
     let _serial = serial();
     let tmp = tempfile::tempdir().unwrap();
-    let cfd = prepare_settling_small(
-        tmp.path(),
-        &[(
-            "CFD/system/controlDict",
-            "endTime         0.05;",
-            "endTime         0.002;",
-        )],
-    );
+    let cfd = prepare_settling_until(tmp.path(), "0.002");
     if let Some(p) = props {
         std::fs::write(tmp.path().join(PROPS), format!("{HEADER}{p}")).unwrap();
     }

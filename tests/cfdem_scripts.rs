@@ -25,14 +25,7 @@ const RUN: &str = "DEM/in.liggghts_run";
 fn run_short(edit: impl FnOnce(&Path)) -> (String, String) {
     let _serial = serial();
     let tmp = tempfile::tempdir().unwrap();
-    let cfd = prepare_settling_small(
-        tmp.path(),
-        &[(
-            "CFD/system/controlDict",
-            "endTime         0.05;",
-            "endTime         0.002;",
-        )],
-    );
+    let cfd = prepare_settling_until(tmp.path(), "0.002");
     edit(tmp.path());
     run_coupled_track(&cfd)
 }

@@ -71,14 +71,7 @@ struct Run {
 fn run(single_phase: bool) -> Run {
     let _serial = serial();
     let tmp = tempfile::tempdir().unwrap();
-    let cfd = prepare_settling_small(
-        tmp.path(),
-        &[(
-            "CFD/system/controlDict",
-            "endTime         0.05;",
-            "endTime         0.01;",
-        )],
-    );
+    let cfd = prepare_settling_until(tmp.path(), "0.01");
     if single_phase {
         make_single_phase(tmp.path());
     }

@@ -113,18 +113,21 @@ pub fn check_conventions(path: &Path) -> Result<()> {
     super::cfdem_script::check(&commands, path, super::cfdem_script::LIGGGHTS_RANKS)
 }
 
+/// The error of a run script that cannot be read.
+fn unreadable(script: &Path, e: std::io::Error) -> Error {
+    Error::input(
+        &display(script),
+        "liggghtsScript",
+        format!("cannot read the LIGGGHTS script: {e}"),
+        "set `liggghtsScript` in constant/couplingProperties to the DEM input",
+    )
+}
+
 /// The run script as it runs: the script itself, or, if it ends with `run N` (CFDEM's
 /// `run 1`), a copy at `out` with that command commented out (the solver's `run 0` sets up
 /// the fixes, and the DEM time stays the CFD time), with a log line.
 pub fn without_trailing_run(script: &Path, out: &Path) -> Result<PathBuf> {
-    let text = std::fs::read_to_string(script).map_err(|e| {
-        Error::input(
-            &display(script),
-            "liggghtsScript",
-            format!("cannot read the LIGGGHTS script: {e}"),
-            "set `liggghtsScript` in constant/couplingProperties to the DEM input",
-        )
-    })?;
+    let text = std::fs::read_to_string(script).map_err(|e| unreadable(script, e))?;
     let commands = super::dem_script::parse(&text);
     let Some(run) = super::cfdem_script::trailing_run(&commands) else {
         return Ok(script.to_path_buf());
@@ -365,14 +368,7 @@ const RESTART_INSERTION_START: &str = "2147483647";
 /// restart file and go on (with `start` [`RESTART_INSERTION_START`]). Written to `out`;
 /// returns the commands replaced or left out, with their lines.
 pub fn restart_script(script: &Path, restart: &Path, out: &Path) -> Result<Vec<String>> {
-    let commands = super::dem_script::read(script).map_err(|e| {
-        Error::input(
-            &display(script),
-            "liggghtsScript",
-            format!("cannot read the LIGGGHTS script: {e}"),
-            "set `liggghtsScript` in constant/couplingProperties to the DEM input",
-        )
-    })?;
+    let commands = super::dem_script::read(script).map_err(|e| unreadable(script, e))?;
     let restart_s = display(restart);
     if restart_s.contains(['*', '%', ' ']) {
         return Err(Error::input(

@@ -234,6 +234,17 @@ pub fn prepare_settling_small(dir: &Path, edits: &[(&str, &str, &str)]) -> PathB
     cfd
 }
 
+/// [`prepare_settling_small`] with its endTime (0.05 s) set to `end_time`.
+pub fn prepare_settling_until(dir: &Path, end_time: &str) -> PathBuf {
+    let end = format!("endTime         {end_time};");
+    let edit = (
+        "CFD/system/controlDict",
+        "endTime         0.05;",
+        end.as_str(),
+    );
+    prepare_settling_small(dir, &[edit])
+}
+
 /// Bad coupled input (settlingSmall broken by `edit`): one clear error before any time
 /// step, non-zero exit, nothing written.
 pub fn check_bad_coupled(edit: impl FnOnce(&Path), expect: &[&str]) {
