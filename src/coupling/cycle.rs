@@ -225,7 +225,6 @@ impl Coupling {
         let screen = case_dir.join("log.liggghts");
         if let Some(init) = props.liggghts_init_script.as_ref().filter(|_| !restarted) {
             let init = case_dir.join(init);
-            check_conventions(&init)?;
             println!("LIGGGHTS: running the init script {}", init.display());
             run_init(&init, &case_dir.join("log.liggghts_init"))?;
         }

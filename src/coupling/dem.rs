@@ -187,7 +187,8 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
 
 /// Run the optional init script (packing, insertion, `write_restart` before the coupled
 /// run, as CFDEMcoupling's in.liggghts_init) to its end in a child process; its LIGGGHTS
-/// errors are reported like [`preflight`]'s.
+/// errors are reported like [`preflight`]'s. Its `processors` and seeds are checked first
+/// ([`check_conventions`]); it runs with its own folder (DEM/) as working directory.
 pub fn run_init(script: &Path, screen: &Path) -> Result<()> {
     std::fs::metadata(script).map_err(|e| {
         Error::input(
@@ -197,6 +198,7 @@ pub fn run_init(script: &Path, screen: &Path) -> Result<()> {
             "correct `liggghtsInitScript` in constant/couplingProperties or remove it",
         )
     })?;
+    check_conventions(script)?;
     // CFDEM's Allrun runs the init script in DEM/ (`cd DEM; liggghts < in.liggghts_init`):
     // its relative paths (read_data, include, write_restart) resolve from its own folder
     let script = std::path::absolute(script)
