@@ -16,7 +16,7 @@ use super::health::ParticleHealth;
 use super::locate::{locate_particles, MeshWalk, WalkLocator};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
-use super::timers::{Phase, Timers};
+use super::timers::{Phase, Spent, Stamp, Timers};
 use super::track::{ParticleTrack, TrackRows, TrackSelection};
 use super::void_fraction::{self, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace};
 use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
@@ -103,8 +103,8 @@ pub struct Coupling {
     /// The mesh graph of the smoothing model (empty with `smoothingModel off`).
     diffusion: DiffusionMesh,
     smoothing_work: Vec<f64>,
-    /// Wall time of the smoothing in this step's coupling.
-    smoothing_time: std::time::Duration,
+    /// Wall and CPU time of the smoothing in this step's coupling.
+    smoothing_time: Spent,
 }
 
 /// Fill the fluid's momentum exchange fields from the particles' drag. Implicit:
@@ -330,7 +330,7 @@ impl Coupling {
             vtk_index: None,
             diffusion,
             smoothing_work: Vec::new(),
-            smoothing_time: std::time::Duration::ZERO,
+            smoothing_time: Spent::default(),
         };
         // Initial particles: sound, and all inside the mesh.
         c.dem.particles(&mut c.particles)?;
@@ -496,7 +496,7 @@ impl Coupling {
         }
         if self.props.mom_couple != MomCouple::Off {
             self.eps_new.copy_from_slice(&self.eps_mapped);
-            let t = std::time::Instant::now();
+            let t = Stamp::now();
             let report = smoothen_void_fraction(
                 self.props.smoothing.as_mut(),
                 &self.diffusion,
@@ -528,7 +528,7 @@ impl Coupling {
             let dem = &mut self.dem;
             timers.time(Phase::Liggghts, || dem.run(n_dem))?;
         }
-        self.smoothing_time = std::time::Duration::ZERO;
+        self.smoothing_time = Spent::default();
         timers.time(Phase::Coupling, || self.couple(case))?;
         timers.rebook(Phase::Coupling, Phase::Smoothing, self.smoothing_time);
         Ok(())
@@ -708,7 +708,7 @@ impl Coupling {
             );
         }
         if let Some(cf) = case.coupling_fields_mut() {
-            let t = std::time::Instant::now();
+            let t = Stamp::now();
             let report = smoothen_exchange(
                 self.props.smoothing.as_mut(),
                 &self.diffusion,
