@@ -3,11 +3,6 @@
 
 use crate::error::{Error, Result};
 
-/// How deep dictionaries and lists may nest in the dictionaries our own readers parse
-/// (src/post/settling.rs, src/study/keypath.rs): far deeper than any OpenFOAM file, and
-/// shallow enough that the recursive readers cannot overflow the stack.
-pub const MAX_NESTING: usize = 200;
-
 /// Parse an OpenFOAM Switch (`yes`/`no`, `on`/`off`, `true`/`false`, `y`/`n`, `t`/`f`).
 pub fn parse_switch(text: &str) -> Option<bool> {
     match text.trim() {

@@ -32,6 +32,29 @@ pub enum Error {
     /// The command line cannot be used.
     #[error("{0}")]
     Usage(String),
+    /// OpenFOAM text that our reader (src/foam_text) cannot read: the file, the line and
+    /// what is wrong there.
+    #[error("{}", syntax_message(.path, *.line, .msg))]
+    Syntax {
+        /// The file (empty for text given without a file).
+        path: std::path::PathBuf,
+        /// 1-based line (0: the file as a whole).
+        line: usize,
+        /// What is wrong.
+        msg: String,
+    },
+}
+
+/// `file:line: msg`, `line N: msg` for text without a file, `file: msg` for line 0 (the
+/// file as a whole, e.g. missing).
+fn syntax_message(path: &std::path::Path, line: usize, msg: &str) -> String {
+    if path.as_os_str().is_empty() {
+        format!("line {line}: {msg}")
+    } else if line == 0 {
+        format!("{}: {msg}", path.display())
+    } else {
+        format!("{}:{line}: {msg}", path.display())
+    }
 }
 
 /// One setting of [`Error::Inputs`].

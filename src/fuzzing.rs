@@ -7,9 +7,10 @@
 use std::path::Path;
 
 use crate::coupling::{dem, dem_script, preflight};
+use crate::foam_text::editor as keypath;
 use crate::post::{foamfile, pouring, settling};
 use crate::probes::surface_elevation;
-use crate::study::{keypath, spec};
+use crate::study::spec;
 
 /// A fuzz target: runs one input.
 pub type Target = fn(&[u8]);
@@ -18,7 +19,7 @@ pub type Target = fn(&[u8]);
 /// corpus folder's (fuzz/corpus/NAME/, fuzz/regressions/NAME/).
 pub const TARGETS: &[(&str, Target)] = &[
     ("foamfile", foamfile),
-    ("settling_dict", settling_dict),
+    ("foam_dict", foam_dict),
     ("keypath", keypath),
     ("dict", dict),
     ("dem_script", dem_script),
@@ -31,7 +32,7 @@ fn text(data: &[u8]) -> String {
     String::from_utf8_lossy(data).into_owned()
 }
 
-/// A field file (src/post/foamfile.rs): the header and `internalField`, and a top-level
+/// A field file (src/post/foamfile/, on the lexer of src/foam_text): the header and `internalField`, and a top-level
 /// entry read as a scalar or vector.
 pub fn foamfile(data: &[u8]) {
     let t = text(data);
@@ -43,25 +44,29 @@ pub fn foamfile(data: &[u8]) {
     let _ = foamfile::parse_entry(&t, path, "dimensions");
 }
 
-/// The dictionary reader of the post-processing (src/post/settling.rs), every accessor on
-/// every key, and the particle track reader of the same file.
-pub fn settling_dict(data: &[u8]) {
+/// The dictionary reader (src/foam_text: the tree, `#include`, `$macro`, `#eval`), every
+/// accessor on every key, and the particle track reader of the post-processing
+/// (src/post/settling/track.rs) on the same text. Before the one reader of OpenFOAM text,
+/// this target was `settling_dict` (the dictionary reader of src/post/settling.rs).
+pub fn foam_dict(data: &[u8]) {
     let t = text(data);
     let path = Path::new("constant/couplingProperties");
-    if let Ok(d) = settling::parse_dict(&t, path) {
+    if let Ok(d) = crate::foam_text::parse(&t, path) {
         visit(&d);
     }
     let _ = settling::parse_track(&t, path, None);
 }
 
-fn visit(d: &settling::Dict) {
-    for (k, _) in &d.entries {
+fn visit(d: &crate::foam_text::Dict) {
+    for e in &d.entries {
+        let k = e.key.as_str();
         let _ = (
             d.get(k),
             d.tokens(k),
             d.word(k),
             d.scalar(k),
             d.word_list(k),
+            d.number_or_vector(k),
         );
         if let Some(sub) = d.dict(k) {
             visit(sub);
@@ -69,7 +74,7 @@ fn visit(d: &settling::Dict) {
     }
 }
 
-/// The key-path editor of the studies (src/study/keypath.rs). The first line is the key path
+/// The key-path editor of the studies (src/foam_text/editor.rs). The first line is the key path
 /// (`a/b/0`), the rest the dictionary. A value of the kind found is set, and the edited text
 /// must still have the entry at that path.
 pub fn keypath(data: &[u8]) {

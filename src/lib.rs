@@ -9,6 +9,7 @@ pub mod courant;
 pub mod dict;
 pub mod error;
 pub mod foam;
+pub mod foam_text;
 pub mod fuzzing;
 pub mod input;
 pub mod parallel_run;

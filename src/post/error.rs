@@ -72,6 +72,26 @@ pub enum Error {
 /// Result type of the post-processing tools.
 pub type Result<T> = std::result::Result<T, Error>;
 
+/// The errors of the crate's readers (src/foam_text): a syntax error keeps its file and line.
+impl From<crate::error::Error> for Error {
+    fn from(e: crate::error::Error) -> Self {
+        match e {
+            crate::error::Error::Syntax { path, line: 0, msg } => Error::Missing { path, msg },
+            crate::error::Error::Syntax { path, line, msg } => Error::Parse { path, line, msg },
+            e => Error::Invalid(e.to_string()),
+        }
+    }
+}
+
+/// An [`Error::Parse`] at `line` of `path`.
+pub(crate) fn parse_error(path: &std::path::Path, line: usize, msg: impl Into<String>) -> Error {
+    Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        msg: msg.into(),
+    }
+}
+
 impl Error {
     /// An [`Error::Io`] for `path`.
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {

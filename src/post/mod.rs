@@ -8,7 +8,6 @@
 
 pub mod case;
 pub mod check;
-pub mod dictionary;
 pub mod disturbance;
 pub mod ergun;
 pub mod error;

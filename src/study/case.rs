@@ -1,10 +1,10 @@
 //! The template case of a study: where each parameter goes (dictionary key paths and
 //! LIGGGHTS variables), the checks made before any variant runs, and the clone of a variant.
 
-use super::keypath::{self, NewValue};
 use super::spec::{MetricKind, Spec};
 use super::variants::Variant;
 use crate::error::{Error, Result};
+use crate::foam_text::editor::{self, NewValue};
 use std::path::{Path, PathBuf};
 
 /// Where a parameter's value goes.
@@ -61,7 +61,7 @@ fn dem_scripts(case: &Path) -> std::result::Result<Vec<PathBuf>, String> {
         .map_err(|_| "the case is not coupled (no constant/couplingProperties)".to_string())?;
     let mut out = Vec::new();
     for key in ["liggghtsScript", "liggghtsInitScript"] {
-        if let Ok(t) = keypath::find(&text, &[key]) {
+        if let Ok(t) = editor::find(&text, &[key]) {
             out.push(case.join(t.old.trim_matches('"')));
         }
     }
@@ -130,7 +130,7 @@ pub fn apply(
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| (file.display().to_string(), e.to_string()))?;
             let segs: Vec<&str> = path.iter().map(String::as_str).collect();
-            let new = keypath::set(&text, &segs, value)
+            let new = editor::set(&text, &segs, value)
                 .map_err(|e| (file.display().to_string(), e.to_string()))?;
             write_atomic(&p, &new).map_err(|e| (file.display().to_string(), e))
         }
@@ -296,7 +296,7 @@ fn pathdiff(f: &Path, base: &Path) -> PathBuf {
 fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
     let file = spec.file();
     let control = std::fs::read_to_string(case.join("system/controlDict")).unwrap_or_default();
-    let mut functions = keypath::keys(&control, &["functions"]).unwrap_or_default();
+    let mut functions = editor::keys(&control, &["functions"]).unwrap_or_default();
     // `#includeFunc name(...)` lines
     for l in control.lines() {
         if let Some(rest) = l.trim().strip_prefix("#includeFunc") {

@@ -11,7 +11,6 @@
 
 pub mod case;
 pub mod class;
-pub mod keypath;
 pub mod metrics;
 pub mod plot;
 pub mod runner;

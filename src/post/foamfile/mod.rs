@@ -11,7 +11,8 @@
 //! internalField   nonuniform List<scalar> 2268{0};
 //! ```
 //!
-//! C++ style comments (`//`, `/* */`), strings and `#{ ... #}` verbatim blocks are skipped.
+//! The tokens are those of [`crate::foam_text::lexer`] (comments, strings and `#{ ... #}`
+//! verbatim blocks skipped).
 //! The `boundaryField` is not read. Any other top-level entry can be read as a scalar or a
 //! vector with [`read_entry`] (used for the `value` of `constant/g`).
 //!
@@ -26,6 +27,7 @@ mod parser;
 #[cfg(test)]
 mod tests;
 
+use crate::foam_text::access::NumberOrVector;
 use parser::Parser;
 
 /// A single scalar or vector value.
@@ -165,7 +167,7 @@ pub fn parse_field(text: &str, path: &Path) -> Result<FoamField> {
     let mut p = Parser::new(text, path);
     let header = p.header()?;
     if !p.seek_top_level("internalField")? {
-        return Err(p.err_at(p.lex.line, "no `internalField` entry"));
+        return Err(p.err_at(p.lex.line(), "no `internalField` entry"));
     }
     let internal = p.internal_field()?;
     Ok(FoamField {
@@ -181,17 +183,23 @@ pub fn read_entry(path: &Path, key: &str) -> Result<Option<Value>> {
     parse_entry(&read_text(path)?, path, key)
 }
 
-/// Parses the top-level entry `key` of the text of an OpenFOAM file (see [`read_entry`]);
-/// `path` is used in error messages only.
+/// Parses the top-level entry `key` of the text of an OpenFOAM file (see [`read_entry`]),
+/// read as OpenFOAM reads it ([`crate::foam_text::parse`]: `#include`, `$macro`, `#eval`);
+/// `path` names the file in errors and anchors relative `#include`s.
 pub fn parse_entry(text: &str, path: &Path, key: &str) -> Result<Option<Value>> {
-    let mut p = Parser::new(text, path);
-    p.header()?;
-    if !p.seek_top_level(key)? {
-        return Ok(None);
+    Parser::new(text, path).header()?;
+    let d = crate::foam_text::parse(text, path)?;
+    let line = d.entry(key).map_or(0, |e| e.line);
+    match d.number_or_vector(key) {
+        None => Ok(None),
+        Some(Ok(NumberOrVector::Number(x))) => Ok(Some(Value::Scalar(x))),
+        Some(Ok(NumberOrVector::Vector(v))) => Ok(Some(Value::Vector(v))),
+        Some(Err(found)) => Err(Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            msg: format!("expected a number or a vector `(x y z)` for `{key}`, found `{found}`"),
+        }),
     }
-    let v = p.value()?;
-    p.expect_punct(b';')?;
-    Ok(Some(v))
 }
 
 /// Reads a file as text, refusing gzip-compressed files.

@@ -1,139 +1,8 @@
-//! The lexer and parser of the field reader: OpenFOAM ascii syntax, the header, the
-//! internalField and single entries.
+//! The parser of the field reader on the tokens of [`crate::foam_text::lexer`]: the header
+//! and the internalField, read token by token (no tree is built for a field's values).
 
 use super::*;
-
-/// A lexical token.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Tok<'a> {
-    /// A word: keyword, number, `List<scalar>`, ...
-    Word(&'a str),
-    /// One of `( ) { } [ ] ;`.
-    Punct(u8),
-    /// A double-quoted string, without the quotes.
-    Str(&'a str),
-    /// A `#{ ... #}` verbatim block.
-    Verbatim,
-}
-
-impl std::fmt::Display for Tok<'_> {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            Tok::Word(w) => write!(f, "`{w}`"),
-            Tok::Punct(c) => write!(f, "`{}`", *c as char),
-            Tok::Str(s) => write!(f, "\"{s}\""),
-            Tok::Verbatim => write!(f, "a #{{ #}} block"),
-        }
-    }
-}
-
-pub(super) fn is_punct(c: u8) -> bool {
-    matches!(c, b'(' | b')' | b'{' | b'}' | b'[' | b']' | b';')
-}
-
-/// Splits OpenFOAM dictionary text into tokens, skipping white space and comments.
-pub(super) struct Lexer<'a> {
-    pub(super) s: &'a str,
-    pub(super) pos: usize,
-    /// 1-based line of `pos`.
-    pub(super) line: usize,
-}
-
-impl<'a> Lexer<'a> {
-    pub(super) fn new(s: &'a str) -> Self {
-        Lexer { s, pos: 0, line: 1 }
-    }
-
-    pub(super) fn bytes(&self) -> &'a [u8] {
-        self.s.as_bytes()
-    }
-
-    /// Moves past `n` bytes, counting new lines.
-    pub(super) fn advance(&mut self, n: usize) {
-        let end = (self.pos + n).min(self.s.len());
-        self.line += self.bytes()[self.pos..end]
-            .iter()
-            .filter(|&&c| c == b'\n')
-            .count();
-        self.pos = end;
-    }
-
-    /// Skips white space and comments; `Err(line)` for an unterminated `/*` comment.
-    pub(super) fn skip_blank(&mut self) -> std::result::Result<(), (usize, String)> {
-        let b = self.bytes();
-        loop {
-            while self.pos < b.len() && b[self.pos].is_ascii_whitespace() {
-                if b[self.pos] == b'\n' {
-                    self.line += 1;
-                }
-                self.pos += 1;
-            }
-            if b[self.pos..].starts_with(b"//") {
-                let n = b[self.pos..]
-                    .iter()
-                    .position(|&c| c == b'\n')
-                    .unwrap_or(b.len() - self.pos);
-                self.advance(n);
-            } else if b[self.pos..].starts_with(b"/*") {
-                let start = self.line;
-                match self.s[self.pos + 2..].find("*/") {
-                    Some(n) => self.advance(n + 4),
-                    None => return Err((start, "unterminated /* comment".into())),
-                }
-            } else {
-                return Ok(());
-            }
-        }
-    }
-
-    /// The next token and the line it starts on, `None` at the end of the text.
-    pub(super) fn next_token(
-        &mut self,
-    ) -> std::result::Result<Option<(Tok<'a>, usize)>, (usize, String)> {
-        self.skip_blank()?;
-        let b = self.bytes();
-        if self.pos >= b.len() {
-            return Ok(None);
-        }
-        let line = self.line;
-        let c = b[self.pos];
-        if is_punct(c) {
-            self.pos += 1;
-            return Ok(Some((Tok::Punct(c), line)));
-        }
-        if c == b'"' {
-            let mut i = self.pos + 1;
-            while i < b.len() && b[i] != b'"' {
-                i += if b[i] == b'\\' { 2 } else { 1 };
-            }
-            if i >= b.len() {
-                return Err((line, "unterminated string".into()));
-            }
-            let s = &self.s[self.pos + 1..i];
-            self.advance(i + 1 - self.pos);
-            return Ok(Some((Tok::Str(s), line)));
-        }
-        if b[self.pos..].starts_with(b"#{") {
-            match self.s[self.pos + 2..].find("#}") {
-                Some(n) => self.advance(n + 4),
-                None => return Err((line, "unterminated #{ block".into())),
-            }
-            return Ok(Some((Tok::Verbatim, line)));
-        }
-        let start = self.pos;
-        let mut i = self.pos;
-        while i < b.len()
-            && !b[i].is_ascii_whitespace()
-            && !is_punct(b[i])
-            && b[i] != b'"'
-            && !(b[i] == b'/' && matches!(b.get(i + 1), Some(b'/') | Some(b'*')))
-        {
-            i += 1;
-        }
-        self.pos = i;
-        Ok(Some((Tok::Word(&self.s[start..i]), line)))
-    }
-}
+use crate::foam_text::lexer::{Lexer, Tok};
 
 /// Recursive-descent reader of the few constructs needed.
 pub(super) struct Parser<'a> {
@@ -166,7 +35,8 @@ impl<'a> Parser<'a> {
         }
         self.lex
             .next_token()
-            .map_err(|(line, msg)| self.err_at(line, msg))
+            .map(|t| t.map(|t| (t.tok, t.line)))
+            .map_err(|e| self.err_at(e.line, e.msg))
     }
 
     /// The next token; the end of the file is an error mentioning `what` was expected.
@@ -174,7 +44,7 @@ impl<'a> Parser<'a> {
         match self.next_opt()? {
             Some(t) => Ok(t),
             None => Err(self.err_at(
-                self.lex.line,
+                self.lex.line(),
                 format!("unexpected end of file, expected {what}"),
             )),
         }

@@ -1,6 +1,6 @@
 //! The insertion settings of the case's LIGGGHTS script.
 
-use crate::post::dictionary::read_dict;
+use crate::foam_text::read as read_dict;
 use crate::post::error::{Error, Result};
 use crate::post::settling::script_commands;
 use std::path::{Path, PathBuf};

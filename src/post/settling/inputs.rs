@@ -2,7 +2,7 @@
 //! ([`read_case`]) and the particle of the LIGGGHTS script ([`read_dem_script`]).
 
 use crate::coupling::forces::{DiFeliceModel, ForceProps};
-use crate::post::dictionary::read_dict;
+use crate::foam_text::read as read_dict;
 use crate::post::error::{Error, Result};
 use crate::post::foamfile::{self, Value};
 use std::path::{Path, PathBuf};

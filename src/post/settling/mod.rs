@@ -46,7 +46,6 @@ mod track;
 #[cfg(test)]
 mod tests;
 
-pub use super::dictionary::{parse_dict, read_dict, Dict, DictEntry};
 pub use analysis::*;
 pub use inputs::*;
 pub use output::*;

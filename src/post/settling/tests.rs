@@ -51,58 +51,6 @@ fn track_text(points: &[(f64, f64)], z0: f64, eps: f64) -> String {
 }
 
 #[test]
-fn dictionary_reader() {
-    let text = r#"
-FoamFile { version 2.0; format ascii; class dictionary; object couplingProperties; }
-// comment
-#include "nothing"
-couplingInterval 100;   /* block
-comment */
-forceModels (DiFeliceDrag gradPForce);
-DiFeliceDragProps { model B; }
-liggghtsScript "../DEM/in.liggghts_run";
-water { transportModel Newtonian; nu [0 2 -1 0 0 0 0] 1e-06; rho rho [1 -3 0 0 0 0 0] 998.2; }
-nested { a { b 2; } list ( (1 2) (3 4) ); }
-"#;
-    let d = parse_dict(text, Path::new("cp")).unwrap();
-    assert_eq!(d.scalar("couplingInterval"), Some(100.0));
-    assert_eq!(
-        d.word_list("forceModels").unwrap(),
-        ["DiFeliceDrag", "gradPForce"]
-    );
-    assert_eq!(
-        d.dict("DiFeliceDragProps").unwrap().word("model"),
-        Some("B")
-    );
-    assert_eq!(d.word("liggghtsScript"), Some("../DEM/in.liggghts_run"));
-    let w = d.dict("water").unwrap();
-    assert_eq!(w.scalar("nu"), Some(1e-6));
-    assert_eq!(w.scalar("rho"), Some(998.2));
-    assert_eq!(
-        d.dict("nested").unwrap().dict("a").unwrap().scalar("b"),
-        Some(2.0)
-    );
-    assert!(parse_dict("a 1", Path::new("f")).is_err());
-    assert!(parse_dict("a { b 1; ", Path::new("f")).is_err());
-    let e = parse_dict("a 1;\nb }", Path::new("f")).unwrap_err();
-    assert!(e.to_string().contains("f:2"), "{e}");
-}
-
-/// fuzz/regressions/settling_dict/deep-nesting: 50000 nested dictionaries overflowed the
-/// stack of the recursive reader.
-#[test]
-fn deeply_nested_dictionaries_are_an_error() {
-    let deep = "a {".repeat(50_000);
-    let e = parse_dict(&deep, Path::new("f")).unwrap_err();
-    assert!(
-        e.to_string().contains("nested deeper than 200 levels"),
-        "{e}"
-    );
-    let ok = format!("{}b 1;{}", "a {".repeat(200), "}".repeat(200));
-    assert!(parse_dict(&ok, Path::new("f")).is_ok());
-}
-
-#[test]
 fn dem_script_reader() {
     let p = parse_dem_script(
         "create_atoms    1 single 0.1 0.1 0.54 units box\n\

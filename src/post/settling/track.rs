@@ -1,7 +1,7 @@
 //! The particle track written by cfdemSolverVOF (`particleTrack.dat`): one particle's
 //! samples, columns taken by their header names.
 
-use crate::post::dictionary::parse_error;
+use crate::post::error::parse_error;
 use crate::post::error::{Error, Result};
 use crate::post::table::{self, Line};
 use std::path::{Path, PathBuf};

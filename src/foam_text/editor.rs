@@ -1,4 +1,4 @@
-//! Setting one entry of an OpenFOAM dictionary file by key path, as text, keeping the rest of
+//! The editor: setting one entry of an OpenFOAM dictionary file by key path, as text, keeping the rest of
 //! the file (comments, layout, `#include`s, macros) as it is.
 //!
 //! A key path is `dict/subDict/key`; an integer segment picks an element of a list value, e.g.
@@ -12,47 +12,7 @@
 use crate::error::{Error, Result};
 use std::ops::Range;
 
-mod parser;
-#[cfg(test)]
-mod tests;
-#[cfg(test)]
-mod upstream;
-
-use parser::Parser;
-
-/// A dictionary entry or a list element, with the byte range of its value in the file.
-#[derive(Debug)]
-enum Node {
-    /// `key value...;` (the range covers the value tokens) or a list element.
-    Value {
-        span: Range<usize>,
-        items: Vec<Item>,
-    },
-    /// `key { ... }`.
-    Dict {
-        span: Range<usize>,
-        entries: Vec<(String, Node)>,
-    },
-}
-
-/// One token (or group) of a value.
-#[derive(Debug)]
-enum Item {
-    /// A word, number, string, `$macro` or `#directive{...}`.
-    Atom(Range<usize>),
-    /// `( ... )`.
-    List(Range<usize>, Vec<Item>),
-    /// `{ ... }` inside a list.
-    Dict(Range<usize>, Vec<(String, Node)>),
-}
-
-impl Item {
-    fn span(&self) -> Range<usize> {
-        match self {
-            Item::Atom(s) | Item::List(s, _) | Item::Dict(s, _) => s.clone(),
-        }
-    }
-}
+pub use super::editor_find::{find, keys};
 
 /// The kind of an existing value, which a new value must match.
 #[derive(Debug, Clone, PartialEq)]
@@ -218,134 +178,6 @@ pub struct Target {
     pub old: String,
 }
 
-/// Finds `path` (segments) in the dictionary `text`; the error says which segment is missing
-/// and which keys exist there.
-pub fn find(text: &str, path: &[&str]) -> Result<Target> {
-    let entries = Parser::new(text).entries(false)?;
-    let mut node: Option<&Node> = None;
-    let mut dict: &[(String, Node)] = &entries;
-    let mut items: Option<&[Item]> = None;
-    let mut item: Option<&Item> = None;
-    // the words just before the list elements picked by index (e.g. `simpleGrading`)
-    let mut before: Vec<String> = Vec::new();
-    for (k, seg) in path.iter().enumerate() {
-        let here = path[..k].join("/");
-        let at = if here.is_empty() {
-            "at the top level".to_string()
-        } else {
-            format!("in `{here}`")
-        };
-        if let Some(list) = items {
-            // Inside a value: an index, or the name of a `name { }` dictionary of a list.
-            let list = match list {
-                [Item::List(_, inner)] => inner.as_slice(),
-                l => l,
-            };
-            if let Ok(i) = seg.parse::<usize>() {
-                let it = list.get(i).ok_or_else(|| {
-                    usage(format!(
-                        "{at}: no element {i}: the value has {} elements",
-                        list.len()
-                    ))
-                })?;
-                if let Some(Item::Atom(p)) = i.checked_sub(1).and_then(|j| list.get(j)) {
-                    before.push(text[p.clone()].to_string());
-                }
-                item = Some(it);
-                items = match it {
-                    Item::List(_, inner) => Some(inner.as_slice()),
-                    _ => None,
-                };
-                if let Item::Dict(_, e) = it {
-                    dict = e;
-                    items = None;
-                    item = None;
-                    node = None;
-                }
-                continue;
-            }
-            let pos = list
-                .windows(2)
-                .position(|w| matches!(w[1], Item::Dict(..)) && text[w[0].span()].trim() == *seg)
-                .ok_or_else(|| usage(format!("{at}: no element `{seg}` (an index or a `{seg} {{ }}` dictionary of the list)")))?;
-            if let Item::Dict(_, e) = &list[pos + 1] {
-                dict = e;
-            }
-            items = None;
-            item = None;
-            node = None;
-            continue;
-        }
-        if node.is_some() && items.is_none() && item.is_some() {
-            return Err(usage(format!("{at}: `{seg}` is below a single value")));
-        }
-        // an exact key, else the last regular-expression key (`"alpha.water.*"`) matching it
-        let found = dict
-            .iter()
-            .rev()
-            .find(|(key, _)| key == seg)
-            .or_else(|| dict.iter().rev().find(|(key, _)| pattern_matches(key, seg)))
-            .map(|(_, n)| n);
-        let n = found.ok_or_else(|| {
-            let keys: Vec<&str> = dict
-                .iter()
-                .map(|(k, _)| k.as_str())
-                .filter(|k| *k != "FoamFile")
-                .collect();
-            usage(format!(
-                "{at}: no entry `{seg}`; the entries there are: {}",
-                if keys.is_empty() {
-                    "(none)".to_string()
-                } else {
-                    keys.join(", ")
-                }
-            ))
-        })?;
-        node = Some(n);
-        item = None;
-        match n {
-            Node::Dict { entries, .. } => {
-                dict = entries;
-                items = None;
-            }
-            Node::Value { items: its, .. } => {
-                items = Some(its);
-            }
-        }
-    }
-    let (span, kind) = match (item, node) {
-        (Some(it), _) => (it.span(), kind_of(text, std::slice::from_ref(it))),
-        (None, Some(Node::Value { span, items })) => (span.clone(), kind_of(text, items)),
-        (None, Some(Node::Dict { span, .. })) => (span.clone(), ValueKind::Other),
-        (None, None) => return Err(usage("the key path is empty")),
-    };
-    let kind = match kind {
-        ValueKind::Integer if !is_label(path, &before) => ValueKind::Number,
-        k => k,
-    };
-    let old = text[span.clone()].to_string();
-    Ok(Target { span, kind, old })
-}
-
-/// Whether the key `key` is a regular expression (OpenFOAM writes them quoted) matching `seg`.
-fn pattern_matches(key: &str, seg: &str) -> bool {
-    key.contains(['*', '.', '|', '(', '[', '+', '?'])
-        && regex::Regex::new(&format!("^(?:{key})$")).is_ok_and(|r| r.is_match(seg))
-}
-
-/// The keys of the dictionary at `path` (the top level when empty).
-pub fn keys(text: &str, path: &[&str]) -> Result<Vec<String>> {
-    let entries = Parser::new(text).entries(false)?;
-    let mut dict: &[(String, Node)] = &entries;
-    for seg in path {
-        match dict.iter().rev().find(|(k, _)| k == seg) {
-            Some((_, Node::Dict { entries, .. })) => dict = entries,
-            _ => return Ok(Vec::new()),
-        }
-    }
-    Ok(dict.iter().map(|(k, _)| k.clone()).collect())
-}
-
 /// Label (integer) entries of OpenFOAM and cfdemSolverVOF dictionaries besides the
 /// `nSomething` counts; other integer-looking values (`cAlpha 1;`) are scalars.
 const LABEL_KEYS: &[&str] = &[
@@ -361,7 +193,7 @@ const LABEL_KEYS: &[&str] = &[
 
 /// Whether the integer at `path` is an OpenFOAM label: an `nName` count, one of
 /// [`LABEL_KEYS`], or a vertex number / cell count of a blockMeshDict block (not a grading).
-fn is_label(path: &[&str], before: &[String]) -> bool {
+pub(super) fn is_label(path: &[&str], before: &[String]) -> bool {
     let name = path
         .iter()
         .rev()
@@ -389,37 +221,7 @@ pub fn set(text: &str, path: &[&str], value: &NewValue) -> Result<String> {
     ))
 }
 
-fn kind_of(text: &str, items: &[Item]) -> ValueKind {
-    match items {
-        [Item::Atom(s)] => {
-            let t = &text[s.clone()];
-            if t.starts_with('$') || t.starts_with('#') {
-                ValueKind::Expression
-            } else if t.starts_with('"') {
-                ValueKind::Text
-            } else if crate::dict::parse_label(t).is_some() && !t.contains(['.', 'e', 'E']) {
-                ValueKind::Integer
-            } else if crate::dict::parse_scalar(t).is_some() {
-                ValueKind::Number
-            } else if crate::dict::parse_switch(t).is_some() {
-                ValueKind::Switch
-            } else {
-                ValueKind::Word
-            }
-        }
-        [Item::List(_, inner)]
-            if !inner.is_empty()
-                && inner.iter().all(|i| {
-                    matches!(i, Item::Atom(s) if crate::dict::parse_scalar(&text[s.clone()]).is_some())
-                }) =>
-        {
-            ValueKind::Numbers(inner.len())
-        }
-        _ => ValueKind::Other,
-    }
-}
-
 /// A key-path error with message `msg`.
-pub(super) fn usage(msg: impl Into<String>) -> Error {
+pub(crate) fn usage(msg: impl Into<String>) -> Error {
     Error::Usage(msg.into())
 }

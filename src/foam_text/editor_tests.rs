@@ -1,4 +1,4 @@
-use super::*;
+use super::editor::*;
 
 const BLOCK_MESH: &str = r#"FoamFile { version 2.0; format ascii; class dictionary; object blockMeshDict; }
 // cell size from the size ratio

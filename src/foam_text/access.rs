@@ -1,0 +1,189 @@
+//! Look-up in a dictionary (expanded by [`super::expand`]): an entry by key, exact or by a
+//! regular-expression key (`"(left|right)Wall"`, `"alpha.water.*"`), and its value as a
+//! word, a number, a list of words or the tokens as written.
+
+use super::tree::{AtomKind, Dict, Entry, Item, Value};
+
+/// Whether the key `key` of a dictionary is `seg`, or a regular expression matching it
+/// whole (OpenFOAM writes them quoted).
+pub fn key_matches(key: &str, seg: &str) -> bool {
+    key == seg || is_pattern(key) && pattern(key).is_some_and(|r| r.is_match(seg))
+}
+
+fn is_pattern(key: &str) -> bool {
+    key.contains(['*', '.', '|', '(', '[', '+', '?'])
+}
+
+fn pattern(key: &str) -> Option<regex::Regex> {
+    regex::RegexBuilder::new(&format!("^(?:{key})$"))
+        .size_limit(1 << 20)
+        .build()
+        .ok()
+}
+
+/// The entry `key` of `entries`: the last with that exact key, else the last pattern key
+/// that matches it.
+pub fn find_entry<'e>(entries: &'e [Entry], key: &str) -> Option<&'e Entry> {
+    entries.iter().rev().find(|e| e.key == key).or_else(|| {
+        entries
+            .iter()
+            .rev()
+            .filter(|e| is_pattern(&e.key))
+            .find(|e| pattern(&e.key).is_some_and(|r| r.is_match(key)))
+    })
+}
+
+/// The tokens of items as the old readers saw them: atoms (strings unquoted), brackets and,
+/// in dictionaries of a list, keys and `;`.
+fn flatten(items: &[Item], out: &mut Vec<String>) {
+    for it in items {
+        match it {
+            Item::Atom(a) if a.kind == AtomKind::Verbatim => {}
+            Item::Atom(a) => out.push(a.value()),
+            Item::List { open, items, .. } => {
+                out.push((*open as char).to_string());
+                flatten(items, out);
+                out.push(if *open == b'(' { ")" } else { "]" }.to_string());
+            }
+            Item::Dict(d) => {
+                out.push("{".into());
+                for e in &d.entries {
+                    out.push(e.key.clone());
+                    match &e.value {
+                        Value::Items { items, .. } => {
+                            flatten(items, out);
+                            out.push(";".into());
+                        }
+                        Value::Dict(sub) => flatten(&[Item::Dict(sub.clone())], out),
+                        Value::Directive(_) | Value::Macro => {}
+                    }
+                }
+                out.push("}".into());
+            }
+        }
+    }
+}
+
+impl Dict {
+    /// The entry `key` (see [`find_entry`]).
+    pub fn entry(&self, key: &str) -> Option<&Entry> {
+        find_entry(&self.entries, key)
+    }
+
+    /// The value of the entry `key`.
+    pub fn get(&self, key: &str) -> Option<&Value> {
+        self.entry(key).map(|e| &e.value)
+    }
+
+    /// The sub-dictionary `key`.
+    pub fn dict(&self, key: &str) -> Option<&Dict> {
+        match self.get(key)? {
+            Value::Dict(d) => Some(d),
+            _ => None,
+        }
+    }
+
+    /// The items of the value `key` (not a dictionary).
+    pub fn items(&self, key: &str) -> Option<&[Item]> {
+        match self.get(key)? {
+            Value::Items { items, .. } => Some(items),
+            _ => None,
+        }
+    }
+
+    /// The tokens of the value `key`: words, numbers, strings (unquoted) and brackets.
+    pub fn tokens(&self, key: &str) -> Option<Vec<String>> {
+        let mut out = Vec::new();
+        flatten(self.items(key)?, &mut out);
+        Some(out)
+    }
+
+    /// The value `key` when it is a single word or string (a string without its quotes).
+    pub fn word(&self, key: &str) -> Option<&str> {
+        match self.items(key)? {
+            [Item::Atom(a)] => match a.kind {
+                AtomKind::Str => Some(&a.text[1..a.text.len() - 1]),
+                AtomKind::Word | AtomKind::Expr => Some(&a.text),
+                AtomKind::Verbatim => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// The number of the value `key`: the last number outside `[ ]`, so that
+    /// `nu 1e-06;`, `nu [0 2 -1 0 0 0 0] 1e-06;` and `nu nu [0 2 -1 0 0 0 0] 1e-06;` all give
+    /// 1e-06.
+    pub fn scalar(&self, key: &str) -> Option<f64> {
+        let mut depth = 0i32;
+        let mut last = None;
+        for t in self.tokens(key)? {
+            match t.as_str() {
+                "[" => depth += 1,
+                "]" => depth -= 1,
+                _ if depth == 0 => {
+                    if let Ok(v) = t.parse::<f64>() {
+                        last = Some(v);
+                    }
+                }
+                _ => {}
+            }
+        }
+        last.filter(|v| v.is_finite())
+    }
+
+    /// The words of a list value `key`: `(a b c)` (an optional size before the `(` is
+    /// skipped).
+    pub fn word_list(&self, key: &str) -> Option<Vec<String>> {
+        let t = self.tokens(key)?;
+        let start = t.iter().position(|w| w == "(")?;
+        if t.last().map(String::as_str) != Some(")") {
+            return None;
+        }
+        Some(
+            t[start + 1..t.len() - 1]
+                .iter()
+                .filter(|w| !matches!(w.as_str(), "(" | ")"))
+                .cloned()
+                .collect(),
+        )
+    }
+
+    /// A scalar or 3-vector value `key` (`value (0 -9.81 0);`, `dimensions [..] 1;`):
+    /// `Err(found)` with the value's text when it is neither.
+    pub fn number_or_vector(
+        &self,
+        key: &str,
+    ) -> Option<std::result::Result<NumberOrVector, String>> {
+        let items: Vec<&Item> = self
+            .items(key)?
+            .iter()
+            .filter(|i| !matches!(i, Item::List { open: b'[', .. }))
+            .collect();
+        let num = |i: &Item| match i {
+            Item::Atom(a) if a.kind == AtomKind::Word => a.text.parse::<f64>().ok(),
+            _ => None,
+        };
+        let found = || Err(self.tokens(key).unwrap_or_default().join(" "));
+        Some(match items.as_slice() {
+            [Item::List {
+                open: b'(',
+                items: v,
+                ..
+            }] => match v.iter().map(num).collect::<Option<Vec<f64>>>() {
+                Some(v) if v.len() == 3 => Ok(NumberOrVector::Vector([v[0], v[1], v[2]])),
+                _ => found(),
+            },
+            [i] => num(i).map(NumberOrVector::Number).map_or_else(found, Ok),
+            _ => found(),
+        })
+    }
+}
+
+/// A scalar or a vector value.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NumberOrVector {
+    /// A number.
+    Number(f64),
+    /// A 3-vector.
+    Vector([f64; 3]),
+}

@@ -1,0 +1,74 @@
+//! The one reader of OpenFOAM text of the crate (the solver's own dictionaries go through
+//! OpenFOAM's parser, src/foam/dict_file.rs):
+//!
+//! - [`lexer`]: tokens with their byte range and line; comments skipped;
+//! - [`tree`]: the dictionary as written (entries, lists, directives, macros, with ranges);
+//! - [`expand`]: `#include`/`#includeEtc`/`#includeIfPresent`, `$macro` (scoped too),
+//!   `#remove` and `#eval` (arithmetic, [`eval`]) resolved, as OpenFOAM reads the file;
+//! - [`access`]: typed look-up in the expanded tree, with regular-expression keys;
+//! - [`editor`]: setting one value by key path in the text, keeping the rest as written.
+//!
+//! The field reader (src/post/foamfile/) reads `internalField` token by token with
+//! [`lexer`] (a field can hold millions of values, which no tree is built for).
+//!
+//! Errors name the file and the line ([`crate::error::Error::Syntax`]).
+
+pub mod access;
+pub mod editor;
+mod editor_find;
+#[cfg(test)]
+mod editor_tests;
+#[cfg(test)]
+mod editor_upstream;
+pub mod eval;
+pub mod expand;
+pub mod lexer;
+#[cfg(test)]
+mod tests;
+pub mod tree;
+
+use std::path::Path;
+
+use crate::error::{Error, Result};
+
+pub use tree::{Atom, AtomKind, Dict, Entry, Item, Value};
+
+/// How deep dictionaries and lists may nest: far deeper than any OpenFOAM file, and shallow
+/// enough that the recursive reader cannot overflow the stack.
+pub const MAX_NESTING: usize = 200;
+
+/// A syntax error at `line` of `path`.
+pub fn syntax(path: &Path, line: usize, msg: impl Into<String>) -> Error {
+    Error::Syntax {
+        path: path.to_path_buf(),
+        line,
+        msg: msg.into(),
+    }
+}
+
+/// Reads the dictionary file `path` as OpenFOAM does: `#include`s read, macros and `#eval`
+/// expanded.
+pub fn read(path: &Path) -> Result<Dict> {
+    let text = read_text(path)?;
+    parse(&text, path)
+}
+
+/// Parses and expands the text of a dictionary (`path` names it in errors and anchors
+/// relative `#include`s).
+pub fn parse(text: &str, path: &Path) -> Result<Dict> {
+    let raw = tree::parse(text, path)?;
+    expand::expand(&raw, path)
+}
+
+/// The text of the file `path`; a missing file is an [`Error::Syntax`] at line 0 naming it.
+pub fn read_text(path: &Path) -> Result<String> {
+    std::fs::read(path)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+        .map_err(|e| {
+            let what = match e.kind() {
+                std::io::ErrorKind::NotFound => "no such file".to_string(),
+                _ => e.to_string(),
+            };
+            syntax(path, 0, what)
+        })
+}

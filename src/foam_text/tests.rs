@@ -1,0 +1,221 @@
+//! The reader of OpenFOAM text: the dictionaries of the post-processing (ported from the
+//! reader of src/post/settling), macros, includes, #eval, regular-expression keys and the
+//! file and line of errors.
+
+use super::*;
+use std::path::Path;
+
+#[test]
+fn dictionary_reader() {
+    let text = r#"
+FoamFile { version 2.0; format ascii; class dictionary; object couplingProperties; }
+// comment
+#includeIfPresent "nothing"
+couplingInterval 100;   /* block
+comment */
+forceModels (DiFeliceDrag gradPForce);
+DiFeliceDragProps { model B; }
+liggghtsScript "../DEM/in.liggghts_run";
+water { transportModel Newtonian; nu [0 2 -1 0 0 0 0] 1e-06; rho rho [1 -3 0 0 0 0 0] 998.2; }
+nested { a { b 2; } list ( (1 2) (3 4) ); }
+"#;
+    let d = parse(text, Path::new("cp")).unwrap();
+    assert_eq!(d.scalar("couplingInterval"), Some(100.0));
+    assert_eq!(
+        d.word_list("forceModels").unwrap(),
+        ["DiFeliceDrag", "gradPForce"]
+    );
+    assert_eq!(
+        d.dict("DiFeliceDragProps").unwrap().word("model"),
+        Some("B")
+    );
+    assert_eq!(d.word("liggghtsScript"), Some("../DEM/in.liggghts_run"));
+    let w = d.dict("water").unwrap();
+    assert_eq!(w.scalar("nu"), Some(1e-6));
+    assert_eq!(w.scalar("rho"), Some(998.2));
+    assert_eq!(
+        d.dict("nested").unwrap().dict("a").unwrap().scalar("b"),
+        Some(2.0)
+    );
+    assert!(parse("a 1", Path::new("f")).is_err());
+    assert!(parse("a { b 1; ", Path::new("f")).is_err());
+    let e = parse("a 1;\nb }", Path::new("f")).unwrap_err();
+    assert!(e.to_string().contains("f:2"), "{e}");
+}
+
+/// fuzz/regressions/foam_dict/deep-nesting: 50000 nested dictionaries overflowed the
+/// stack of the recursive reader.
+#[test]
+fn deeply_nested_dictionaries_are_an_error() {
+    let deep = "a {".repeat(50_000);
+    let e = parse(&deep, Path::new("f")).unwrap_err();
+    assert!(
+        e.to_string().contains("nested deeper than 200 levels"),
+        "{e}"
+    );
+    let ok = format!("{}b 1;{}", "a {".repeat(200), "}".repeat(200));
+    assert!(parse(&ok, Path::new("f")).is_ok());
+}
+
+#[test]
+fn macros_scoped_macros_and_dictionary_macros() {
+    let text = r#"
+rho 1000;
+g 9.81;
+water { rho $rho; nu 1e-6; }
+air { $water; rho 1; }
+copy $water;
+deep { a { b 2; } c $a.b; d ${a/b}; e $:water.nu; f { g $..c; } }
+vec (0 -$g 0);
+"#;
+    let d = parse(text, Path::new("f")).unwrap();
+    assert_eq!(d.dict("water").unwrap().scalar("rho"), Some(1000.0));
+    let air = d.dict("air").unwrap();
+    assert_eq!(
+        (air.scalar("rho"), air.scalar("nu")),
+        (Some(1.0), Some(1e-6))
+    );
+    assert_eq!(d.dict("copy").unwrap().scalar("nu"), Some(1e-6));
+    let deep = d.dict("deep").unwrap();
+    assert_eq!(deep.scalar("c"), Some(2.0));
+    assert_eq!(deep.scalar("d"), Some(2.0));
+    assert_eq!(deep.scalar("e"), Some(1e-6));
+    assert_eq!(deep.dict("f").unwrap().scalar("g"), Some(2.0));
+    // `-$g` is one word: OpenFOAM's macro is the whole word, so it is not a macro here
+    assert_eq!(d.tokens("vec").unwrap(), ["(", "0", "-$g", "0", ")"]);
+    let e = parse("a $nothing;", Path::new("sys/f"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("sys/f:1:") && e.contains("`$nothing` is not defined"),
+        "{e}"
+    );
+}
+
+#[test]
+fn eval_computes_arithmetic_and_refuses_the_rest() {
+    let text = "SR 4;\ndp 0.0005;\nh #eval{ $SR*$dp };\nk #eval \"2*pi()/sqrt(4)\";\n\
+                m #eval{ pow(2, 10) - max(1, 3) / (1 + 1) };\n";
+    let d = parse(text, Path::new("f")).unwrap();
+    assert_eq!(d.scalar("h"), Some(4.0 * 0.0005));
+    assert_eq!(d.scalar("k"), Some(std::f64::consts::PI));
+    assert_eq!(d.scalar("m"), Some(1024.0 - 1.5));
+    for (bad, why) in [
+        ("x #eval{ 1/0 };", "division by zero"),
+        ("x #eval{ sqrt(-1) };", "not defined"),
+        ("x #eval{ exp(1000) };", "not defined"),
+        ("x #eval{ 2^3 };", "pow(a, b)"),
+        ("x #eval{ mag(U) };", "`U` is not a number"),
+        ("v (1 2 3);\nx #eval{ $v * 2 };", "single number"),
+    ] {
+        let e = parse(bad, Path::new("f")).unwrap_err().to_string();
+        assert!(e.starts_with("f:") && e.contains(why), "{bad}: {e}");
+    }
+    let e = parse("a 1;\nx #eval{ 1/0 };", Path::new("f"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("f:2: cannot evaluate `#eval{ 1/0 }`"), "{e}");
+}
+
+#[test]
+fn regular_expression_keys() {
+    let text = r#"
+"(left|right)Wall" { type wall; }
+leftWall2 { type patch; }
+solvers { "alpha.water.*" { nAlphaCorr 2; } p { tol 1; } }
+"#;
+    let d = parse(text, Path::new("f")).unwrap();
+    assert_eq!(d.dict("leftWall").unwrap().word("type"), Some("wall"));
+    assert_eq!(d.dict("rightWall").unwrap().word("type"), Some("wall"));
+    assert_eq!(d.dict("leftWall2").unwrap().word("type"), Some("patch"));
+    assert!(d.dict("topWall").is_none());
+    let s = d.dict("solvers").unwrap();
+    assert_eq!(
+        s.dict("alpha.water").unwrap().scalar("nAlphaCorr"),
+        Some(2.0)
+    );
+    assert_eq!(
+        s.dict("alpha.waterFinal").unwrap().scalar("nAlphaCorr"),
+        Some(2.0)
+    );
+    assert!(s.dict("pFinal").is_none());
+}
+
+#[test]
+fn includes_merge_and_remove() {
+    let dir = tempfile::tempdir().unwrap();
+    let sys = dir.path().join("system");
+    std::fs::create_dir_all(&sys).unwrap();
+    std::fs::write(sys.join("common"), "nu 2e-6;\nwater { rho 998; }\n").unwrap();
+    std::fs::write(sys.join("loop"), "#include \"loop\"\n").unwrap();
+    let main = sys.join("dict");
+    std::fs::write(
+        &main,
+        "#include \"common\"\n#includeIfPresent \"absent\"\n\
+         water { nu $nu; }\nx 1;\n#remove x\ny 2;\n#include \"<system>/common\"\n",
+    )
+    .unwrap();
+    let d = read(&main).unwrap();
+    let w = d.dict("water").unwrap();
+    assert_eq!((w.scalar("rho"), w.scalar("nu")), (Some(998.0), Some(2e-6)));
+    assert!(d.get("x").is_none() && d.scalar("y") == Some(2.0));
+    // a missing #include names the including file and line; a self-include stops
+    std::fs::write(&main, "a 1;\n#include \"absent\"\n").unwrap();
+    let e = read(&main).unwrap_err().to_string();
+    assert!(
+        e.contains("dict:2:") && e.contains("absent") && e.contains("#includeIfPresent"),
+        "{e}"
+    );
+    let e = read(&sys.join("loop")).unwrap_err().to_string();
+    assert!(e.contains("nested deeper than"), "{e}");
+    let e = read(&sys.join("none")).unwrap_err().to_string();
+    assert!(e.contains("none: no such file"), "{e}");
+}
+
+#[test]
+fn includeetc_reads_the_openfoam_etc_folder() {
+    // the set-up installs OpenFOAM v1912 (scripts/setup.sh): its etc/caseDicts exist
+    let etc = std::path::PathBuf::from(
+        std::env::var("WM_PROJECT_DIR").unwrap_or_else(|_| "/usr/share/openfoam".into()),
+    )
+    .join("etc/caseDicts/setConstraintTypes");
+    assert!(etc.is_file(), "{} missing: install OpenFOAM", etc.display());
+    let d = parse(
+        "internalField uniform (0 0 0);\nboundaryField { #includeEtc \"caseDicts/setConstraintTypes\" }",
+        Path::new("0/U"),
+    )
+    .unwrap();
+    let b = d.dict("boundaryField").unwrap();
+    assert_eq!(b.dict("cyclic").unwrap().word("type"), Some("cyclic"));
+}
+
+#[test]
+fn errors_name_the_file_and_line() {
+    for (text, line, what) in [
+        ("a 1;\nb { c 2;\n", 2, "`{` not closed"),
+        ("a 1;\n\nb 2", 3, "entry `b` not ended by `;`"),
+        ("a (1 2;\n", 1, "not closed by `)`"),
+        ("a 1;\n/* open", 2, "unterminated /* comment"),
+        ("a \"open;\n", 1, "unterminated string"),
+        ("a 1;\n)", 2, "unexpected `)`"),
+    ] {
+        let e = parse(text, Path::new("case/constant/x"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("case/constant/x:{line}: ")) && e.contains(what),
+            "{text:?}: {e}"
+        );
+    }
+}
+
+/// A macro that doubles at each level would copy 2^60 items: refused, not a hang.
+#[test]
+fn doubling_macros_are_refused() {
+    let mut text = "a0 (1 1);\n".to_string();
+    for k in 1..60 {
+        text += &format!("a{k} ($a{} $a{});\n", k - 1, k - 1);
+    }
+    let e = parse(&text, Path::new("f")).unwrap_err().to_string();
+    assert!(e.contains("macros copy more than"), "{e}");
+}
