@@ -169,19 +169,11 @@ impl Reader<'_> {
         }
     }
 
-    /// The words of a list entry such as `forceModels (a b);`.
+    /// The words of a list entry such as `forceModels (a b);` ([`crate::foam_text::words`]).
     fn list(&self, key: &str) -> Result<Option<(Vec<String>, i32)>> {
-        Ok(self.entry(key)?.map(|(t, line)| {
-            let words = t
-                .trim()
-                .trim_start_matches(|c: char| c.is_ascii_digit())
-                .trim_start_matches('(')
-                .trim_end_matches(')')
-                .split_whitespace()
-                .map(|w| w.trim_matches('"').to_string())
-                .collect();
-            (words, line)
-        }))
+        Ok(self
+            .entry(key)?
+            .map(|(t, line)| (crate::foam_text::words(&t), line)))
     }
 
     /// Keys of the sub-dictionary `dict`.
@@ -679,24 +671,22 @@ fn read_forces(r: &Reader<'_>, notes: &mut Notes) -> Result<(Vec<String>, ForceS
     Ok((force_names, forces))
 }
 
-/// The gravity of constant/g, for Archimedes.
+/// The gravity of constant/g, for Archimedes ([`crate::foam_text::gravity`]).
 fn gravity(case: &Case) -> Result<[f64; 3]> {
-    const G_FILE: &str = "constant/g";
-    let path = PathBuf::from(case.path()).join(G_FILE);
-    match crate::post::foamfile::read_entry(&path, "value") {
-        Ok(Some(crate::post::foamfile::Value::Vector(g))) => Ok(g),
-        other => Err(Error::input(
-            G_FILE,
-            "value",
-            format!(
-                "Archimedes needs the gravity: {}",
-                other
-                    .err()
-                    .map_or("no vector entry `value`".into(), |e| e.to_string())
-            ),
-            "give constant/g a `value (gx gy gz);` entry",
-        )),
-    }
+    crate::foam_text::gravity(std::path::Path::new(&case.path())).map_err(|e| match e {
+        Error::Input {
+            file,
+            key,
+            problem,
+            fix,
+        } => Error::Input {
+            file,
+            key,
+            problem: format!("Archimedes needs the gravity: {problem}"),
+            fix,
+        },
+        e => e,
+    })
 }
 
 /// momCoupleModel (ours) or CFDEM's momCoupleModels list; both given must agree.

@@ -160,7 +160,9 @@ impl Dict {
             .filter(|i| !matches!(i, Item::List { open: b'[', .. }))
             .collect();
         let num = |i: &Item| match i {
-            Item::Atom(a) if a.kind == AtomKind::Word => a.text.parse::<f64>().ok(),
+            Item::Atom(a) if a.kind == AtomKind::Word => {
+                a.text.parse::<f64>().ok().filter(|x| x.is_finite())
+            }
             _ => None,
         };
         let found = || Err(self.tokens(key).unwrap_or_default().join(" "));

@@ -31,6 +31,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 
+pub use access::NumberOrVector;
 pub use tree::{Atom, AtomKind, Dict, Entry, Item, Value};
 
 /// How deep dictionaries and lists may nest: far deeper than any OpenFOAM file, and shallow
@@ -71,4 +72,59 @@ pub fn read_text(path: &Path) -> Result<String> {
             };
             syntax(path, 0, what)
         })
+}
+
+/// A value as OpenFOAM's dictionary API prints it (`(0.05 0.05 0)`, `2.5`): a number or a
+/// 3-vector of finite numbers, `None` for anything else.
+pub fn number_or_vector(text: &str) -> Option<NumberOrVector> {
+    let d = tree::parse(&format!("v {text}\n;"), Path::new("")).ok()?;
+    d.number_or_vector("v")?.ok()
+}
+
+/// The file of the gravity, relative to the case.
+pub const G_FILE: &str = "constant/g";
+
+/// The gravity vector `value (gx gy gz);` of `<case>/constant/g` (read as a file: OpenFOAM's
+/// dictionary API refuses its class uniformDimensionedVectorField), with `#include`s and
+/// macros resolved; errors name the file, the key and the fix.
+pub fn gravity(case: &Path) -> Result<[f64; 3]> {
+    let bad = |problem: String, fix: &str| Error::input(G_FILE, "value", problem, fix);
+    let d = read(&case.join(G_FILE)).map_err(|e| {
+        bad(
+            format!("cannot read the gravity: {e}"),
+            "give constant/g a `value (gx gy gz);` entry",
+        )
+    })?;
+    match d.number_or_vector("value") {
+        Some(Ok(NumberOrVector::Vector(g))) => Ok(g),
+        None => Err(bad(
+            "no entry `value`".into(),
+            "give constant/g a `value (gx gy gz);` entry",
+        )),
+        Some(Ok(NumberOrVector::Number(x))) => Err(bad(
+            format!("expected a vector `(gx gy gz)`, found the number `{x}`"),
+            "write e.g. `value (0 0 -9.81);`",
+        )),
+        Some(Err(found)) => Err(bad(
+            format!("expected a vector `(gx gy gz)`, found `{found}`"),
+            "write e.g. `value (0 0 -9.81);`",
+        )),
+    }
+}
+
+/// The words of a value as OpenFOAM's dictionary API prints it: `(a b)`, `2(a b)`, `a`,
+/// strings unquoted, brackets and a list's size left out. Text that is not a value (an
+/// unbalanced bracket) is one word, as printed, for the caller's message.
+pub fn words(text: &str) -> Vec<String> {
+    match tree::parse(&format!("v {text}\n;"), Path::new("")) {
+        Ok(d) => {
+            let mut t = d.tokens("v").unwrap_or_default();
+            if t.len() > 1 && t[0].bytes().all(|c| c.is_ascii_digit()) && t[1] == "(" {
+                t.remove(0);
+            }
+            t.retain(|w| !matches!(w.as_str(), "(" | ")"));
+            t
+        }
+        Err(_) => vec![text.trim().to_string()],
+    }
 }

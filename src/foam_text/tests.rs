@@ -219,3 +219,48 @@ fn doubling_macros_are_refused() {
     let e = parse(&text, Path::new("f")).unwrap_err().to_string();
     assert!(e.contains("macros copy more than"), "{e}");
 }
+
+/// Values as OpenFOAM's dictionary API prints them (the solver's checks of
+/// couplingProperties and system/surfaceElevation).
+#[test]
+fn values_printed_by_the_dictionary_api() {
+    assert_eq!(
+        words("(DiFeliceDrag \"gradPForce\")"),
+        ["DiFeliceDrag", "gradPForce"]
+    );
+    assert_eq!(words("2(a b)"), ["a", "b"]);
+    assert_eq!(words("implicitCouple"), ["implicitCouple"]);
+    assert_eq!(words("(a b"), ["(a b"]);
+    use NumberOrVector::*;
+    assert_eq!(
+        number_or_vector("( 0 -9.81 0 )"),
+        Some(Vector([0.0, -9.81, 0.0]))
+    );
+    assert_eq!(number_or_vector("2.5"), Some(Number(2.5)));
+    for bad in ["(1 2)", "1 2 3", "(1 nan 0)", "(0 down 0)", ""] {
+        assert_eq!(number_or_vector(bad), None, "{bad}");
+    }
+}
+
+#[test]
+fn gravity_names_the_file_the_key_and_the_fix() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir_all(dir.path().join("constant")).unwrap();
+    let g = dir.path().join(G_FILE);
+    std::fs::write(
+        &g,
+        "FoamFile { class uniformDimensionedVectorField; }\ng0 -9.81;\n\
+                        dimensions [0 1 -2 0 0 0 0];\nvalue (0 $g0 0);\n",
+    )
+    .unwrap();
+    assert_eq!(gravity(dir.path()).unwrap(), [0.0, -9.81, 0.0]);
+    std::fs::write(&g, "value (0 down 0);\n").unwrap();
+    let e = gravity(dir.path()).unwrap_err().to_string();
+    assert!(
+        e.starts_with("constant/g: `value`:") && e.contains("( 0 down 0 )") && e.contains("fix:"),
+        "{e}"
+    );
+    std::fs::remove_file(&g).unwrap();
+    let e = gravity(dir.path()).unwrap_err().to_string();
+    assert!(e.contains("no such file") && e.contains("fix:"), "{e}");
+}

@@ -42,9 +42,6 @@ use crate::foam::{Case, Mesh};
 /// The file, relative to the case.
 pub const FILE: &str = "system/surfaceElevation";
 
-/// The gravity file.
-const G_FILE: &str = "constant/g";
-
 /// Samples per cell height along the line.
 const SAMPLES_PER_CELL: f64 = 8.0;
 
@@ -126,15 +123,13 @@ pub fn surface_height(heights: &[f64], alpha: &[f64], top: f64) -> f64 {
     level
 }
 
-/// Parse an OpenFOAM vector `(x y z)` (tokens as the shim prints them).
+/// Parse an OpenFOAM vector `(x y z)` (tokens as the shim prints them), with the reader
+/// of OpenFOAM text ([`crate::foam_text::number_or_vector`]).
 pub fn parse_vector(text: &str) -> Option<[f64; 3]> {
-    let t = text.trim();
-    let inner = t.strip_prefix('(')?.strip_suffix(')')?;
-    let v: Vec<f64> = inner
-        .split_whitespace()
-        .map(|s| s.parse::<f64>().ok().filter(|x| x.is_finite()))
-        .collect::<Option<_>>()?;
-    <[f64; 3]>::try_from(v).ok()
+    match crate::foam_text::number_or_vector(text)? {
+        crate::foam_text::NumberOrVector::Vector(v) => Some(v),
+        crate::foam_text::NumberOrVector::Number(_) => None,
+    }
 }
 
 fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -149,25 +144,9 @@ fn at_line(file: &str, line: i32) -> String {
     }
 }
 
-/// The gravity vector of constant/g (read as a file: OpenFOAM's dictionary reader refuses
-/// its class uniformDimensionedVectorField).
+/// The gravity vector of constant/g ([`crate::foam_text::gravity`]).
 pub fn gravity(case: &Case) -> Result<[f64; 3]> {
-    let path = PathBuf::from(case.path()).join(G_FILE);
-    match crate::post::foamfile::read_entry(&path, "value") {
-        Ok(Some(crate::post::foamfile::Value::Vector(g))) => Ok(g),
-        Ok(_) => Err(Error::input(
-            G_FILE,
-            "value",
-            "expected a vector entry `value (gx gy gz);`",
-            "write e.g. `value (0 0 -9.81);`",
-        )),
-        Err(e) => Err(Error::input(
-            G_FILE,
-            "value",
-            format!("cannot read the gravity: {e}"),
-            "give constant/g a `value (gx gy gz);` entry",
-        )),
-    }
+    crate::foam_text::gravity(std::path::Path::new(&case.path()))
 }
 
 /// The upward unit vector -g/|g| from constant/g.
@@ -176,7 +155,7 @@ fn up_direction(case: &Case) -> Result<[f64; 3]> {
     let mag = dot(g, g).sqrt();
     if mag == 0.0 {
         return Err(Error::input(
-            G_FILE,
+            crate::foam_text::G_FILE,
             "value",
             "zero gravity: the surface elevation probes of system/surfaceElevation measure along -g",
             "set a non-zero gravity, or remove system/surfaceElevation",
