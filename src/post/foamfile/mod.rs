@@ -169,12 +169,36 @@ pub fn parse_field(text: &str, path: &Path) -> Result<FoamField> {
     if !p.seek_top_level("internalField")? {
         return Err(p.err_at(p.lex.line(), "no `internalField` entry"));
     }
-    let internal = p.internal_field()?;
+    let internal = match p.internal_field() {
+        Ok(f) => f,
+        // `uniform $value;` (often of an `#include`d file), `uniform #eval{...};`: the file
+        // as OpenFOAM reads it
+        Err(e) if text.contains('$') || text.contains("#eval") => {
+            expanded_internal(text, path).ok_or(e)?
+        }
+        Err(e) => return Err(e),
+    };
     Ok(FoamField {
         path: path.to_path_buf(),
         header,
         internal,
     })
+}
+
+/// A uniform `internalField` given by macros or `#eval`, read from the expanded file
+/// ([`crate::foam_text::parse`]); `None` if it is not one.
+fn expanded_internal(text: &str, path: &Path) -> Option<InternalField> {
+    let d = crate::foam_text::parse(text, path).ok()?;
+    let t = d.tokens("internalField")?;
+    let num = |w: &String| w.parse::<f64>().ok().filter(|x| x.is_finite());
+    let value = match t.as_slice() {
+        [u, x] if u == "uniform" => Value::Scalar(num(x)?),
+        [u, o, x, y, z, c] if u == "uniform" && o == "(" && c == ")" => {
+            Value::Vector([num(x)?, num(y)?, num(z)?])
+        }
+        _ => return None,
+    };
+    Some(InternalField::Uniform(value))
 }
 
 /// Reads the top-level entry `key` of the OpenFOAM file `path` as a scalar or a vector,

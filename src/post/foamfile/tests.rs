@@ -165,3 +165,34 @@ fn read_entry_of_g() {
     );
     assert_eq!(read_entry(&g, "nothing").unwrap(), None);
 }
+
+/// `uniform $macro` (of an `#include`d file) and `#eval` are read as OpenFOAM reads them;
+/// a nonuniform list or a broken file keeps the reader's own message.
+#[test]
+fn macros_and_includes_in_a_field_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("init"), "flowVelocity (1 0 0);\nh 0.5;\n").unwrap();
+    let u = dir.path().join("U");
+    let text = HEADER.replace("volScalarField", "volVectorField")
+        + "#include \"init\"\ndimensions [0 1 -1 0 0 0 0];\ninternalField uniform $flowVelocity;\n\
+           boundaryField { wall { type fixedValue; value $internalField; } }\n";
+    std::fs::write(&u, text).unwrap();
+    let f = read_field(&u).unwrap();
+    assert_eq!(
+        f.internal,
+        InternalField::Uniform(Value::Vector([1.0, 0.0, 0.0]))
+    );
+    let a = dir.path().join("alpha");
+    std::fs::write(
+        &a,
+        HEADER.to_string() + "#include \"init\"\ninternalField uniform #eval{ 2*$h };\n",
+    )
+    .unwrap();
+    assert_eq!(
+        read_field(&a).unwrap().internal,
+        InternalField::Uniform(Value::Scalar(1.0))
+    );
+    std::fs::write(&a, HEADER.to_string() + "internalField uniform $missing;\n").unwrap();
+    let e = read_field(&a).unwrap_err().to_string();
+    assert!(e.contains("expected a number, found `$missing`"), "{e}");
+}
