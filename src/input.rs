@@ -10,7 +10,6 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::dict::parse_scalar;
 use crate::error::{Error, Result};
 use crate::foam::{Case, DictFile};
 
@@ -164,17 +163,9 @@ impl Checked {
 }
 
 /// A number with optional OpenFOAM dimensions before it: `1e-06`, `[0 2 -1 0 0 0 0] 1e-06`
-/// or `nu [0 2 -1 0 0 0 0] 1e-06`; finite numbers only.
+/// or `nu [0 2 -1 0 0 0 0] 1e-06`; finite numbers only ([`crate::foam_text::dimensioned`]).
 pub fn parse_dimensioned(text: &str) -> Option<f64> {
-    let t = text.trim();
-    let t = match t.find('[') {
-        Some(open) if t[..open].split_whitespace().count() <= 1 => {
-            let close = t[open..].find(']')? + open;
-            &t[close + 1..]
-        }
-        _ => t,
-    };
-    parse_scalar(t)
+    crate::foam_text::dimensioned(text)
 }
 
 /// Check the case's dictionaries (`args` as given to the solver) before OpenFOAM reads
@@ -365,14 +356,10 @@ fn check_gravity(g: &Checked) -> Result<()> {
     let Some((text, line)) = g.entry("value")? else {
         return Err(g.missing("value", "(0 -9.81 0)"));
     };
-    let inner = text
-        .trim()
-        .strip_prefix('(')
-        .and_then(|t| t.strip_suffix(')'));
-    let ok = inner.is_some_and(|t| {
-        let v: Vec<Option<f64>> = t.split_whitespace().map(parse_scalar).collect();
-        v.len() == 3 && v.iter().all(Option::is_some)
-    });
+    let ok = matches!(
+        crate::foam_text::number_or_vector(&text),
+        Some(crate::foam_text::NumberOrVector::Vector(_))
+    );
     if ok {
         Ok(())
     } else {

@@ -1,8 +1,12 @@
-/// Every dictionary of OpenFOAM's installed tutorials parses (the study must
-/// read upstream cases copied unchanged); the set-up installs openfoam-examples, so a
-/// missing folder is a failure, not a pass.
-#[test]
-fn parses_the_upstream_tutorial_dictionaries() {
+//! The dictionaries of OpenFOAM's installed tutorials through the editor's parse and the
+//! whole reader; the set-up installs openfoam-examples, so a missing folder is a failure,
+//! not a pass.
+
+use std::path::PathBuf;
+
+/// The dictionaries (files with a FoamFile header in a system/ or constant/ folder, meshes
+/// left out) of the installed tutorials, with their text.
+fn upstream_dictionaries() -> Vec<(PathBuf, String)> {
     let root = std::path::Path::new("/usr/share/doc/openfoam-examples/examples");
     assert!(
         root.is_dir(),
@@ -10,7 +14,7 @@ fn parses_the_upstream_tutorial_dictionaries() {
         root.display()
     );
     let mut stack = vec![root.to_path_buf()];
-    let (mut parsed, mut failed) = (0, Vec::new());
+    let mut out = Vec::new();
     while let Some(d) = stack.pop() {
         for e in std::fs::read_dir(&d).unwrap().flatten() {
             let p = e.path();
@@ -27,21 +31,33 @@ fn parses_the_upstream_tutorial_dictionaries() {
             let Ok(text) = std::fs::read_to_string(&p) else {
                 continue;
             };
-            if !in_dict_dir || !text.contains("FoamFile") {
-                continue;
-            }
-            match super::editor::keys(&text, &[]) {
-                Ok(_) => parsed += 1,
-                Err(e) => failed.push(format!("{}: {e}", p.display())),
+            if in_dict_dir && text.contains("FoamFile") {
+                out.push((p, text));
             }
         }
     }
-    assert!(parsed > 100, "only {parsed} dictionaries found");
+    assert!(out.len() > 3000, "only {} dictionaries found", out.len());
+    out
+}
+
+/// Every dictionary of OpenFOAM's installed tutorials parses for the editor (the study must
+/// read upstream cases copied unchanged).
+#[test]
+fn parses_the_upstream_tutorial_dictionaries() {
+    let all = upstream_dictionaries();
+    let failed: Vec<String> = all
+        .iter()
+        .filter_map(|(p, text)| {
+            super::editor::keys(text, &[])
+                .err()
+                .map(|e| format!("{}: {e}", p.display()))
+        })
+        .collect();
     assert!(
         failed.is_empty(),
         "{} of {} failed:\n{}",
         failed.len(),
-        parsed + failed.len(),
+        all.len(),
         failed.join("\n")
     );
 }
@@ -54,36 +70,17 @@ fn parses_the_upstream_tutorial_dictionaries() {
 /// placeholder of a template: 17 of 3571 on OpenFOAM v1912's tutorials.
 #[test]
 fn expands_the_upstream_tutorial_dictionaries() {
-    let root = std::path::Path::new("/usr/share/doc/openfoam-examples/examples");
-    assert!(root.is_dir(), "{} missing", root.display());
-    let mut stack = vec![root.to_path_buf()];
-    let (mut read, mut failed) = (0, Vec::new());
-    while let Some(d) = stack.pop() {
-        for e in std::fs::read_dir(&d).unwrap().flatten() {
-            let p = e.path();
-            if p.is_dir() {
-                if !p.ends_with("polyMesh") {
-                    stack.push(p);
-                }
-                continue;
-            }
-            let in_dict_dir = ["system", "constant"]
-                .iter()
-                .any(|s| p.parent().is_some_and(|q| q.ends_with(s)));
-            let Ok(text) = std::fs::read_to_string(&p) else {
-                continue;
-            };
-            if !in_dict_dir || !text.contains("FoamFile") {
-                continue;
-            }
-            match crate::foam_text::read(&p) {
-                Ok(_) => read += 1,
-                Err(e) => failed.push(e.to_string()),
-            }
-        }
-    }
-    println!("{read} read, {} not:\n{}", failed.len(), failed.join("\n"));
-    assert!(read > 3000, "only {read} dictionaries found");
+    let all = upstream_dictionaries();
+    let failed: Vec<String> = all
+        .iter()
+        .filter_map(|(p, _)| crate::foam_text::read(p).err().map(|e| e.to_string()))
+        .collect();
+    println!(
+        "{} of {} not read:\n{}",
+        failed.len(),
+        all.len(),
+        failed.join("\n")
+    );
     let expected = |e: &String| {
         e.contains("is not defined") && e.contains('$')
             || e.contains(": no file ")
@@ -95,6 +92,6 @@ fn expands_the_upstream_tutorial_dictionaries() {
         failed.len() <= 17,
         "{} of {} failed",
         failed.len(),
-        read + failed.len()
+        all.len()
     );
 }

@@ -81,6 +81,23 @@ pub fn number_or_vector(text: &str) -> Option<NumberOrVector> {
     d.number_or_vector("v")?.ok()
 }
 
+/// A number with optional OpenFOAM dimensions before it, as the dictionary API prints it:
+/// `1e-06`, `[0 2 -1 0 0 0 0] 1e-06`, `nu [0 2 -1 0 0 0 0] 1e-06`; finite numbers only.
+pub fn dimensioned(text: &str) -> Option<f64> {
+    let d = tree::parse(&format!("v {text}\n;"), Path::new("")).ok()?;
+    let rest = match d.items("v")? {
+        [Item::Atom(_), Item::List { open: b'[', .. }, rest @ ..]
+        | [Item::List { open: b'[', .. }, rest @ ..] => rest,
+        all => all,
+    };
+    match rest {
+        [Item::Atom(a)] if a.kind == AtomKind::Word => {
+            a.text.parse::<f64>().ok().filter(|x| x.is_finite())
+        }
+        _ => None,
+    }
+}
+
 /// The file of the gravity, relative to the case.
 pub const G_FILE: &str = "constant/g";
 
