@@ -12,7 +12,7 @@
 use crate::error::{Error, Result};
 use std::ops::Range;
 
-pub use super::editor_find::{find, keys};
+pub use super::editor_find::{find, function_names, keys};
 
 /// The kind of an existing value, which a new value must match.
 #[derive(Debug, Clone, PartialEq)]

@@ -171,3 +171,33 @@ fn kind_of(text: &str, items: &[Item]) -> ValueKind {
         _ => ValueKind::Other,
     }
 }
+
+/// The function objects of a controlDict's text: the keys of `functions` and the names of
+/// `#includeFunc name(...)` directives anywhere in the file (the text up to the first
+/// character that is not a letter, digit or `_`). Empty if the text cannot be read.
+pub fn function_names(text: &str) -> Vec<String> {
+    let Ok(root) = tree::parse(text, Path::new("")) else {
+        return Vec::new();
+    };
+    let mut out = keys(text, &["functions"]).unwrap_or_default();
+    fn walk(entries: &[Entry], out: &mut Vec<String>) {
+        for e in entries {
+            match &e.value {
+                Value::Directive(args) if e.key == "#includeFunc" => {
+                    if let Some(Item::Atom(a)) = args.first() {
+                        let v = a.value();
+                        out.push(
+                            v.chars()
+                                .take_while(|c| c.is_alphanumeric() || *c == '_')
+                                .collect(),
+                        );
+                    }
+                }
+                Value::Dict(d) => walk(&d.entries, out),
+                _ => {}
+            }
+        }
+    }
+    walk(&root.entries, &mut out);
+    out
+}

@@ -88,3 +88,13 @@ fn deeply_nested_lists_are_an_error() {
     let ok = format!("k {}1{};", "(".repeat(150), ")".repeat(150));
     assert_eq!(keys(&ok, &[]).unwrap(), ["k"]);
 }
+
+#[test]
+fn function_objects_of_a_control_dict() {
+    let text = "application x;\nfunctions\n{\n    probes { type probes; }\n    #includeFunc singleGraph(U)\n}\n#includeFunc streamlines\n";
+    assert_eq!(
+        function_names(text),
+        ["probes", "singleGraph", "streamlines"]
+    );
+    assert!(function_names("functions { a 1").is_empty());
+}

@@ -59,13 +59,14 @@ fn dem_scripts(case: &Path) -> std::result::Result<Vec<PathBuf>, String> {
     let props = case.join("constant/couplingProperties");
     let text = std::fs::read_to_string(&props)
         .map_err(|_| "the case is not coupled (no constant/couplingProperties)".to_string())?;
-    let mut out = Vec::new();
-    for key in ["liggghtsScript", "liggghtsInitScript"] {
-        if let Ok(t) = editor::find(&text, &[key]) {
-            out.push(case.join(t.old.trim_matches('"')));
-        }
-    }
-    Ok(out)
+    // as OpenFOAM reads it (macros, includes); text it cannot read names no script here
+    let Ok(d) = crate::foam_text::parse(&text, &props) else {
+        return Ok(Vec::new());
+    };
+    Ok(["liggghtsScript", "liggghtsInitScript"]
+        .iter()
+        .filter_map(|key| d.word(key).map(|w| case.join(w)))
+        .collect())
 }
 
 /// The byte ranges of the value `NAME` stands for in the LIGGGHTS script `text`: the value of
@@ -296,18 +297,7 @@ fn pathdiff(f: &Path, base: &Path) -> PathBuf {
 fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
     let file = spec.file();
     let control = std::fs::read_to_string(case.join("system/controlDict")).unwrap_or_default();
-    let mut functions = editor::keys(&control, &["functions"]).unwrap_or_default();
-    // `#includeFunc name(...)` lines
-    for l in control.lines() {
-        if let Some(rest) = l.trim().strip_prefix("#includeFunc") {
-            let name: String = rest
-                .trim()
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            functions.push(name);
-        }
-    }
+    let functions = editor::function_names(&control);
     // run commands besides the solver (and the scripts they name) may write tables too
     let mut commands = String::new();
     for cmd in super::runner::run_commands(spec) {
