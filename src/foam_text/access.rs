@@ -148,12 +148,9 @@ impl Dict {
         )
     }
 
-    /// A scalar or 3-vector value `key` (`value (0 -9.81 0);`, `dimensions [..] 1;`):
-    /// `Err(found)` with the value's text when it is neither.
-    pub fn number_or_vector(
-        &self,
-        key: &str,
-    ) -> Option<std::result::Result<NumberOrVector, String>> {
+    /// A scalar or 3-vector value `key` (`value (0 -9.81 0);`, `dimensions [..] 1;`): `None`
+    /// if there is no such entry or it is neither (its [`Dict::tokens`] tell what it is).
+    pub fn number_or_vector(&self, key: &str) -> Option<NumberOrVector> {
         let items: Vec<&Item> = self
             .items(key)?
             .iter()
@@ -165,19 +162,18 @@ impl Dict {
             }
             _ => None,
         };
-        let found = || Err(self.tokens(key).unwrap_or_default().join(" "));
-        Some(match items.as_slice() {
+        match items.as_slice() {
             [Item::List {
                 open: b'(',
                 items: v,
                 ..
-            }] => match v.iter().map(num).collect::<Option<Vec<f64>>>() {
-                Some(v) if v.len() == 3 => Ok(NumberOrVector::Vector([v[0], v[1], v[2]])),
-                _ => found(),
+            }] => match v.iter().map(num).collect::<Option<Vec<f64>>>()?.as_slice() {
+                [x, y, z] => Some(NumberOrVector::Vector([*x, *y, *z])),
+                _ => None,
             },
-            [i] => num(i).map(NumberOrVector::Number).map_or_else(found, Ok),
-            _ => found(),
-        })
+            [i] => num(i).map(NumberOrVector::Number),
+            _ => None,
+        }
     }
 }
 

@@ -4,8 +4,49 @@
 //! before it is done, so no input reaches a floating-point trap (the solver runs with
 //! OpenFOAM's traps enabled).
 
-/// Evaluates `expr` (macros already replaced by their values); `Err` says why it cannot.
-pub fn eval(expr: &str) -> std::result::Result<f64, String> {
+/// Why an expression cannot be evaluated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Why(pub String);
+
+impl From<String> for Why {
+    fn from(s: String) -> Self {
+        Why(s)
+    }
+}
+
+impl From<&str> for Why {
+    fn from(s: &str) -> Self {
+        Why(s.to_string())
+    }
+}
+
+impl std::fmt::Display for Why {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// A value or why there is none.
+type Step = std::result::Result<f64, Why>;
+
+/// Evaluates `expr` (macros already replaced by their values) for the expression `shown`
+/// at `line` of `path`; the error names them and says why it cannot.
+pub fn eval(
+    expr: &str,
+    shown: &str,
+    path: &std::path::Path,
+    line: usize,
+) -> crate::error::Result<f64> {
+    eval_text(expr).map_err(|w| {
+        super::syntax(
+            path,
+            line,
+            format!("cannot evaluate `{}`: {w}", shown.trim()),
+        )
+    })
+}
+
+fn eval_text(expr: &str) -> Step {
     let mut p = Eval {
         s: expr.as_bytes(),
         pos: 0,
@@ -14,12 +55,12 @@ pub fn eval(expr: &str) -> std::result::Result<f64, String> {
     let v = p.sum()?;
     p.blank();
     if p.pos < p.s.len() {
-        return Err(format!(
+        return Err(Why::from(format!(
             "unexpected `{}` in `{}` (#eval reads numbers, + - * /, parentheses and scalar \
              functions such as sqrt, pow, sin, min, pi())",
             &expr[p.pos..],
             expr.trim()
-        ));
+        )));
     }
     Ok(v)
 }
@@ -27,11 +68,11 @@ pub fn eval(expr: &str) -> std::result::Result<f64, String> {
 /// The largest magnitude kept: beyond it an operation would overflow.
 const BIG: f64 = 1e300;
 
-fn finite(x: f64, what: &str) -> std::result::Result<f64, String> {
+fn finite(x: f64, what: &str) -> Step {
     if x.is_finite() && x.abs() <= BIG {
         Ok(x)
     } else {
-        Err(format!("{what} is out of range"))
+        Err(Why::from(format!("{what} is out of range")))
     }
 }
 
@@ -58,7 +99,7 @@ impl Eval<'_> {
         }
     }
 
-    fn sum(&mut self) -> std::result::Result<f64, String> {
+    fn sum(&mut self) -> Step {
         let mut v = self.product()?;
         loop {
             if self.eat(b'+') {
@@ -73,30 +114,32 @@ impl Eval<'_> {
         }
     }
 
-    fn product(&mut self) -> std::result::Result<f64, String> {
+    fn product(&mut self) -> Step {
         let mut v = self.unary()?;
         loop {
             if self.eat(b'*') {
                 let r = self.unary()?;
                 if v.abs() > 1.0 && r.abs() > BIG / v.abs() {
-                    return Err("a product is out of range".into());
+                    return Err(Why::from("a product is out of range"));
                 }
                 v *= r;
             } else if self.eat(b'/') {
                 let r = self.unary()?;
                 if r == 0.0 || (r.abs() < 1.0 && v.abs() > BIG * r.abs()) {
-                    return Err("a division by zero (or out of range)".into());
+                    return Err(Why::from("a division by zero (or out of range)"));
                 }
                 v /= r;
             } else if self.eat(b'^') {
-                return Err("`^` is not an operator of #eval: write pow(a, b)".into());
+                return Err(Why::from(
+                    "`^` is not an operator of #eval: write pow(a, b)",
+                ));
             } else {
                 return Ok(v);
             }
         }
     }
 
-    fn unary(&mut self) -> std::result::Result<f64, String> {
+    fn unary(&mut self) -> Step {
         if self.eat(b'-') {
             return Ok(-self.unary()?);
         }
@@ -106,24 +149,24 @@ impl Eval<'_> {
         self.primary()
     }
 
-    fn primary(&mut self) -> std::result::Result<f64, String> {
+    fn primary(&mut self) -> Step {
         self.depth += 1;
         if self.depth > super::MAX_NESTING {
-            return Err("parentheses nested too deep".into());
+            return Err(Why::from("parentheses nested too deep"));
         }
         let r = self.primary_here();
         self.depth -= 1;
         r
     }
 
-    fn primary_here(&mut self) -> std::result::Result<f64, String> {
+    fn primary_here(&mut self) -> Step {
         self.blank();
         if self.eat(b'(') {
             let v = self.sum()?;
             return if self.eat(b')') {
                 Ok(v)
             } else {
-                Err("`(` without `)`".into())
+                Err(Why::from("`(` without `)`"))
             };
         }
         let start = self.pos;
@@ -143,23 +186,23 @@ impl Eval<'_> {
                 .parse::<f64>()
                 .ok()
                 .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{w}` is not a number"));
+                .ok_or_else(|| Why(format!("`{w}` is not a number")));
         }
         while self.pos < s.len() && (s[self.pos].is_ascii_alphanumeric() || s[self.pos] == b'_') {
             self.pos += 1;
         }
         let name = String::from_utf8_lossy(&s[start..self.pos]).into_owned();
         if name.is_empty() {
-            return Err(match s.get(self.pos) {
+            return Err(Why::from(match s.get(self.pos) {
                 Some(&c) => format!("unexpected `{}`", c as char),
                 None => "an operand is missing at the end".into(),
-            });
+            }));
         }
         if !self.eat(b'(') {
-            return Err(format!(
+            return Err(Why::from(format!(
                 "`{name}` is not a number (a `$macro` not defined, or a field name, which \
                  #eval does not read here)"
-            ));
+            )));
         }
         let mut args = Vec::new();
         if !self.eat(b')') {
@@ -169,7 +212,9 @@ impl Eval<'_> {
                     break;
                 }
                 if !self.eat(b',') {
-                    return Err(format!("`,` or `)` expected in the arguments of `{name}`"));
+                    return Err(Why::from(format!(
+                        "`,` or `)` expected in the arguments of `{name}`"
+                    )));
                 }
             }
         }
@@ -178,8 +223,8 @@ impl Eval<'_> {
 }
 
 /// The function `name` of `args`, domain checked.
-fn call(name: &str, args: &[f64]) -> std::result::Result<f64, String> {
-    let bad = || Err(format!("`{name}` of {args:?} is not defined"));
+fn call(name: &str, args: &[f64]) -> Step {
+    let bad = || Err(Why::from(format!("`{name}` of {args:?} is not defined")));
     let one = |f: fn(f64) -> f64, ok: fn(f64) -> bool| match args {
         [x] if ok(*x) => finite(f(*x), name),
         _ => bad(),
@@ -216,12 +261,12 @@ fn call(name: &str, args: &[f64]) -> std::result::Result<f64, String> {
         "min" if !args.is_empty() => Ok(args.iter().copied().fold(f64::INFINITY, f64::min)),
         "max" if !args.is_empty() => Ok(args.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
         "pow" => match args {
-            [b, e] => pow(*b, *e).ok_or_else(|| format!("pow({b}, {e}) is not defined")),
+            [b, e] => pow(*b, *e).ok_or_else(|| Why(format!("pow({b}, {e}) is not defined"))),
             _ => bad(),
         },
-        _ => Err(format!(
+        _ => Err(Why::from(format!(
             "unknown function `{name}` (#eval here reads scalar functions only)"
-        )),
+        ))),
     }
 }
 

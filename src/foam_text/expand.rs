@@ -170,13 +170,7 @@ impl Expander {
             .or_else(|| body.strip_prefix('"').and_then(|b| b.strip_suffix('"')))
             .unwrap_or(body);
         let expr = self.substitute(body, file, a.line)?;
-        let v = super::eval::eval(&expr).map_err(|m| {
-            syntax(
-                file,
-                a.line,
-                format!("cannot evaluate `{}`: {m}", a.text.trim()),
-            )
-        })?;
+        let v = super::eval::eval(&expr, &a.text, file, a.line)?;
         Ok(Atom {
             text: super::editor::fmt_number(v),
             kind: AtomKind::Word,

@@ -78,7 +78,7 @@ pub fn read_text(path: &Path) -> Result<String> {
 /// 3-vector of finite numbers, `None` for anything else.
 pub fn number_or_vector(text: &str) -> Option<NumberOrVector> {
     let d = tree::parse(&format!("v {text}\n;"), Path::new("")).ok()?;
-    d.number_or_vector("v")?.ok()
+    d.number_or_vector("v")
 }
 
 /// A number with optional OpenFOAM dimensions before it, as the dictionary API prints it:
@@ -112,18 +112,15 @@ pub fn gravity(case: &Path) -> Result<[f64; 3]> {
             "give constant/g a `value (gx gy gz);` entry",
         )
     })?;
+    let found = || d.tokens("value").unwrap_or_default().join(" ");
     match d.number_or_vector("value") {
-        Some(Ok(NumberOrVector::Vector(g))) => Ok(g),
-        None => Err(bad(
+        Some(NumberOrVector::Vector(g)) => Ok(g),
+        _ if d.get("value").is_none() => Err(bad(
             "no entry `value`".into(),
             "give constant/g a `value (gx gy gz);` entry",
         )),
-        Some(Ok(NumberOrVector::Number(x))) => Err(bad(
-            format!("expected a vector `(gx gy gz)`, found the number `{x}`"),
-            "write e.g. `value (0 0 -9.81);`",
-        )),
-        Some(Err(found)) => Err(bad(
-            format!("expected a vector `(gx gy gz)`, found `{found}`"),
+        _ => Err(bad(
+            format!("expected a vector `(gx gy gz)`, found `{}`", found()),
             "write e.g. `value (0 0 -9.81);`",
         )),
     }

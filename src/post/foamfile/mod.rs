@@ -215,13 +215,16 @@ pub fn parse_entry(text: &str, path: &Path, key: &str) -> Result<Option<Value>> 
     let d = crate::foam_text::parse(text, path)?;
     let line = d.entry(key).map_or(0, |e| e.line);
     match d.number_or_vector(key) {
-        None => Ok(None),
-        Some(Ok(NumberOrVector::Number(x))) => Ok(Some(Value::Scalar(x))),
-        Some(Ok(NumberOrVector::Vector(v))) => Ok(Some(Value::Vector(v))),
-        Some(Err(found)) => Err(Error::Parse {
+        _ if d.get(key).is_none() => Ok(None),
+        Some(NumberOrVector::Number(x)) => Ok(Some(Value::Scalar(x))),
+        Some(NumberOrVector::Vector(v)) => Ok(Some(Value::Vector(v))),
+        None => Err(Error::Parse {
             path: path.to_path_buf(),
             line,
-            msg: format!("expected a number or a vector `(x y z)` for `{key}`, found `{found}`"),
+            msg: format!(
+                "expected a number or a vector `(x y z)` for `{key}`, found `{}`",
+                d.tokens(key).unwrap_or_default().join(" ")
+            ),
         }),
     }
 }
