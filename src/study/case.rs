@@ -1,10 +1,10 @@
 //! The template case of a study: where each parameter goes (dictionary key paths and
 //! LIGGGHTS variables), the checks made before any variant runs, and the clone of a variant.
 
-use super::keypath::{self, NewValue};
 use super::spec::{MetricKind, Spec};
 use super::variants::Variant;
 use crate::error::{Error, Result};
+use crate::foam_text::editor::{self, NewValue};
 use std::path::{Path, PathBuf};
 
 /// Where a parameter's value goes.
@@ -59,13 +59,14 @@ fn dem_scripts(case: &Path) -> std::result::Result<Vec<PathBuf>, String> {
     let props = case.join("constant/couplingProperties");
     let text = std::fs::read_to_string(&props)
         .map_err(|_| "the case is not coupled (no constant/couplingProperties)".to_string())?;
-    let mut out = Vec::new();
-    for key in ["liggghtsScript", "liggghtsInitScript"] {
-        if let Ok(t) = keypath::find(&text, &[key]) {
-            out.push(case.join(t.old.trim_matches('"')));
-        }
-    }
-    Ok(out)
+    // as OpenFOAM reads it (macros, includes); text it cannot read names no script here
+    let Ok(d) = crate::foam_text::parse(&text, &props) else {
+        return Ok(Vec::new());
+    };
+    Ok(["liggghtsScript", "liggghtsInitScript"]
+        .iter()
+        .filter_map(|key| d.word(key).map(|w| case.join(w)))
+        .collect())
 }
 
 /// The byte ranges of the value `NAME` stands for in the LIGGGHTS script `text`: the value of
@@ -130,7 +131,7 @@ pub fn apply(
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| (file.display().to_string(), e.to_string()))?;
             let segs: Vec<&str> = path.iter().map(String::as_str).collect();
-            let new = keypath::set(&text, &segs, value)
+            let new = editor::set(&text, &segs, value)
                 .map_err(|e| (file.display().to_string(), e.to_string()))?;
             write_atomic(&p, &new).map_err(|e| (file.display().to_string(), e))
         }
@@ -296,18 +297,7 @@ fn pathdiff(f: &Path, base: &Path) -> PathBuf {
 fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
     let file = spec.file();
     let control = std::fs::read_to_string(case.join("system/controlDict")).unwrap_or_default();
-    let mut functions = keypath::keys(&control, &["functions"]).unwrap_or_default();
-    // `#includeFunc name(...)` lines
-    for l in control.lines() {
-        if let Some(rest) = l.trim().strip_prefix("#includeFunc") {
-            let name: String = rest
-                .trim()
-                .chars()
-                .take_while(|c| c.is_alphanumeric() || *c == '_')
-                .collect();
-            functions.push(name);
-        }
-    }
+    let functions = editor::function_names(&control);
     // run commands besides the solver (and the scripts they name) may write tables too
     let mut commands = String::new();
     for cmd in super::runner::run_commands(spec) {
