@@ -101,6 +101,72 @@ int foam_reduce(double* values, int n, int op)
     });
 }
 
+int foam_allgather(const double* local, int n, double* out, int total)
+{
+    return guarded([&]()
+    {
+        List<scalarList> all(Pstream::nProcs());
+        all[Pstream::myProcNo()] = UList<scalar>(const_cast<double*>(local), n);
+        Pstream::gatherList(all);
+        Pstream::scatterList(all);
+        label k = 0;
+        for (const scalarList& l : all)
+        {
+            if (k + l.size() > total)
+            {
+                FatalErrorInFunction << "more than " << total << " values" << exit(FatalError);
+            }
+            std::copy(l.begin(), l.end(), out + k);
+            k += l.size();
+        }
+        if (k != total)
+        {
+            FatalErrorInFunction << k << " values, not " << total << exit(FatalError);
+        }
+    });
+}
+
+int foam_sum_list(double* values, int n)
+{
+    return guarded([&]()
+    {
+        List<scalar> v(UList<scalar>(values, n));
+        Pstream::listCombineGather(v, plusEqOp<scalar>());
+        Pstream::listCombineScatter(v);
+        std::copy(v.begin(), v.end(), values);
+    });
+}
+
+int foam_voidfraction_sync(FoamCase* c)
+{
+    return guarded([&]()
+    {
+        if (!Pstream::parRun()) return;
+        if (Pstream::defaultCommsType != Pstream::commsTypes::nonBlocking)
+        {
+            FatalErrorInFunction << "OptimisationSwitches commsType must be nonBlocking"
+                << exit(FatalError);
+        }
+        volScalarField::Boundary& bf = c->voidfraction->boundaryFieldRef();
+        const label nReq = UPstream::nRequests();
+        forAll(bf, patchi)
+        {
+            if (isA<processorFvPatch>(bf[patchi].patch()))
+            {
+                bf[patchi].initEvaluate(Pstream::commsTypes::nonBlocking);
+            }
+        }
+        UPstream::waitRequests(nReq);
+        forAll(bf, patchi)
+        {
+            if (isA<processorFvPatch>(bf[patchi].patch()))
+            {
+                bf[patchi].evaluate(Pstream::commsTypes::nonBlocking);
+            }
+        }
+    });
+}
+
 int foam_processor_neighbour(FoamCase* c, const double* cells, int ncmpt, double* out)
 {
     return guarded([&]()

@@ -241,6 +241,17 @@ int foam_reduce(double* values, int n, int op);
  * internal values (ncmpt 1: n_cells values, 3: 3*n_cells), from OpenFOAM's evaluation of
  * processor patches (patchNeighbourField): written into out (face-indexed, ncmpt values a
  * face, n_faces faces) at the faces of the processor patches; other entries are left. */
+/* Every rank's n values concatenated in rank order into out (total values, the sum of all
+ * ranks' n), on every rank: Pstream::gatherList, then scatterList, of each rank's list. */
+int foam_allgather(const double* local, int n, double* out, int total);
+/* Sum n values (the same n on every rank) element by element in place: combined towards the
+ * master (Pstream::listCombineGather with plusEqOp), the master's result sent to all
+ * (listCombineScatter), so every rank has the same bits. */
+int foam_sum_list(double* values, int n);
+/* Evaluate the processor patches of voidfraction after its cells were set (their values
+ * across, which fvc::interpolate reads); the other patches are left as they are. Nothing in
+ * a serial run. Collective. */
+int foam_voidfraction_sync(FoamCase* c);
 int foam_processor_neighbour(FoamCase* c, const double* cells, int ncmpt, double* out);
 /* syncTools::syncFaceList(mesh, faces, minEqOp): both sides of every coupled face
  * (processor and cyclic) take the smaller of their two values; faces: n_faces values. */

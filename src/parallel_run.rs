@@ -26,8 +26,8 @@ pub fn quiet_other_ranks_now() {
     }
 }
 
-/// Refuse, before OpenFOAM opens the case, what a parallel run cannot do yet (coupled
-/// CFD-DEM runs with LIGGGHTS, the surface elevation probes) and a case that is not
+/// Refuse, before OpenFOAM opens the case, what a parallel run cannot do yet (the surface
+/// elevation probes; for coupled runs see `coupling::exchange`) and a case that is not
 /// decomposed. Nothing to check in a serial run.
 pub fn check_serial_only(args: &[String]) -> Result<()> {
     if !parallel_requested(args) || input::info_only(args) {
@@ -35,10 +35,6 @@ pub fn check_serial_only(args: &[String]) -> Result<()> {
     }
     let case = input::case_dir(args);
     let serial_only = [
-        (
-            "constant/couplingProperties",
-            "coupled runs (CFD-DEM with LIGGGHTS) are serial for now",
-        ),
         (
             crate::probes::surface_elevation::FILE,
             "the surface elevation probes are serial for now",

@@ -12,8 +12,8 @@
 //!   processorCyclic patch for the x pair. Bar 1e-11: measured 2.6e-13 at 0.3 s, the
 //!   round-off level the serial cyclic test measures against serial interFoam (2.6e-13);
 //!   a missing synchronisation of the limiter gives 9e-4 there.
-//! - a coupled case under -parallel is refused before the first step (coupled runs are
-//!   serial for now).
+//! - an undecomposed case under -parallel is refused before the first step (coupled runs
+//!   on 2 ranks: tests/parallel_coupled.rs).
 //!
 //! mpirun (Debian's openmpi-bin, installed by scripts/setup.sh) is required: without it
 //! the tests fail, naming the fix.
@@ -140,38 +140,6 @@ fn parallel_processor_beside_cyclic_matches_interfoam_parallel() {
         assert!(boundary.contains(kind), "processor0 has a `{kind}` patch");
     }
     check_parallel_parity(&ours, 7, 1e-11);
-}
-
-#[test]
-fn parallel_coupled_case_is_refused() {
-    let _cores = require_mpirun();
-    let tmp = tempfile::tempdir().unwrap();
-    let case = tmp.path().join("coupled");
-    upstream_dam_break(&case);
-    decompose(&case);
-    std::fs::write(
-        case.join("constant/couplingProperties"),
-        "FoamFile { version 2.0; format ascii; class dictionary; object couplingProperties; }\n\
-         couplingInterval 100;\n",
-    )
-    .unwrap();
-    set_application(&case, "cfdemSolverVOF");
-    let out = mpirun(&case, solver().to_str().unwrap());
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stderr}");
-    assert!(!out.status.success(), "a coupled -parallel run must fail");
-    for e in [
-        "constant/couplingProperties",
-        "coupled runs",
-        "serial for now",
-        "fix: run without -parallel",
-    ] {
-        assert!(stderr.contains(e), "the error names `{e}`");
-    }
-    assert!(
-        !case.join("processor0/0.001").exists() && !case.join("processor0/0.05").exists(),
-        "no time directory written"
-    );
 }
 
 #[test]

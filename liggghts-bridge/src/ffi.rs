@@ -26,6 +26,9 @@ use libloading::os::unix::{Library, RTLD_GLOBAL, RTLD_NOW};
 use crate::error::Error;
 
 type OpenNoMpiFn = unsafe extern "C" fn(c_int, *mut *mut c_char, *mut *mut c_void);
+/// `lammps_open(argc, argv, MPI_Comm, &handle)`: Open MPI's `MPI_Comm` is a pointer
+/// (`ompi_communicator_t*`).
+type OpenFn = unsafe extern "C" fn(c_int, *mut *mut c_char, *mut c_void, *mut *mut c_void);
 type CloseFn = unsafe extern "C" fn(*mut c_void);
 type FileFn = unsafe extern "C" fn(*mut c_void, *const c_char);
 type CommandFn = unsafe extern "C" fn(*mut c_void, *const c_char) -> *mut c_char;
@@ -85,6 +88,10 @@ pub(crate) struct Api {
     /// The file the dynamic loader actually mapped (from `dladdr`).
     pub(crate) path: PathBuf,
     open_no_mpi: OpenNoMpiFn,
+    open: OpenFn,
+    /// `MPI_COMM_WORLD` of the Open MPI library LIGGGHTS links (the address of its
+    /// `ompi_mpi_comm_world`), if that symbol is found.
+    comm_world: Option<usize>,
     close: CloseFn,
     file: FileFn,
     command: CommandFn,
@@ -142,7 +149,14 @@ pub(crate) fn load(library: &Path) -> Result<Arc<Api>, Error> {
     }
 
     let open_no_mpi: OpenNoMpiFn = symbol!(OpenNoMpiFn, "lammps_open_no_mpi");
+    let open: OpenFn = symbol!(OpenFn, "lammps_open");
     let close: CloseFn = symbol!(CloseFn, "lammps_close");
+    // SAFETY: only the address of the data symbol is taken (dlsym on the handle searches
+    // libliggghts and its dependencies, libmpi.so.40 among them); nothing is read from it.
+    let comm_world = unsafe { lib.get::<*mut c_void>(b"ompi_mpi_comm_world\0") }
+        .ok()
+        .map(|sym| sym.into_raw() as usize)
+        .filter(|a| *a != 0);
     let file: FileFn = symbol!(FileFn, "lammps_file");
     let command: CommandFn = symbol!(CommandFn, "lammps_command");
     let extract_global: ExtractFn = symbol!(ExtractFn, "lammps_extract_global");
@@ -156,6 +170,8 @@ pub(crate) fn load(library: &Path) -> Result<Arc<Api>, Error> {
         name: name.to_owned(),
         path,
         open_no_mpi,
+        open,
+        comm_world,
         close,
         file,
         command,
@@ -261,6 +277,35 @@ impl Instance {
             // `main` would get; LAMMPS only reads them. `handle` is a valid
             // out-pointer.
             unsafe { (api.open_no_mpi)(argc, argv.as_mut_ptr(), &mut handle) };
+        }
+        if handle.is_null() {
+            return Err(Error::OpenFailed {
+                library: api.name.clone(),
+            });
+        }
+        Ok(Instance {
+            handle,
+            api,
+            _args: args,
+        })
+    }
+
+    /// `lammps_open(argc, argv, MPI_COMM_WORLD, &handle)`: LIGGGHTS on every rank of an
+    /// MPI job that the caller (OpenFOAM's Pstream) has initialised; a collective call.
+    pub(crate) fn open_world(api: Arc<Api>, args: Vec<CString>) -> Result<Instance, Error> {
+        let comm = api.comm_world.ok_or_else(|| Error::OpenFailed {
+            library: format!("{} (no ompi_mpi_comm_world: not Open MPI)", api.name),
+        })?;
+        let argc = c_int::try_from(args.len()).map_err(|_| Error::TooManyArguments(args.len()))?;
+        let mut argv: Vec<*mut c_char> = args.iter().map(|a| a.as_ptr() as *mut c_char).collect();
+        argv.push(std::ptr::null_mut());
+        let mut handle: *mut c_void = std::ptr::null_mut();
+        {
+            let _guard = call_lock();
+            // SAFETY: as in `open`; `comm` is Open MPI's MPI_COMM_WORLD (the address of
+            // `ompi_mpi_comm_world`, what mpi.h's MPI_COMM_WORLD expands to), valid once
+            // MPI is initialised, which the caller guarantees.
+            unsafe { (api.open)(argc, argv.as_mut_ptr(), comm as *mut c_void, &mut handle) };
         }
         if handle.is_null() {
             return Err(Error::OpenFailed {

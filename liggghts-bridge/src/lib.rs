@@ -253,18 +253,23 @@ impl Liggghts {
         Liggghts::open_with_library(library_from_env(), args)
     }
 
+    /// Like [`Liggghts::open`], on all ranks of the MPI job the process belongs to
+    /// (`lammps_open` with `MPI_COMM_WORLD`), for a program that has initialised MPI
+    /// itself (OpenFOAM's `-parallel`): LIGGGHTS decomposes its box over the ranks by its
+    /// `processors` command, and every rank must make the same calls (collective).
+    pub fn open_parallel(args: &[&str]) -> Result<Liggghts> {
+        let c_args = program_args(args)?;
+        let api = ffi::load(&library_from_env())?;
+        let inner = Instance::open_world(api, c_args)?;
+        Ok(Liggghts { inner })
+    }
+
     /// Like [`Liggghts::open`] with an explicit library: a path, or a file
     /// name searched like `dlopen` does (`LD_LIBRARY_PATH`, the ld.so
     /// cache, ...).
     pub fn open_with_library(library: impl AsRef<Path>, args: &[&str]) -> Result<Liggghts> {
         // Convert the arguments first: no library work for bad input.
-        let mut c_args = Vec::with_capacity(args.len() + 1);
-        c_args.push(CString::new(PROGRAM_NAME).expect("no NUL in the program name"));
-        for (i, arg) in args.iter().enumerate() {
-            c_args.push(c_string(arg, || {
-                format!("command-line argument {}", i + 1)
-            })?);
-        }
+        let c_args = program_args(args)?;
         let api = ffi::load(library.as_ref())?;
         let inner = Instance::open(api, c_args)?;
         Ok(Liggghts { inner })
@@ -542,6 +547,16 @@ fn array_error(problem: ArrayProblem, what: &'static str, nlocal: usize) -> Erro
         ArrayProblem::Null => Error::NullArray { what, nlocal },
         ArrayProblem::NotContiguous => Error::NotContiguous { what },
     }
+}
+
+/// The program name and `args` as C strings.
+fn program_args(args: &[&str]) -> Result<Vec<CString>> {
+    let mut c_args = Vec::with_capacity(args.len() + 1);
+    c_args.push(CString::new(PROGRAM_NAME).expect("no NUL in the program name"));
+    for (i, arg) in args.iter().enumerate() {
+        c_args.push(c_string(arg, || format!("command-line argument {}", i + 1))?);
+    }
+    Ok(c_args)
 }
 
 fn c_string(text: &str, what: impl FnOnce() -> String) -> Result<CString> {

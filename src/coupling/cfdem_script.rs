@@ -10,9 +10,6 @@ use std::path::Path;
 use super::dem_script::Command;
 use crate::error::{Error, Result};
 
-/// LIGGGHTS runs on one rank: coupled runs are serial (docs/parallel.md).
-pub const LIGGGHTS_RANKS: usize = 1;
-
 /// The smallest seed LIGGGHTS 3.8 accepts is above this (and must be prime).
 pub const MIN_SEED: u64 = 10000;
 
@@ -78,10 +75,11 @@ pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<()> {
                     &file,
                     "processors",
                     format!(
-                        "line {}: `{text}` needs {fixed} ranks for LIGGGHTS, which runs on {ranks} here (coupled runs are serial)",
-                        c.line
+                        "line {}: `{text}` needs {} ranks for LIGGGHTS, which runs on {ranks} here (the ranks of the CFD run: 1 serially, N with mpirun -np N)",
+                        c.line,
+                        if any_free { format!("a multiple of {fixed}") } else { fixed.to_string() }
                     ),
-                    "write `processors * * *` (LIGGGHTS chooses the grid) or `processors 1 1 1`, or remove the line",
+                    format!("write `processors * * *` (LIGGGHTS chooses the grid) or a grid of {ranks} ranks (its product {ranks}), or remove the line; or run with as many ranks as the grid has"),
                 ));
             }
         }
@@ -170,7 +168,7 @@ mod tests {
             "{e}"
         );
         assert!(e.contains("processors * * *"), "{e}");
-        assert!(err("processors 3 * *", 2).contains("needs 3 ranks"));
+        assert!(err("processors 3 * *", 2).contains("needs a multiple of 3 ranks"));
     }
 
     #[test]

@@ -180,11 +180,11 @@ impl Coupling {
     ) -> Result<Coupling> {
         let track = ParticleTrack::new(TrackSelection::read(case)?);
         let case_dir = PathBuf::from(case.path());
-        let script = case_dir.join(&props.liggghts_script);
+        let script = super::exchange::case_root(case).join(&props.liggghts_script);
         let info = check_script(&script)?;
-        check_conventions(&script)?;
+        check_conventions(&script, crate::foam::parallel::n_ranks() as usize)?;
         let start_dir = case_dir.join(start_time);
-        let restart = start_dir.join(RESTART_FILE);
+        let restart = super::exchange::master_dir(case).join(start_time).join(RESTART_FILE);
         let run_script = if restart.is_file() {
             let out = case_dir.join("log.liggghts.restart.in");
             let changed = restart_script(&script, &restart, &out)?;
@@ -243,6 +243,7 @@ impl Coupling {
         for line in super::auto::choose(&scene, &mut props, is_3d(case.mesh())) {
             println!("{line}");
         }
+        super::exchange::refuse_unsupported(&props)?;
         let report = super::preflight::assess(&scene, &mut props, &topo, &FoamLocator(case));
         print!("{}", report.text());
         if let Some(e) = report.refusal() {
@@ -336,7 +337,8 @@ impl Coupling {
         c.dem.particles(&mut c.particles)?;
         super::dem::check_particles(&c.particles, &script)?;
         c.locate(case)?;
-        if let Some(i) = c.located.iter().position(|p| p.cell.is_none()) {
+        let outside = super::exchange::settle_owners(&mut c.located, &c.particles.id)?;
+        if let Some(i) = outside.first().and_then(|id| c.particles.id.iter().position(|j| j == id)) {
             return Err(Error::input(
                 &script.display().to_string(),
                 "create_atoms / insertion",
@@ -356,7 +358,7 @@ impl Coupling {
             c.restore_particle_state(&start_dir)?;
         }
         if c.props.mom_couple != MomCouple::Off {
-            case.voidfraction_mut().copy_from_slice(&c.eps_new);
+            case.set_voidfraction(&c.eps_new)?;
             case.mixture_correct()?;
         }
         case.enable_coupling()?;
@@ -541,6 +543,7 @@ impl Coupling {
             .iter()
             .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
             .fold(0.0, f64::max);
+        let u_max = case.mesh().comms.reduced(u_max, crate::foam::parallel::Op::Max)?;
         let dropped = self.health.check(
             &self.particles.id,
             &self.particles.x,
@@ -561,13 +564,7 @@ impl Coupling {
             );
         }
         self.locate(case)?;
-        let lost: Vec<i32> = self
-            .located
-            .iter()
-            .zip(&self.particles.id)
-            .filter(|(p, _)| p.cell.is_none())
-            .map(|(_, id)| *id)
-            .collect();
+        let lost = super::exchange::settle_owners(&mut self.located, &self.particles.id)?;
         if !lost.is_empty() && self.props.lost_particles == LostParticles::Stop {
             return Err(Error::input(
                 FILE,
@@ -680,6 +677,8 @@ impl Coupling {
             }
             self.limited_total += limited;
         }
+        let (forces, fluid) = (&mut self.forces, &mut self.particle_fluid);
+        super::exchange::sum_forces(forces, fluid, &mut self.total_force)?;
 
         if let Some((i, f)) = self
             .total_force
@@ -741,7 +740,7 @@ impl Coupling {
             }
         }
         if self.props.mom_couple != MomCouple::Off {
-            case.voidfraction_mut().copy_from_slice(&self.eps_new);
+            case.set_voidfraction(&self.eps_new)?;
         }
         Ok(())
     }

@@ -100,8 +100,8 @@ pub fn script_info(commands: &[super::dem_script::Command], path: &Path) -> Resu
 }
 
 /// The checks of [`super::cfdem_script::check`] (`processors`, seeds) on the script at
-/// `path`, before LIGGGHTS sees it.
-pub fn check_conventions(path: &Path) -> Result<()> {
+/// `path`, before LIGGGHTS sees it, for LIGGGHTS on `ranks` ranks.
+pub fn check_conventions(path: &Path, ranks: usize) -> Result<()> {
     let commands = super::dem_script::read(path).map_err(|e| {
         Error::input(
             &display(path),
@@ -110,7 +110,7 @@ pub fn check_conventions(path: &Path) -> Result<()> {
             "correct the script's path in constant/couplingProperties",
         )
     })?;
-    super::cfdem_script::check(&commands, path, super::cfdem_script::LIGGGHTS_RANKS)
+    super::cfdem_script::check(&commands, path, ranks)
 }
 
 /// The error of a run script that cannot be read.
@@ -174,6 +174,10 @@ pub fn couple_every_line(script: &Path, n: usize, mpi: bool, interval: usize) ->
 /// LIGGGHTS error cannot take the solver down; on failure report LIGGGHTS' message and the
 /// line of the script it stopped at.
 pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
+    if !super::exchange::is_master() {
+        // a parallel run: the master checks the script for all ranks
+        return Ok(());
+    }
     liggghts_bridge::load_library().map_err(|e| {
         Error::input(
             &liggghts_bridge::library_from_env().display().to_string(),
@@ -182,6 +186,22 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
             liggghts_bridge::INSTALL_HINT,
         )
     })?;
+    if crate::foam::parallel::par_run() {
+        // LIGGGHTS of the child runs on one rank: its `processors` grid (checked against
+        // the ranks by `check_conventions`) is left out of the copy it checks
+        let text = std::fs::read_to_string(script).map_err(|e| unreadable(script, e))?;
+        let mut copy = text.clone();
+        for c in super::dem_script::parse(&text) {
+            if c.words[0] == "processors" {
+                copy = super::cfdem_script::comment_out(&copy, c.line);
+            }
+        }
+        let serial = screen.with_extension("preflight.in");
+        std::fs::write(&serial, copy).map_err(|e| {
+            Error::Usage(format!("cannot write {}: {e}", display(&serial)))
+        })?;
+        return run_child(PREFLIGHT_FLAG, &serial, screen, None);
+    }
     run_child(PREFLIGHT_FLAG, script, screen, None)
 }
 
@@ -198,19 +218,25 @@ pub fn run_init(script: &Path, screen: &Path) -> Result<()> {
             "correct `liggghtsInitScript` in constant/couplingProperties or remove it",
         )
     })?;
-    check_conventions(script)?;
+    // the init script runs in a serial child process, also in a parallel run
+    check_conventions(script, 1)?;
     // CFDEM's Allrun runs the init script in DEM/ (`cd DEM; liggghts < in.liggghts_init`):
     // its relative paths (read_data, include, write_restart) resolve from its own folder
     let script = std::path::absolute(script)
         .map_err(|e| Error::Usage(format!("cannot resolve {}: {e}", display(script))))?;
     let dir = script.parent().map(Path::to_path_buf);
-    run_child(INIT_FLAG, &script, screen, dir.as_deref())
+    // a parallel run: the master runs it, the others wait for it (a sum as the barrier)
+    if super::exchange::is_master() {
+        run_child(INIT_FLAG, &script, screen, dir.as_deref())?;
+    }
+    crate::foam::parallel::sum_list(&mut [0.0]).map_err(Error::from)
 }
 
 fn run_child(flag: &str, script: &Path, screen: &Path, dir: Option<&Path>) -> Result<()> {
     let exe = std::env::current_exe()
         .map_err(|e| Error::Usage(format!("cannot find the solver binary: {e}")))?;
     let mut cmd = Command::new(exe);
+    super::exchange::detach_from_mpirun(&mut cmd);
     if let Some(d) = dir {
         cmd.current_dir(d);
     }
@@ -493,6 +519,11 @@ pub struct Dem {
     pub script: PathBuf,
     /// LIGGGHTS' screen output.
     pub screen: PathBuf,
+    /// A parallel run: LIGGGHTS on all ranks, [`Dem::particles`] gives all particles (by
+    /// id), and `local` holds the index in them of each atom of this rank.
+    parallel: bool,
+    local: Vec<usize>,
+    local_data: ParticleData,
 }
 
 /// The particles as LIGGGHTS has them now (copied).
@@ -518,13 +549,23 @@ impl Dem {
     /// ([`ScriptInfo::implicit_drag`]).
     pub fn open(script: &Path, screen: &Path, implicit_drag: bool) -> Result<Dem> {
         let screen_s = display(screen);
-        let mut lmp = Liggghts::open(&["-screen", &screen_s, "-log", "none"]).map_err(dem_error)?;
+        let args = ["-screen", &screen_s, "-log", "none"];
+        let parallel = crate::foam::parallel::par_run();
+        let mut lmp = if parallel {
+            Liggghts::open_parallel(&args)
+        } else {
+            Liggghts::open(&args)
+        }
+        .map_err(dem_error)?;
         load(&mut lmp, script).map_err(dem_error)?;
         Ok(Dem {
             lmp,
             implicit_drag,
             script: script.to_path_buf(),
             screen: screen.to_path_buf(),
+            parallel,
+            local: Vec::new(),
+            local_data: ParticleData::default(),
         })
     }
 
@@ -555,8 +596,20 @@ impl Dem {
             .map_err(dem_error)
     }
 
-    /// Copy the particle data into `out`.
-    pub fn particles(&self, out: &mut ParticleData) -> Result<()> {
+    /// Copy the particle data into `out`: this process' atoms, or in a parallel run all
+    /// atoms of all ranks ordered by id ([`super::exchange::gather`]). Collective.
+    pub fn particles(&mut self, out: &mut ParticleData) -> Result<()> {
+        if !self.parallel {
+            return self.local_particles(out);
+        }
+        let mut local = std::mem::take(&mut self.local_data);
+        self.local_particles(&mut local)?;
+        let (all, index) = super::exchange::gather(&local)?;
+        (*out, self.local, self.local_data) = (all, index, local);
+        Ok(())
+    }
+
+    fn local_particles(&self, out: &mut ParticleData) -> Result<()> {
         out.id.clear();
         out.id.extend_from_slice(self.lmp.id().map_err(dem_error)?);
         out.x.clear();
@@ -580,7 +633,16 @@ impl Dem {
         fluid: &[FluidAtParticle],
     ) -> Result<()> {
         let n = self.lmp.nlocal();
-        if n != forces.len() || n != fluid.len() {
+        // the index of each local atom in `forces` (all particles by id in parallel)
+        let serial: Vec<usize>;
+        let at = if self.parallel {
+            &self.local
+        } else {
+            serial = (0..n).collect();
+            &serial
+        };
+        let fits = at.len() == n && at.iter().all(|&i| i < forces.len() && i < fluid.len());
+        if !fits || (!self.parallel && (n != forces.len() || n != fluid.len())) {
             return Err(Error::Usage(format!(
                 "LIGGGHTS has {n} particles, the coupling computed {} forces",
                 forces.len()
@@ -588,22 +650,22 @@ impl Dem {
         }
         if !self.implicit_drag {
             let drag = self.lmp.dragforce_mut().map_err(dem_error)?;
-            for (d, f) in drag.iter_mut().zip(forces) {
-                *d = f.total();
+            for (d, &i) in drag.iter_mut().zip(at) {
+                *d = forces[i].total();
             }
             return Ok(());
         }
         let other = self.lmp.dragforce_mut().map_err(dem_error)?;
-        for (d, f) in other.iter_mut().zip(forces) {
-            *d = f.other;
+        for (d, &i) in other.iter_mut().zip(at) {
+            *d = forces[i].other;
         }
         let ksl = self.lmp.ksl_mut().map_err(dem_error)?;
-        for (k, f) in ksl.iter_mut().zip(forces) {
-            *k = f.k;
+        for (k, &i) in ksl.iter_mut().zip(at) {
+            *k = forces[i].k;
         }
         let uf = self.lmp.uf_mut().map_err(dem_error)?;
-        for (u, f) in uf.iter_mut().zip(fluid) {
-            *u = f.u;
+        for (u, &i) in uf.iter_mut().zip(at) {
+            *u = fluid[i].u;
         }
         Ok(())
     }
@@ -612,6 +674,13 @@ impl Dem {
     /// histories, the global state of the fixes) to `path` with `write_restart`,
     /// atomically.
     pub fn write_restart(&mut self, path: &Path) -> Result<()> {
+        if !super::exchange::is_master() {
+            // collective; the master writes the file (its own path, processor0)
+            return self
+                .lmp
+                .command(&format!("write_restart {}.rank", display(path)))
+                .map_err(dem_error);
+        }
         crate::restart::write_atomically(path, |tmp| {
             self.lmp
                 .command(&format!("write_restart {}", display(tmp)))

@@ -7,6 +7,7 @@ pub mod cfdem_script;
 pub mod cycle;
 pub mod dem;
 pub mod dem_script;
+pub mod exchange;
 pub mod fluid_velocity;
 pub mod forces;
 pub mod health;

@@ -12,7 +12,7 @@
 //! set`.
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::dem_script::{self, Command};
 use super::forces::{FluidAtParticle, ParticleState};
@@ -363,7 +363,7 @@ pub struct Scene {
 
 /// Reads the scene of `case`.
 pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
-    let dir = PathBuf::from(case.path());
+    let dir = super::exchange::case_root(case);
     let script = dir.join(&props.liggghts_script);
     // LIGGGHTS runs in the case directory: read_data paths are relative to it
     let dem = dem_scene(&script, &props.liggghts_script.display().to_string(), &dir)?;

@@ -577,6 +577,14 @@ impl Case {
         unsafe { slice_mut(sh().foam_voidfraction(self.ptr()), self.mesh.n_cells) }
     }
 
+    /// Set eps_f of the cells and, in a parallel run, evaluate voidfraction's processor
+    /// patches (the values across that interpolation to the faces reads).
+    pub fn set_voidfraction(&mut self, eps: &[f64]) -> Result<()> {
+        self.voidfraction_mut().copy_from_slice(eps);
+        // SAFETY: the open case; collective in a parallel run.
+        check(unsafe { sh().foam_voidfraction_sync(self.ptr()) })
+    }
+
     /// A boundary patch of p_rgh (`fixes_value`: the pressure is imposed there, so the
     /// flux through the patch is free).
     pub fn p_rgh_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {

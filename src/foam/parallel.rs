@@ -112,6 +112,44 @@ impl Comms {
     }
 }
 
+/// Every rank's `local` values concatenated in rank order, on every rank (Pstream's
+/// gatherList and scatterList through the shim); `local` itself in a serial run. Collective.
+pub fn allgather(local: &[f64]) -> Result<Vec<f64>> {
+    if !par_run() {
+        return Ok(local.to_vec());
+    }
+    let mut n = [local.len() as f64];
+    // SAFETY: one value; collective.
+    check(unsafe { sh().foam_reduce(n.as_mut_ptr(), 1, 0) })?;
+    let total = n[0] as usize;
+    let mut out = vec![0.0; total];
+    let (n_local, n_total) = (i32::try_from(local.len()), i32::try_from(total));
+    let (Ok(n_local), Ok(n_total)) = (n_local, n_total) else {
+        return Err(super::FoamError {
+            message: format!("allgather of {total} values: more than 2^31"),
+        });
+    };
+    // SAFETY: `local` has n_local values, `out` n_total; collective.
+    check(unsafe { sh().foam_allgather(local.as_ptr(), n_local, out.as_mut_ptr(), n_total) })?;
+    Ok(out)
+}
+
+/// Sum `values` (the same length on every rank) over the ranks element by element, the same
+/// bits on every rank (Pstream's listCombineGather and listCombineScatter); nothing in a
+/// serial run. Collective.
+pub fn sum_list(values: &mut [f64]) -> Result<()> {
+    if !par_run() || values.is_empty() {
+        return Ok(());
+    }
+    let Ok(n) = i32::try_from(values.len()) else {
+        return Err(super::FoamError {
+            message: format!("sum of {} values: more than 2^31", values.len()),
+        });
+    };
+    // SAFETY: n values; collective.
+    check(unsafe { sh().foam_sum_list(values.as_mut_ptr(), n) })
+}
+
 /// Whether OpenFOAM runs in parallel (false before a case is opened or without the shim).
 pub fn par_run() -> bool {
     // SAFETY: reads Pstream's state.

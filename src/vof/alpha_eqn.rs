@@ -94,29 +94,6 @@ pub struct AlphaEqn {
     vbc: Vec<Vec<f64>>,
 }
 
-/// A porous VOF (eps_f < 1 somewhere) needs the flux correction, which is serial for now:
-/// refused in a parallel run before the first step.
-fn refuse_porous_parallel(case: &mut Case) -> Result<()> {
-    let comms = case.mesh().comms;
-    if !comms.parallel() {
-        return Ok(());
-    }
-    let min = case.voidfraction_mut().iter().copied().fold(1.0, f64::min);
-    if comms.reduced(min, Op::Min)? < 1.0 {
-        return Err(porous_parallel_error(case));
-    }
-    Ok(())
-}
-
-fn porous_parallel_error(case: &Case) -> Error {
-    Error::input(
-        &format!("{}/voidfraction", case.time_name()),
-        "internalField",
-        "eps_f < 1 (a porous VOF) in a parallel run: the flux correction of porous cases is serial for now",
-        "run without -parallel",
-    )
-}
-
 /// Porosity at the start and at the end of the step.
 #[derive(Clone, Copy)]
 pub struct Porosity<'a> {
@@ -186,11 +163,12 @@ impl AlphaEqn {
                     format!("use one of: {}", SUPPORTED_ALPHA_BCS.join(", ")),
                 ));
             }
-            // The flux correction runs for porous cases only, which are serial (refused in
-            // a parallel run, see `refuse_porous_parallel`): processor patches are never
-            // corrected.
+            // The flux correction (porous cases) couples the two sides of cyclic and
+            // processor patches
             correction_patches.push(if cyclic {
                 PatchKind::Cyclic
+            } else if processor {
+                PatchKind::Processor
             } else if pressure_imposed {
                 PatchKind::Open
             } else {
@@ -206,7 +184,6 @@ impl AlphaEqn {
                 PatchLimit::Free
             });
         }
-        refuse_porous_parallel(case)?;
         let (nc, nf, ni) = (mesh.n_cells, mesh.n_faces, mesh.n_internal_faces);
         let cells = || vec![0.0; nc];
         let faces = || vec![0.0; nf];
@@ -326,9 +303,6 @@ impl AlphaEqn {
             // one decision for all ranks (the flux correction is collective)
             let comms = case.mesh().comms;
             self.porous = comms.reduced(f64::from(u8::from(porous)), Op::Max)? > 0.0;
-            if self.porous && comms.parallel() {
-                return Err(porous_parallel_error(case));
-            }
         }
         self.load_phi(case)?;
         let mesh = case.mesh().clone();
@@ -337,7 +311,7 @@ impl AlphaEqn {
             // the pressure solver's tolerance: make it this step's (see flux_correction).
             // With eps_f = 1 everywhere (interFoam) phi is used as it is.
             self.flux_correction
-                .correct(&mesh, &mut self.phi, eps.old, eps.new, time.delta_t);
+                .correct(&mesh, &mut self.phi, eps.old, eps.new, time.delta_t)?;
         }
         let ni = mesh.n_internal_faces;
         // phic = cAlpha*|phi/magSf|; no compression on non-coupled boundary faces (the

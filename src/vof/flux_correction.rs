@@ -20,7 +20,10 @@
 //! (irrotational) change of the face fluxes that removes the mismatch. psi = 0 on the patches
 //! where p_rgh is imposed (the flux there is free, as for pcorr in OpenFOAM's CorrectPhi),
 //! zero gradient elsewhere (walls, inlets with a fixed velocity, symmetry planes: their flux
-//! is kept); the two sides of a cyclic patch are coupled like internal faces. Without a patch
+//! is kept); the two sides of a cyclic patch are coupled like internal faces, and so are
+//! the two sides of a processor patch in a parallel run (the values across from OpenFOAM's
+//! processor-patch evaluation, the sums and extrema of the conjugate gradients reduced over
+//! the ranks: the same iteration as on the undecomposed mesh, up to the order of the sums). Without a patch
 //! of imposed pressure the problem is singular and solvable only if the box's total flux and
 //! solid volume change add up to zero; the part that does not (grains inserted into a closed
 //! box) is spread uniformly and stays in the reported residual.
@@ -31,7 +34,8 @@
 //! (the transport is in flux form whatever the flux is).
 
 use crate::dict::fmt_g;
-use crate::foam::Mesh;
+use crate::foam::parallel::Op;
+use crate::foam::{Mesh, Result};
 
 /// Largest remaining mismatch, in alpha units (see the module documentation).
 pub const TOLERANCE: f64 = 1e-12;
@@ -48,6 +52,9 @@ pub enum PatchKind {
     Closed,
     /// A cyclic patch: coupled to the cells across.
     Cyclic,
+    /// A processor patch of a parallel run: coupled to the cells across on the neighbour
+    /// rank.
+    Processor,
 }
 
 /// The correction's matrix and work arrays.
@@ -64,6 +71,8 @@ pub struct FluxCorrection {
     dir: Vec<f64>,
     a_dir: Vec<f64>,
     z: Vec<f64>,
+    /// Face-indexed values across the processor patches.
+    across: Vec<f64>,
 }
 
 /// Statistics of one correction, in alpha units.
@@ -103,7 +112,7 @@ impl FluxCorrection {
                 let d = match kind {
                     PatchKind::Closed => continue,
                     PatchKind::Open => dist(mesh.face_centres[f], mesh.cell_centres[cell]),
-                    PatchKind::Cyclic => dist(p.delta[i], [0.0; 3]),
+                    PatchKind::Cyclic | PatchKind::Processor => dist(p.delta[i], [0.0; 3]),
                 };
                 coeff[f] = mesh.mag_face_areas[f] / d;
                 sum[cell] += coeff[f];
@@ -115,6 +124,11 @@ impl FluxCorrection {
             .collect();
         let cells = || vec![0.0; nc];
         FluxCorrection {
+            across: if patches.contains(&PatchKind::Processor) {
+                vec![0.0; nf]
+            } else {
+                Vec::new()
+            },
             definite: patches.contains(&PatchKind::Open),
             patches,
             coeff,
@@ -129,7 +143,8 @@ impl FluxCorrection {
 
     /// out = L x: the net outflow of the flux a_f (x_P - x_N) of each cell (positive
     /// semi-definite; psi = 0 beyond the open patches).
-    fn apply(&self, mesh: &Mesh, x: &[f64], out: &mut [f64]) {
+    fn apply(&mut self, mesh: &Mesh, x: &[f64], out: &mut [f64]) -> Result<()> {
+        self.fetch_across(mesh, x)?;
         out.iter_mut().for_each(|o| *o = 0.0);
         for f in 0..mesh.n_internal_faces {
             let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
@@ -147,9 +162,19 @@ impl FluxCorrection {
                         let across = p.cyclic.as_ref().expect("a cyclic patch").neighbour_cells[i];
                         out[cell] += self.coeff[f] * (x[cell] - x[across as usize]);
                     }
+                    PatchKind::Processor => out[cell] += self.coeff[f] * (x[cell] - self.across[f]),
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The values of `x` across the processor patches into `self.across`.
+    fn fetch_across(&mut self, mesh: &Mesh, x: &[f64]) -> Result<()> {
+        if self.across.is_empty() {
+            return Ok(());
+        }
+        mesh.comms.processor_neighbour(mesh, x, &mut self.across)
     }
 
     /// The mismatch sum_f phi_f + V (eps_new - eps_old)/dt of each cell into `out`.
@@ -167,13 +192,15 @@ impl FluxCorrection {
         }
     }
 
-    /// The largest |r_P| dt / (eps_new V_P).
-    fn alpha_units(mesh: &Mesh, r: &[f64], eps_new: &[f64], dt: f64) -> f64 {
-        r.iter()
+    /// The largest |r_P| dt / (eps_new V_P), over all ranks.
+    fn alpha_units(mesh: &Mesh, r: &[f64], eps_new: &[f64], dt: f64) -> Result<f64> {
+        let local = r
+            .iter()
             .zip(eps_new)
             .zip(mesh.cell_volumes)
             .map(|((r, e), v)| (r * dt / (e * v)).abs())
-            .fold(0.0, f64::max)
+            .fold(0.0, f64::max);
+        mesh.comms.reduced(local, Op::Max)
     }
 
     /// Correct `phi` (face-indexed, all faces) so that its divergence is
@@ -185,17 +212,20 @@ impl FluxCorrection {
         eps_old: &[f64],
         eps_new: &[f64],
         dt: f64,
-    ) -> CorrectionPerf {
+    ) -> Result<CorrectionPerf> {
         let nc = mesh.n_cells;
+        let comms = mesh.comms;
+        let definite = comms.reduced(f64::from(u8::from(self.definite)), Op::Max)? > 0.0;
         // L psi = -mismatch: res = b - L psi with psi = 0
         let mut res = std::mem::take(&mut self.res);
         Self::mismatch(mesh, phi, eps_old, eps_new, dt, &mut res);
-        let initial = Self::alpha_units(mesh, &res, eps_new, dt);
+        let initial = Self::alpha_units(mesh, &res, eps_new, dt)?;
         res.iter_mut().for_each(|r| *r = -*r);
-        if !self.definite {
+        if !definite {
             // Only the part with zero sum can be removed
-            let vol: f64 = mesh.cell_volumes.iter().sum();
-            let mean = res.iter().sum::<f64>() / vol;
+            let mut sums = [mesh.cell_volumes.iter().sum(), res.iter().sum::<f64>()];
+            comms.reduce(&mut sums, Op::Sum)?;
+            let mean = sums[1] / sums[0];
             for (r, v) in res.iter_mut().zip(mesh.cell_volumes) {
                 *r -= mean * v;
             }
@@ -203,11 +233,11 @@ impl FluxCorrection {
         self.psi.iter_mut().for_each(|x| *x = 0.0);
         let mut iterations = 0;
         let mut rz = 0.0;
-        while iterations < MAX_ITER && Self::alpha_units(mesh, &res, eps_new, dt) > TOLERANCE {
+        while iterations < MAX_ITER && Self::alpha_units(mesh, &res, eps_new, dt)? > TOLERANCE {
             for c in 0..nc {
                 self.z[c] = self.rdiag[c] * res[c];
             }
-            let rz_new = dot(&res, &self.z);
+            let rz_new = comms.reduced(dot(&res, &self.z), Op::Sum)?;
             if iterations == 0 {
                 self.dir.copy_from_slice(&self.z);
             } else {
@@ -217,9 +247,10 @@ impl FluxCorrection {
                 }
             }
             rz = rz_new;
-            let mut a_dir = std::mem::take(&mut self.a_dir);
-            self.apply(mesh, &self.dir, &mut a_dir);
-            let d_ad = dot(&self.dir, &a_dir);
+            let (mut a_dir, dir) = (std::mem::take(&mut self.a_dir), std::mem::take(&mut self.dir));
+            self.apply(mesh, &dir, &mut a_dir)?;
+            self.dir = dir;
+            let d_ad = comms.reduced(dot(&self.dir, &a_dir), Op::Sum)?;
             if d_ad <= 0.0 {
                 self.a_dir = a_dir;
                 break;
@@ -234,6 +265,9 @@ impl FluxCorrection {
         }
 
         // phi' = phi + (flux of a_f grad psi): outward flux of each face cell a_f (psi_P - psi_N)
+        let psi = std::mem::take(&mut self.psi);
+        self.fetch_across(mesh, &psi)?;
+        self.psi = psi;
         for f in 0..mesh.n_internal_faces {
             let (o, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
             phi[f] += self.coeff[f] * (self.psi[o] - self.psi[n]);
@@ -248,11 +282,14 @@ impl FluxCorrection {
                         let across = p.cyclic.as_ref().expect("a cyclic patch").neighbour_cells[i];
                         phi[f] += self.coeff[f] * (self.psi[cell] - self.psi[across as usize]);
                     }
+                    PatchKind::Processor => {
+                        phi[f] += self.coeff[f] * (self.psi[cell] - self.across[f]);
+                    }
                 }
             }
         }
         Self::mismatch(mesh, phi, eps_old, eps_new, dt, &mut res);
-        let fin = Self::alpha_units(mesh, &res, eps_new, dt);
+        let fin = Self::alpha_units(mesh, &res, eps_new, dt)?;
         self.res = res;
         println!(
             "VOF flux correction (d(eps_f)/dt of this step): mismatch in alpha units: initial {}, final {}, {} iterations",
@@ -260,11 +297,11 @@ impl FluxCorrection {
             fmt_g(fin),
             iterations
         );
-        CorrectionPerf {
+        Ok(CorrectionPerf {
             initial,
             fin,
             iterations,
-        }
+        })
     }
 }
 
@@ -283,7 +320,7 @@ mod tests {
         let eps_new = [1.0, 1.0, 1.0, 0.6, 0.7, 1.0];
         let mut phi = vec![0.0; mesh.n_faces];
         let mut fc = FluxCorrection::new(&mesh, Vec::new());
-        let perf = fc.correct(&mesh, &mut phi, &eps_old, &eps_new, 0.1);
+        let perf = fc.correct(&mesh, &mut phi, &eps_old, &eps_new, 0.1).unwrap();
         assert!((perf.initial - 0.4 / 0.6).abs() < 1e-12, "{perf:?}");
         assert!(perf.fin <= TOLERANCE, "{perf:?}");
         // face i|i+1 carries the fluid volume that left cells 0..=i: 0, -4, -7, -3, 0 per s
@@ -302,7 +339,8 @@ mod tests {
         let eps_new = [1.0, 0.6, 1.0, 1.0];
         let mut phi = vec![0.0; mesh.n_faces];
         let perf = FluxCorrection::new(&mesh, Vec::new())
-            .correct(&mesh, &mut phi, &eps_old, &eps_new, 1.0);
+            .correct(&mesh, &mut phi, &eps_old, &eps_new, 1.0)
+            .unwrap();
         // mean mismatch -0.4/4 = -0.1 per unit volume, at eps_new = 0.6 in alpha units 1/6
         assert!((perf.fin - 0.1 / 0.6).abs() < 1e-12, "{perf:?}");
     }

@@ -1,0 +1,245 @@
+//! The particle exchange of a parallel coupled run (`mpirun -np N cfdemSolverVOF
+//! -parallel`): all-to-all, as CFDEMcoupling's twoWayMPI (docs/parallel.md, "Coupled
+//! runs").
+//!
+//! LIGGGHTS runs on the same ranks with its own spatial decomposition (its `processors`
+//! grid), OpenFOAM on decomposePar's. Each coupling step:
+//!
+//! 1. every rank gathers all particles (id, position, velocity, radius) from all DEM ranks
+//!    ([`gather`], Pstream's gatherList/scatterList through the shim), in the order of their
+//!    ids, so all ranks hold the same arrays whatever the two decompositions;
+//! 2. every rank locates them in its own subdomain; a particle found by several ranks (a
+//!    centre on a processor face) belongs to the lowest of them, a particle found by none
+//!    has left the mesh ([`settle_owners`]);
+//! 3. the rank that owns a particle maps it (centre model: its cell) and computes its fluid
+//!    state and forces, the others leave zeros; the forces and fluid states are summed over
+//!    the ranks ([`sum_forces`], listCombineGather/Scatter: the same bits everywhere), so
+//!    that each rank has every particle's full force for its cells' momentum exchange and
+//!    for the particles its DEM rank owns;
+//! 4. each DEM rank writes the forces of its own atoms (by id) into LIGGGHTS.
+//!
+//! Cost per rank and coupling step: memory and traffic O(N_particles) (8 doubles a particle
+//! gathered, 20 summed, N flags gathered from each rank), and a locate of every particle in
+//! the subdomain (a particle of another subdomain costs this rank an octree search).
+//!
+//! Only what can be done exactly this way runs in parallel ([`refuse_unsupported`]): the
+//! centre void fraction model (a particle is mapped by one rank), `smoothingModel off`,
+//! `fluidVelocityModel cellAverage`, and no force with a slip history.
+
+use std::path::PathBuf;
+
+use super::dem::ParticleData;
+use super::forces::{FluidAtParticle, ParticleForce};
+use super::properties::{CouplingProperties, FILE};
+use super::void_fraction::Particle;
+use crate::error::{Error, Result};
+use crate::foam::parallel::{allgather, par_run, rank, sum_list};
+use crate::foam::Case;
+
+/// Doubles per particle gathered: id, x, v, radius.
+const GATHERED: usize = 8;
+
+/// The case folder that holds the undecomposed case (constant/, the DEM script's relative
+/// path): the case itself, or in a parallel run the parent of this rank's `processor<N>`.
+pub fn case_root(case: &Case) -> PathBuf {
+    let dir = PathBuf::from(case.path());
+    if par_run() {
+        if let Some(parent) = dir.parent() {
+            return parent.to_path_buf();
+        }
+    }
+    dir
+}
+
+/// The folder of the master's time directories (LIGGGHTS' restart files are written by the
+/// master alone): the case, or `processor0` in a parallel run.
+pub fn master_dir(case: &Case) -> PathBuf {
+    if par_run() {
+        case_root(case).join("processor0")
+    } else {
+        PathBuf::from(case.path())
+    }
+}
+
+/// Whether this process is the master (rank 0, or a serial run).
+pub fn is_master() -> bool {
+    !par_run() || rank() == 0
+}
+
+/// All particles of all DEM ranks from this rank's `local` ones, ordered by id, and for
+/// each local particle its index in them. Collective.
+pub fn gather(local: &ParticleData) -> Result<(ParticleData, Vec<usize>)> {
+    let mut packed = Vec::with_capacity(GATHERED * local.id.len());
+    for i in 0..local.id.len() {
+        packed.push(f64::from(local.id[i]));
+        packed.extend_from_slice(&local.x[i]);
+        packed.extend_from_slice(&local.v[i]);
+        packed.push(local.radius[i]);
+    }
+    let all = allgather(&packed)?;
+    let mut rows: Vec<&[f64]> = all.chunks_exact(GATHERED).collect();
+    rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let mut out = ParticleData::default();
+    for r in &rows {
+        out.id.push(r[0] as i32);
+        out.x.push([r[1], r[2], r[3]]);
+        out.v.push([r[4], r[5], r[6]]);
+        out.radius.push(r[7]);
+    }
+    let index = local
+        .id
+        .iter()
+        .map(|id| {
+            out.id.binary_search(id).map_err(|_| {
+                Error::Usage(format!("particle {id} is missing from the gathered particles"))
+            })
+        })
+        .collect::<Result<Vec<usize>>>()?;
+    Ok((out, index))
+}
+
+/// After each rank located every particle in its subdomain: a particle found by several
+/// ranks is kept by the lowest (its cell is cleared on the others), and the ids of the
+/// particles no rank found (they left the mesh) are returned. In a serial run: the ids of
+/// the particles without a cell. Collective.
+pub fn settle_owners(located: &mut [Particle], ids: &[i32]) -> Result<Vec<i32>> {
+    let unfound = |located: &[Particle]| -> Vec<i32> {
+        located
+            .iter()
+            .zip(ids)
+            .filter(|(p, _)| p.cell.is_none())
+            .map(|(_, id)| *id)
+            .collect()
+    };
+    if !par_run() {
+        return Ok(unfound(located));
+    }
+    let n = located.len();
+    let flags: Vec<f64> = located
+        .iter()
+        .map(|p| f64::from(u8::from(p.cell.is_some())))
+        .collect();
+    let all = allgather(&flags)?;
+    if n > 0 && all.len() % n != 0 {
+        return Err(Error::Usage(format!(
+            "the ranks located different particle counts ({} flags for {n} particles)",
+            all.len()
+        )));
+    }
+    let me = usize::try_from(rank()).unwrap_or(0);
+    let mut lost = Vec::new();
+    for (i, p) in located.iter_mut().enumerate() {
+        let owner = (0..all.len() / n.max(1)).find(|r| all[r * n + i] > 0.0);
+        match owner {
+            None => lost.push(ids[i]),
+            Some(r) if r != me => p.cell = None,
+            Some(_) => {}
+        }
+    }
+    Ok(lost)
+}
+
+/// Sum the forces and fluid states of the particles over the ranks (each particle's are
+/// computed by the rank that owns it, zero on the others) and refresh the total forces.
+/// Nothing in a serial run. Collective.
+pub fn sum_forces(
+    forces: &mut [ParticleForce],
+    fluid: &mut [FluidAtParticle],
+    total: &mut [[f64; 3]],
+) -> Result<()> {
+    if !par_run() {
+        return Ok(());
+    }
+    let mut v = Vec::with_capacity(20 * forces.len());
+    for (f, u) in forces.iter().zip(fluid.iter()) {
+        v.extend_from_slice(&f.drag);
+        v.push(f.k);
+        v.extend_from_slice(&f.other);
+        v.extend_from_slice(&u.u);
+        v.extend_from_slice(&[u.eps, u.rho, u.mu]);
+        v.extend_from_slice(&u.grad_p);
+        v.extend_from_slice(&u.ddt_slip);
+    }
+    sum_list(&mut v)?;
+    for (i, ((f, u), t)) in forces.iter_mut().zip(fluid).zip(total).enumerate() {
+        let r = &v[20 * i..20 * (i + 1)];
+        f.drag = [r[0], r[1], r[2]];
+        f.k = r[3];
+        f.other = [r[4], r[5], r[6]];
+        u.u = [r[7], r[8], r[9]];
+        (u.eps, u.rho, u.mu) = (r[10], r[11], r[12]);
+        u.grad_p = [r[13], r[14], r[15]];
+        u.ddt_slip = [r[16], r[17], r[18]];
+        *t = f.total();
+    }
+    Ok(())
+}
+
+/// In a parallel run, refuse the models that need a particle's mapping on several ranks or
+/// a per-particle history on one (see the module documentation).
+pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
+    if !par_run() {
+        return Ok(());
+    }
+    let refuse = |key: &str, problem: String, fix: &str| {
+        Err(Error::input(FILE, key, format!("`-parallel`: {problem}"), fix))
+    };
+    let vf = props.void_fraction.name();
+    if vf != "centre" {
+        return refuse(
+            "voidFractionModel",
+            format!(
+                "voidFractionModel {vf} spreads a particle over cells of several subdomains, \
+                 which the parallel exchange does not do yet (only `centre` runs in parallel)"
+            ),
+            "select `voidFractionModel centre;`, or run without -parallel (on the undecomposed case)",
+        );
+    }
+    if props.smoothing.is_active() {
+        return refuse(
+            "smoothingModel",
+            format!(
+                "smoothingModel {} diffuses eps_f and the exchange fields across the mesh, \
+                 which is serial for now",
+                props.smoothing_name
+            ),
+            "set `smoothingModel off;`, or run without -parallel",
+        );
+    }
+    if props.fluid_velocity.corrects() {
+        return refuse(
+            "fluidVelocityModel",
+            format!(
+                "fluidVelocityModel {} keeps a history per particle on the rank that maps it, \
+                 which changes when the particle crosses a subdomain boundary",
+                props.fluid_velocity.name()
+            ),
+            "set `fluidVelocityModel cellAverage;`, or run without -parallel",
+        );
+    }
+    if props.forces.uses_slip_rate() {
+        return refuse(
+            "forceModels",
+            "a force model with the slip rate (virtualMassForce) keeps a history per particle \
+             on the rank that maps it"
+                .into(),
+            "remove virtualMassForce from forceModels, or run without -parallel",
+        );
+    }
+    Ok(())
+}
+
+/// Remove Open MPI's launcher variables from a child process' environment, so that a
+/// LIGGGHTS child started by a rank runs as a serial singleton instead of trying to join
+/// the job of mpirun.
+pub fn detach_from_mpirun(cmd: &mut std::process::Command) {
+    for (k, _) in std::env::vars_os() {
+        let k = k.to_string_lossy();
+        if ["OMPI_", "PMIX_", "OPAL_", "PRTE_"]
+            .iter()
+            .any(|p| k.starts_with(p))
+        {
+            cmd.env_remove(&*k);
+        }
+    }
+}

@@ -1,0 +1,264 @@
+//! Coupled CFD-DEM runs on 2 ranks (`mpirun -np 2 cfdemSolverVOF -parallel`, LIGGGHTS on
+//! the same ranks, the all-to-all exchange of src/coupling/exchange.rs) against the same
+//! case run serially.
+//!
+//! The case is tests/cases/pouringSmall (200 grains of 4 mm inserted under water into a
+//! 0.04 x 0.04 x 0.2 m box of 4 x 4 x 20 cells, centre model, implicit coupling, the
+//! porous VOF with its flux correction) to 0.25 s, decomposed by `simple (2 1 1)`: the
+//! plane x = 0.02 m cuts the insertion region (x 0.0025 - 0.0375 m) in two, so grains sit
+//! and move on both sides and cross it while they are coupled (checked from the track).
+//! Written at writePrecision 17, reconstructed by reconstructPar.
+//!
+//! # Tolerances
+//! The two runs are the same algorithm on the same data, but not the same arithmetic:
+//! OpenFOAM's decomposed linear solvers (the preconditioner and smoother per subdomain,
+//! the global sums in another order) converge to other round-off within their tolerances
+//! (p_rgh: 1e-7 absolute), and LIGGGHTS on 2 ranks sums the contact forces of a grain in
+//! another order. For pure VOF the same two effects give 1.8e-9 .. 1.6e-7 mean |d alpha|
+//! on damBreakWithObstacle over 0.2 s (docs/parallel.md). The exchange itself adds no
+//! round-off: a particle's force is computed by the one rank that holds its centre and the
+//! sum over the ranks adds zeros. The bars, 10 to 100 times above what was measured
+//! (numbers in docs/parallel.md, "Coupled runs"), and far below what a wrong exchange gives
+//! (a grain whose force is counted twice or not at all, or a cell that misses a grain, is
+//! off by its whole weight: 1e-3 m in position within a few steps, 0.03 in eps_f):
+//! - particle positions: max |dx| over all grains and steps <= 1e-6 m (2.5e-4 grain
+//!   diameters);
+//! - eps_f (voidfraction) and alpha.water: volume-weighted mean |d| <= 1e-6 at every write
+//!   time;
+//! - the same particle count and write times.
+
+mod common;
+
+use common::*;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::{Mutex, MutexGuard};
+
+/// One parallel run at a time (waiting Open MPI ranks poll: two 2-rank runs on the 2
+/// cores slow each other down several times over).
+static MPI: Mutex<()> = Mutex::new(());
+
+fn require_mpirun() -> MutexGuard<'static, ()> {
+    let guard = MPI.lock().unwrap_or_else(|e| e.into_inner());
+    let ok = Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "mpirun not found: the parallel tests need Open MPI's launcher\n  fix: run ./scripts/setup.sh (it installs openmpi-bin)"
+    );
+    guard
+}
+
+/// `mpirun -np N cfdemSolverVOF -parallel` in `dir`.
+fn mpirun(dir: &Path, np: usize) -> Output {
+    Command::new("mpirun")
+        .args(["--allow-run-as-root", "-np", &np.to_string()])
+        .arg(solver())
+        .arg("-parallel")
+        .current_dir(dir)
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
+}
+
+/// pouringSmall in `dir`, to `end` s, written every 0.05 s at 17 digits, without the
+/// surface elevation probes (serial only); meshed. Returns the CFD folder.
+fn prepare(dir: &Path, end: &str) -> PathBuf {
+    copy_dir(&repo("tests/cases/pouringSmall"), dir);
+    let cfd = dir.join("CFD");
+    std::fs::remove_file(cfd.join("system/surfaceElevation")).unwrap();
+    let control = cfd.join("system/controlDict");
+    set_entry(&control, "endTime", end);
+    set_entry(&control, "writeInterval", "0.05");
+    set_entry(&control, "writePrecision", "17");
+    mesh_and_set_fields(&cfd);
+    cfd
+}
+
+/// Decompose `cfd` in 2 (simple, 2 1 1).
+fn decompose(cfd: &Path) {
+    std::fs::write(
+        cfd.join("system/decomposeParDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
+         numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n",
+    )
+    .unwrap();
+    run_ok(cfd, "decomposePar", &[]);
+}
+
+/// The particle track: per (time, id) the position.
+fn positions(track: &Path) -> HashMap<(String, i64), [f64; 3]> {
+    let text = std::fs::read_to_string(track)
+        .unwrap_or_else(|e| panic!("{}: {e}", track.display()));
+    let mut out = HashMap::new();
+    for line in text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+        let w: Vec<&str> = line.split_whitespace().collect();
+        let x: Vec<f64> = w[2..5].iter().map(|s| s.parse().unwrap()).collect();
+        out.insert((w[0].to_string(), w[1].parse().unwrap()), [x[0], x[1], x[2]]);
+    }
+    out
+}
+
+/// Volume-weighted mean |d field| of two reconstructed cases at each common write time.
+fn mean_diff(a: &Path, b: &Path, field: &str) -> Vec<(f64, f64)> {
+    use cfdem_vof::post::case::Case;
+    write_cell_geometry(a);
+    let case = Case::open(a).unwrap();
+    let geometry = case.geometry().unwrap();
+    let cmp =
+        cfdem_vof::post::fields::compare_cases(&case, &Case::open(b).unwrap(), field, &geometry)
+            .unwrap();
+    assert!(
+        cmp.only_case.is_empty() && cmp.only_ref.is_empty(),
+        "{field}: the same write times"
+    );
+    println!("{field}:\n{}", cmp.table());
+    cmp.rows.iter().map(|r| (r.time.value, r.mean_abs_diff)).collect()
+}
+
+#[test]
+fn parallel_pouring_matches_serial() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let serial = prepare(&tmp.path().join("serial"), "0.25");
+    let par = prepare(&tmp.path().join("parallel"), "0.25");
+    decompose(&par);
+
+    let t = std::time::Instant::now();
+    run_ok(&serial, solver().to_str().unwrap(), &[]);
+    let t_serial = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let out = mpirun(&par, 2);
+    let t_par = t.elapsed().as_secs_f64();
+    let log = String::from_utf8_lossy(&out.stdout);
+    std::fs::write(par.join("log.mpirun"), log.as_bytes()).unwrap();
+    assert!(
+        out.status.success(),
+        "{log}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    println!("wall time: serial {t_serial:.1} s, 2 ranks {t_par:.1} s");
+    // the log from the master alone
+    assert_eq!(log.matches("(Rust three-phase VOF)").count(), 1, "one banner");
+    assert_eq!(log.matches("\nEnd\n").count(), 1, "one End");
+    run_ok(&par, "reconstructPar", &[]);
+
+    // particles: the same grains at the same places
+    let a = positions(&serial.join("postProcessing/particles/0/particleTrack.dat"));
+    let b = positions(&par.join("processor0/postProcessing/particles/0/particleTrack.dat"));
+    assert_eq!(a.len(), b.len(), "the same (time, particle) rows");
+    let mut worst = 0.0f64;
+    for (k, x) in &a {
+        let y = b.get(k).unwrap_or_else(|| panic!("row {k:?} missing in the parallel track"));
+        for d in 0..3 {
+            worst = worst.max((x[d] - y[d]).abs());
+        }
+    }
+    println!("particle positions: max |dx| = {worst:e} m over {} rows", a.len());
+    // grains on both sides of the decomposition plane x = 0.02, and crossing it
+    let mut side: HashMap<i64, Vec<(f64, bool)>> = HashMap::new();
+    for ((t, id), x) in &b {
+        side.entry(*id)
+            .or_default()
+            .push((t.parse().unwrap(), x[0] > 0.02));
+    }
+    let crossings = side
+        .values_mut()
+        .map(|v| {
+            v.sort_by(|p, q| p.0.total_cmp(&q.0));
+            v.windows(2).filter(|w| w[0].1 != w[1].1).count()
+        })
+        .sum::<usize>();
+    let last_t = b.keys().map(|k| k.0.parse::<f64>().unwrap()).fold(0.0, f64::max);
+    let n_last = b.keys().filter(|k| k.0.parse::<f64>().unwrap() == last_t).count();
+    println!("{n_last} grains at {last_t} s; {crossings} crossings of the plane x = 0.02 m");
+    assert!(crossings > 0, "grains cross the decomposition plane");
+    assert!(n_last >= 150, "grains inserted: {n_last}");
+    assert!(worst <= 1e-6, "particle positions differ by {worst:e} m");
+
+    for field in ["voidfraction", "alpha.water"] {
+        let rows = mean_diff(&par, &serial, field);
+        assert_eq!(rows.len(), 6, "write times 0, 0.05, ..., 0.25");
+        for (t, d) in rows {
+            assert!(d <= 1e-6, "{field} at {t}: mean |d| = {d:e}");
+        }
+    }
+}
+
+/// A bad parallel coupled case: refused before the first step, on stderr with the file,
+/// the key and the fix; no time directory written.
+fn check_refused(par: &Path, np: usize, expect: &[&str]) {
+    let out = mpirun(par, np);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    println!("{stdout}\n{stderr}");
+    assert!(!out.status.success(), "the run must fail");
+    let all = format!("{stdout}\n{stderr}");
+    for e in expect {
+        assert!(all.contains(e), "the error names `{e}`");
+    }
+    assert!(!stdout.contains("Time = 0.001"), "refused before the first step");
+    assert!(
+        !par.join("processor0/0.05").exists(),
+        "no time directory written"
+    );
+}
+
+#[test]
+fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let par = prepare(tmp.path(), "0.05");
+    edit(
+        tmp.path(),
+        "DEM/in.liggghts_run",
+        "units           si\n",
+        "units           si\nprocessors      3 1 1\n",
+    );
+    decompose(&par);
+    check_refused(
+        &par,
+        2,
+        &[
+            "DEM/in.liggghts_run",
+            "processors",
+            "needs 3 ranks for LIGGGHTS, which runs on 2",
+            "fix: write `processors * * *`",
+        ],
+    );
+}
+
+#[test]
+fn parallel_refuses_a_mapping_across_subdomains() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let par = prepare(tmp.path(), "0.05");
+    set_entry(
+        &par.join("constant/couplingProperties"),
+        "voidFractionModel",
+        "divided",
+    );
+    decompose(&par);
+    check_refused(
+        &par,
+        2,
+        &[
+            "constant/couplingProperties",
+            "voidFractionModel",
+            "`-parallel`: voidFractionModel divided",
+            "fix: select `voidFractionModel centre;`",
+        ],
+    );
+}
+
+#[test]
+fn parallel_case_decomposed_for_other_rank_count_is_refused() {
+    let _cores = require_mpirun();
+    let tmp = tempfile::tempdir().unwrap();
+    let par = prepare(tmp.path(), "0.05");
+    decompose(&par);
+    check_refused(&par, 3, &["processor", "3"]);
+}
