@@ -2,30 +2,32 @@
 //! the same ranks, the all-to-all exchange of src/coupling/exchange.rs) against the same
 //! case run serially.
 //!
-//! The case is tests/cases/pouringSmall (200 grains of 4 mm inserted under water into a
-//! 0.04 x 0.04 x 0.2 m box of 4 x 4 x 20 cells, centre model, implicit coupling, the
-//! porous VOF with its flux correction) to 0.25 s, decomposed by `simple (2 1 1)`: the
-//! plane x = 0.02 m cuts the insertion region (x 0.0025 - 0.0375 m) in two, so grains sit
-//! and move on both sides and cross it while they are coupled (checked from the track).
-//! Written at writePrecision 17, reconstructed by reconstructPar.
+//! The case is tests/cases/pouringSmall (a 0.04 x 0.04 x 0.2 m box of 4 x 4 x 20 cells,
+//! water to 0.15 m, centre model, implicit coupling, the porous VOF with its flux
+//! correction) with its grains created at fixed places instead of inserted: LIGGGHTS'
+//! insertion draws its random positions per subdomain, so 2 ranks insert other grains
+//! than 1 (measured: 28 mm apart at the first step). 108 grains of 4 mm (a 6 x 6 x 3
+//! lattice, one `create_atoms single` each, so the ids are those of the serial run) start
+//! under water at 0.1 m/s in +x, fall and spread, to 0.1 s. Decomposed by `simple (2 1 1)`:
+//! the plane x = 0.02 m runs between the lattice's columns, and grains cross it while they
+//! are coupled (checked from the track: 18 crossings). Written at writePrecision 17,
+//! reconstructed by reconstructPar.
 //!
 //! # Tolerances
-//! The two runs are the same algorithm on the same data, but not the same arithmetic:
-//! OpenFOAM's decomposed linear solvers (the preconditioner and smoother per subdomain,
-//! the global sums in another order) converge to other round-off within their tolerances
-//! (p_rgh: 1e-7 absolute), and LIGGGHTS on 2 ranks sums the contact forces of a grain in
-//! another order. For pure VOF the same two effects give 1.8e-9 .. 1.6e-7 mean |d alpha|
-//! on damBreakWithObstacle over 0.2 s (docs/parallel.md). The exchange itself adds no
-//! round-off: a particle's force is computed by the one rank that holds its centre and the
-//! sum over the ranks adds zeros. The bars, 10 to 100 times above what was measured
-//! (numbers in docs/parallel.md, "Coupled runs"), and far below what a wrong exchange gives
-//! (a grain whose force is counted twice or not at all, or a cell that misses a grain, is
-//! off by its whole weight: 1e-3 m in position within a few steps, 0.03 in eps_f):
-//! - particle positions: max |dx| over all grains and steps <= 1e-6 m (2.5e-4 grain
-//!   diameters);
-//! - eps_f (voidfraction) and alpha.water: volume-weighted mean |d| <= 1e-6 at every write
-//!   time;
-//! - the same particle count and write times.
+//! The exchange adds no round-off: a particle's force and fluid state are computed by the
+//! one rank that holds its centre, and the sum over the ranks adds zeros. What differs is
+//! OpenFOAM's decomposed linear solvers (DIC per subdomain, the global sums in another
+//! order), which stop at another iterate within their tolerances. With the case's own
+//! tolerances (p_rgh 1e-7 and relTol 0.05 in the first correctors) the grains are 3.6e-9 m
+//! apart at 0.011 s, 1.5e-7 m at 0.081 s and 2.9e-6 m at 0.091 s (collisions amplify it).
+//! So the linear solvers are converged to round-off here (1e-14 to 1e-15, relTol 0):
+//! then the tracks (10 significant digits, 1e-11 m at 1e-2 m) are equal at every step,
+//! and the bars are at the round-off of the print and of 17 digits:
+//! - particle positions: max |dx| over all grains and steps <= 1e-10 m (10 units of the
+//!   print's last digit); a wrong exchange (a force counted twice or not at all, a grain
+//!   missing from a cell) is off by 1e-5 m within a few steps;
+//! - voidfraction and alpha.water: volume-weighted mean |d| <= 1e-12 at every write time;
+//! - the same particle count and write times, grains crossing the plane.
 
 mod common;
 
@@ -64,16 +66,44 @@ fn mpirun(dir: &Path, np: usize) -> Output {
         .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
 }
 
-/// pouringSmall in `dir`, to `end` s, written every 0.05 s at 17 digits, without the
-/// surface elevation probes (serial only); meshed. Returns the CFD folder.
+/// pouringSmall in `dir` with 108 grains created on a lattice (see the module
+/// documentation), to `end` s, written every 0.025 s at 17 digits, the linear solvers
+/// converged to round-off, without the surface elevation probes (serial only); meshed.
+/// Returns the CFD folder.
 fn prepare(dir: &Path, end: &str) -> PathBuf {
     copy_dir(&repo("tests/cases/pouringSmall"), dir);
+    let script = dir.join("DEM/in.liggghts_run");
+    let text = std::fs::read_to_string(&script).unwrap();
+    let (from, to) = (
+        text.find("fix             pts1").unwrap(),
+        text.find("fix             integr").unwrap(),
+    );
+    let grid = [0.005, 0.0105, 0.016, 0.0215, 0.027, 0.0325];
+    let mut grains = String::new();
+    for z in [0.05, 0.0555, 0.061] {
+        for y in grid {
+            for x in grid {
+                grains += &format!("create_atoms    1 single {x} {y} {z} units box\n");
+            }
+        }
+    }
+    grains += "set             group all diameter 0.004 density 2600\n\
+               velocity        all set 0.1 0 0 units box\n";
+    std::fs::write(&script, format!("{}{grains}{}", &text[..from], &text[to..])).unwrap();
     let cfd = dir.join("CFD");
     std::fs::remove_file(cfd.join("system/surfaceElevation")).unwrap();
     let control = cfd.join("system/controlDict");
     set_entry(&control, "endTime", end);
-    set_entry(&control, "writeInterval", "0.05");
+    set_entry(&control, "writeInterval", "0.025");
     set_entry(&control, "writePrecision", "17");
+    for (from, to) in [
+        ("tolerance       1e-07;\n        relTol          0.05;", "tolerance       1e-14;\n        relTol          0;"),
+        ("tolerance       1e-8;", "tolerance       1e-15;"),
+        ("tolerance       1e-06;", "tolerance       1e-15;"),
+        ("tolerance       1e-5;", "tolerance       1e-14;"),
+    ] {
+        edit(&cfd, "system/fvSolution", from, to);
+    }
     mesh_and_set_fields(&cfd);
     cfd
 }
@@ -123,8 +153,8 @@ fn mean_diff(a: &Path, b: &Path, field: &str) -> Vec<(f64, f64)> {
 fn parallel_pouring_matches_serial() {
     let _cores = require_mpirun();
     let tmp = tempfile::tempdir().unwrap();
-    let serial = prepare(&tmp.path().join("serial"), "0.25");
-    let par = prepare(&tmp.path().join("parallel"), "0.25");
+    let serial = prepare(&tmp.path().join("serial"), "0.1");
+    let par = prepare(&tmp.path().join("parallel"), "0.1");
     decompose(&par);
 
     let t = std::time::Instant::now();
@@ -176,14 +206,14 @@ fn parallel_pouring_matches_serial() {
     let n_last = b.keys().filter(|k| k.0.parse::<f64>().unwrap() == last_t).count();
     println!("{n_last} grains at {last_t} s; {crossings} crossings of the plane x = 0.02 m");
     assert!(crossings > 0, "grains cross the decomposition plane");
-    assert!(n_last >= 150, "grains inserted: {n_last}");
-    assert!(worst <= 1e-6, "particle positions differ by {worst:e} m");
+    assert_eq!(n_last, 108, "all grains in the mesh to the end");
+    assert!(worst <= 1e-10, "particle positions differ by {worst:e} m");
 
     for field in ["voidfraction", "alpha.water"] {
         let rows = mean_diff(&par, &serial, field);
-        assert_eq!(rows.len(), 6, "write times 0, 0.05, ..., 0.25");
+        assert_eq!(rows.len(), 5, "write times 0, 0.025, ..., 0.1");
         for (t, d) in rows {
-            assert!(d <= 1e-6, "{field} at {t}: mean |d| = {d:e}");
+            assert!(d <= 1e-12, "{field} at {t}: mean |d| = {d:e}");
         }
     }
 }

@@ -19,7 +19,7 @@
 //! 4. each DEM rank writes the forces of its own atoms (by id) into LIGGGHTS.
 //!
 //! Cost per rank and coupling step: memory and traffic O(N_particles) (8 doubles a particle
-//! gathered, 20 summed, N flags gathered from each rank), and a locate of every particle in
+//! gathered, 19 summed, N flags gathered from each rank), and a locate of every particle in
 //! the subdomain (a particle of another subdomain costs this rank an octree search).
 //!
 //! Only what can be done exactly this way runs in parallel ([`refuse_unsupported`]): the
@@ -38,6 +38,10 @@ use crate::foam::Case;
 
 /// Doubles per particle gathered: id, x, v, radius.
 const GATHERED: usize = 8;
+
+/// Doubles per particle summed: the force (drag, k, other) and the fluid state (u, eps,
+/// rho, mu, grad p, ddt slip).
+const SUMMED: usize = 19;
 
 /// The case folder that holds the undecomposed case (constant/, the DEM script's relative
 /// path): the case itself, or in a parallel run the parent of this rank's `processor<N>`.
@@ -150,7 +154,7 @@ pub fn sum_forces(
     if !par_run() {
         return Ok(());
     }
-    let mut v = Vec::with_capacity(20 * forces.len());
+    let mut v = Vec::with_capacity(SUMMED * forces.len());
     for (f, u) in forces.iter().zip(fluid.iter()) {
         v.extend_from_slice(&f.drag);
         v.push(f.k);
@@ -162,7 +166,7 @@ pub fn sum_forces(
     }
     sum_list(&mut v)?;
     for (i, ((f, u), t)) in forces.iter_mut().zip(fluid).zip(total).enumerate() {
-        let r = &v[20 * i..20 * (i + 1)];
+        let r = &v[SUMMED * i..SUMMED * (i + 1)];
         f.drag = [r[0], r[1], r[2]];
         f.k = r[3];
         f.other = [r[4], r[5], r[6]];

@@ -682,7 +682,7 @@ fn read_forces(r: &Reader<'_>, notes: &mut Notes) -> Result<(Vec<String>, ForceS
 /// The gravity of constant/g, for Archimedes.
 fn gravity(case: &Case) -> Result<[f64; 3]> {
     const G_FILE: &str = "constant/g";
-    let path = PathBuf::from(case.path()).join(G_FILE);
+    let path = case.file(G_FILE);
     match crate::post::foamfile::read_entry(&path, "value") {
         Ok(Some(crate::post::foamfile::Value::Vector(g))) => Ok(g),
         other => Err(Error::input(

@@ -725,8 +725,17 @@ impl Case {
         DictFile::at(&self.file(rel_path)).keys(dict_path)
     }
 
-    fn file(&self, rel_path: &str) -> std::path::PathBuf {
-        std::path::Path::new(&self.path()).join(rel_path)
+    /// The case's file `rel_path`; in a parallel run, where `processor<N>/` has no such
+    /// file, the undecomposed case's (as OpenFOAM reads constant/ and system/ dictionaries).
+    pub fn file(&self, rel_path: &str) -> std::path::PathBuf {
+        let own = std::path::Path::new(&self.path()).join(rel_path);
+        if own.exists() || !parallel::par_run() {
+            return own;
+        }
+        match std::path::Path::new(&self.path()).parent() {
+            Some(root) if root.join(rel_path).exists() => root.join(rel_path),
+            _ => own,
+        }
     }
 
     /// phi on all faces (internal faces, then each patch's faces at their global index).

@@ -152,7 +152,7 @@ fn at_line(file: &str, line: i32) -> String {
 /// The gravity vector of constant/g (read as a file: OpenFOAM's dictionary reader refuses
 /// its class uniformDimensionedVectorField).
 pub fn gravity(case: &Case) -> Result<[f64; 3]> {
-    let path = PathBuf::from(case.path()).join(G_FILE);
+    let path = case.file(G_FILE);
     match crate::post::foamfile::read_entry(&path, "value") {
         Ok(Some(crate::post::foamfile::Value::Vector(g))) => Ok(g),
         Ok(_) => Err(Error::input(
