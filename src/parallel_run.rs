@@ -34,12 +34,10 @@ pub fn check_serial_only(args: &[String]) -> Result<()> {
         return Ok(());
     }
     let case = input::case_dir(args);
-    let serial_only = [
-        (
-            crate::probes::surface_elevation::FILE,
-            "the surface elevation probes are serial for now",
-        ),
-    ];
+    let serial_only = [(
+        crate::probes::surface_elevation::FILE,
+        "the surface elevation probes are serial for now",
+    )];
     for (rel, problem) in serial_only {
         if case.join(rel).is_file() {
             return Err(Error::input(rel, "-parallel", problem, SERIAL_FIX));
@@ -54,7 +52,44 @@ pub fn check_serial_only(args: &[String]) -> Result<()> {
              simple or hierarchical), then mpirun -np N cfdemSolverVOF -parallel",
         ));
     }
-    Ok(())
+    check_rank_count(&case)
+}
+
+/// The number of ranks the launcher started (Open MPI's OMPI_COMM_WORLD_SIZE, or PMIx's
+/// PMIX_SIZE); `None` outside mpirun.
+fn launcher_size() -> Option<usize> {
+    ["OMPI_COMM_WORLD_SIZE", "PMIX_SIZE"]
+        .iter()
+        .find_map(|v| std::env::var(v).ok()?.parse().ok())
+}
+
+/// A case decomposed for N ranks run on M != N: refused before OpenFOAM sees it (on 1
+/// rank OpenFOAM itself would end the run silently, with status 0).
+fn check_rank_count(case: &Path) -> Result<()> {
+    let (Some(m), Ok(entries)) = (launcher_size(), std::fs::read_dir(case)) else {
+        return Ok(());
+    };
+    let n = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|name| {
+            name.strip_prefix("processor")
+                .is_some_and(|k| !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()))
+        })
+        .count();
+    if n == 0 || n == m {
+        return Ok(());
+    }
+    Err(Error::input(
+        "system/decomposeParDict",
+        "numberOfSubdomains",
+        format!(
+            "the case is decomposed for {n} ranks (processor0 .. processor{}), and mpirun started {m}",
+            n - 1
+        ),
+        format!(
+            "run `mpirun -np {n} cfdemSolverVOF -parallel`, or set `numberOfSubdomains {m};` (and its coeffs n) and run decomposePar -force"
+        ),
+    ))
 }
 
 /// The folder whose time directories this process reads and writes: the case, or in a

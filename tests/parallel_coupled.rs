@@ -26,7 +26,14 @@
 //! - particle positions: max |dx| over all grains and steps <= 1e-10 m (10 units of the
 //!   print's last digit); a wrong exchange (a force counted twice or not at all, a grain
 //!   missing from a cell) is off by 1e-5 m within a few steps;
-//! - voidfraction and alpha.water: volume-weighted mean |d| <= 1e-12 at every write time;
+//! - voidfraction: volume-weighted mean |d| <= 1e-14 at every write time (the solid
+//!   volumes of a cell are summed in id order on 2 ranks and in LIGGGHTS' order on 1: a
+//!   last-bit difference in a few cells; measured mean 7e-19, max 1.1e-16);
+//! - alpha.water: mean |d| <= 1e-10. The VOF's flux correction (src/vof/flux_correction.rs)
+//!   stops its conjugate gradients at a mismatch of 1e-12 in alpha units, and the
+//!   decomposed iteration (sums in another order) stops at another iterate within it: up
+//!   to 1e-12 per step, 1e-10 over the 100 steps. Measured 2.3e-12 (0.025 s) to 8.0e-12
+//!   (0.1 s), max 3.8e-10;
 //! - the same particle count and write times, grains crossing the plane.
 
 mod common;
@@ -97,7 +104,10 @@ fn prepare(dir: &Path, end: &str) -> PathBuf {
     set_entry(&control, "writeInterval", "0.025");
     set_entry(&control, "writePrecision", "17");
     for (from, to) in [
-        ("tolerance       1e-07;\n        relTol          0.05;", "tolerance       1e-14;\n        relTol          0;"),
+        (
+            "tolerance       1e-07;\n        relTol          0.05;",
+            "tolerance       1e-14;\n        relTol          0;",
+        ),
         ("tolerance       1e-8;", "tolerance       1e-15;"),
         ("tolerance       1e-06;", "tolerance       1e-15;"),
         ("tolerance       1e-5;", "tolerance       1e-14;"),
@@ -121,32 +131,67 @@ fn decompose(cfd: &Path) {
 
 /// The particle track: per (time, id) the position.
 fn positions(track: &Path) -> HashMap<(String, i64), [f64; 3]> {
-    let text = std::fs::read_to_string(track)
-        .unwrap_or_else(|e| panic!("{}: {e}", track.display()));
+    let text =
+        std::fs::read_to_string(track).unwrap_or_else(|e| panic!("{}: {e}", track.display()));
     let mut out = HashMap::new();
-    for line in text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()) {
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
         let w: Vec<&str> = line.split_whitespace().collect();
         let x: Vec<f64> = w[2..5].iter().map(|s| s.parse().unwrap()).collect();
-        out.insert((w[0].to_string(), w[1].parse().unwrap()), [x[0], x[1], x[2]]);
+        out.insert(
+            (w[0].to_string(), w[1].parse().unwrap()),
+            [x[0], x[1], x[2]],
+        );
     }
     out
 }
 
-/// Volume-weighted mean |d field| of two reconstructed cases at each common write time.
+/// Volume-weighted mean |d field| of two reconstructed cases at each write time after 0
+/// (voidfraction is written from the first step on); the write times must be the same.
 fn mean_diff(a: &Path, b: &Path, field: &str) -> Vec<(f64, f64)> {
     use cfdem_vof::post::case::Case;
     write_cell_geometry(a);
-    let case = Case::open(a).unwrap();
-    let geometry = case.geometry().unwrap();
-    let cmp =
-        cfdem_vof::post::fields::compare_cases(&case, &Case::open(b).unwrap(), field, &geometry)
-            .unwrap();
-    assert!(
-        cmp.only_case.is_empty() && cmp.only_ref.is_empty(),
-        "{field}: the same write times"
-    );
-    println!("{field}:\n{}", cmp.table());
-    cmp.rows.iter().map(|r| (r.time.value, r.mean_abs_diff)).collect()
+    let (ca, cb) = (Case::open(a).unwrap(), Case::open(b).unwrap());
+    let geometry = ca.geometry().unwrap();
+    let (ta, tb) = (ca.times().unwrap(), cb.times().unwrap());
+    let names =
+        |t: &[cfdem_vof::post::case::TimeDir]| t.iter().map(|t| t.name.clone()).collect::<Vec<_>>();
+    assert_eq!(names(&ta), names(&tb), "{field}: the same write times");
+    let n = geometry.len();
+    let mut rows = Vec::new();
+    for t in ta.iter().filter(|t| t.value > 0.0) {
+        let (x, y) = (
+            ca.scalar_field(t, field, n).unwrap(),
+            cb.scalar_field(t, field, n).unwrap(),
+        );
+        let s = cfdem_vof::post::fields::field_stats(t.clone(), &x, &y, &geometry.volumes);
+        println!(
+            "{field} at {}: mean |d| {:e}, max |d| {:e}",
+            t.name, s.mean_abs_diff, s.max_abs_diff
+        );
+        rows.push((t.value, s.mean_abs_diff));
+    }
+    rows
+}
+
+/// The liquid volume sum(eps_f alpha V) of a reconstructed case at each write time after 0.
+fn liquid_volumes(case: &Path) -> Vec<f64> {
+    use cfdem_vof::post::case::Case;
+    write_cell_geometry(case);
+    let c = Case::open(case).unwrap();
+    let v = c.geometry().unwrap().volumes;
+    let times = c.times().unwrap();
+    times
+        .iter()
+        .filter(|t| t.value > 0.0)
+        .map(|t| {
+            let eps = c.scalar_field(t, "voidfraction", v.len()).unwrap();
+            let alpha = c.scalar_field(t, "alpha.water", v.len()).unwrap();
+            (0..v.len()).map(|i| eps[i] * alpha[i] * v[i]).sum()
+        })
+        .collect()
 }
 
 #[test]
@@ -172,7 +217,11 @@ fn parallel_pouring_matches_serial() {
     );
     println!("wall time: serial {t_serial:.1} s, 2 ranks {t_par:.1} s");
     // the log from the master alone
-    assert_eq!(log.matches("(Rust three-phase VOF)").count(), 1, "one banner");
+    assert_eq!(
+        log.matches("(Rust three-phase VOF)").count(),
+        1,
+        "one banner"
+    );
     assert_eq!(log.matches("\nEnd\n").count(), 1, "one End");
     run_ok(&par, "reconstructPar", &[]);
 
@@ -182,12 +231,17 @@ fn parallel_pouring_matches_serial() {
     assert_eq!(a.len(), b.len(), "the same (time, particle) rows");
     let mut worst = 0.0f64;
     for (k, x) in &a {
-        let y = b.get(k).unwrap_or_else(|| panic!("row {k:?} missing in the parallel track"));
+        let y = b
+            .get(k)
+            .unwrap_or_else(|| panic!("row {k:?} missing in the parallel track"));
         for d in 0..3 {
             worst = worst.max((x[d] - y[d]).abs());
         }
     }
-    println!("particle positions: max |dx| = {worst:e} m over {} rows", a.len());
+    println!(
+        "particle positions: max |dx| = {worst:e} m over {} rows",
+        a.len()
+    );
     // grains on both sides of the decomposition plane x = 0.02, and crossing it
     let mut side: HashMap<i64, Vec<(f64, bool)>> = HashMap::new();
     for ((t, id), x) in &b {
@@ -202,18 +256,38 @@ fn parallel_pouring_matches_serial() {
             v.windows(2).filter(|w| w[0].1 != w[1].1).count()
         })
         .sum::<usize>();
-    let last_t = b.keys().map(|k| k.0.parse::<f64>().unwrap()).fold(0.0, f64::max);
-    let n_last = b.keys().filter(|k| k.0.parse::<f64>().unwrap() == last_t).count();
+    let last_t = b
+        .keys()
+        .map(|k| k.0.parse::<f64>().unwrap())
+        .fold(0.0, f64::max);
+    let n_last = b
+        .keys()
+        .filter(|k| k.0.parse::<f64>().unwrap() == last_t)
+        .count();
     println!("{n_last} grains at {last_t} s; {crossings} crossings of the plane x = 0.02 m");
     assert!(crossings > 0, "grains cross the decomposition plane");
     assert_eq!(n_last, 108, "all grains in the mesh to the end");
     assert!(worst <= 1e-10, "particle positions differ by {worst:e} m");
 
-    for field in ["voidfraction", "alpha.water"] {
+    // the liquid volume: constant in the parallel run, and the serial run's
+    let (vp, vs) = (liquid_volumes(&par), liquid_volumes(&serial));
+    println!("liquid volume: 2 ranks {vp:?}, 1 rank {vs:?}");
+    for (p, s) in vp.iter().zip(&vs) {
+        assert!(
+            ((p - vp[0]) / vp[0]).abs() <= 1e-8,
+            "liquid volume {p} from {}",
+            vp[0]
+        );
+        assert!(
+            ((p - s) / s).abs() <= 1e-10,
+            "liquid volume {p} against serial {s}"
+        );
+    }
+    for (field, tol) in [("voidfraction", 1e-14), ("alpha.water", 1e-10)] {
         let rows = mean_diff(&par, &serial, field);
-        assert_eq!(rows.len(), 5, "write times 0, 0.025, ..., 0.1");
+        assert_eq!(rows.len(), 4, "write times 0.025, ..., 0.1");
         for (t, d) in rows {
-            assert!(d <= 1e-12, "{field} at {t}: mean |d| = {d:e}");
+            assert!(d <= tol, "{field} at {t}: mean |d| = {d:e}");
         }
     }
 }
@@ -230,7 +304,10 @@ fn check_refused(par: &Path, np: usize, expect: &[&str]) {
     for e in expect {
         assert!(all.contains(e), "the error names `{e}`");
     }
-    assert!(!stdout.contains("Time = 0.001"), "refused before the first step");
+    assert!(
+        !stdout.contains("Time = 0.001"),
+        "refused before the first step"
+    );
     assert!(
         !par.join("processor0/0.05").exists(),
         "no time directory written"
@@ -290,5 +367,14 @@ fn parallel_case_decomposed_for_other_rank_count_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let par = prepare(tmp.path(), "0.05");
     decompose(&par);
-    check_refused(&par, 3, &["processor", "3"]);
+    check_refused(
+        &par,
+        1,
+        &[
+            "system/decomposeParDict",
+            "numberOfSubdomains",
+            "decomposed for 2 ranks (processor0 .. processor1), and mpirun started 1",
+            "fix: run `mpirun -np 2 cfdemSolverVOF -parallel`",
+        ],
+    );
 }

@@ -197,9 +197,8 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
             }
         }
         let serial = screen.with_extension("preflight.in");
-        std::fs::write(&serial, copy).map_err(|e| {
-            Error::Usage(format!("cannot write {}: {e}", display(&serial)))
-        })?;
+        std::fs::write(&serial, copy)
+            .map_err(|e| Error::Usage(format!("cannot write {}: {e}", display(&serial))))?;
         return run_child(PREFLIGHT_FLAG, &serial, screen, None);
     }
     run_child(PREFLIGHT_FLAG, script, screen, None)

@@ -95,7 +95,9 @@ pub fn gather(local: &ParticleData) -> Result<(ParticleData, Vec<usize>)> {
         .iter()
         .map(|id| {
             out.id.binary_search(id).map_err(|_| {
-                Error::Usage(format!("particle {id} is missing from the gathered particles"))
+                Error::Usage(format!(
+                    "particle {id} is missing from the gathered particles"
+                ))
             })
         })
         .collect::<Result<Vec<usize>>>()?;
@@ -186,7 +188,12 @@ pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
         return Ok(());
     }
     let refuse = |key: &str, problem: String, fix: &str| {
-        Err(Error::input(FILE, key, format!("`-parallel`: {problem}"), fix))
+        Err(Error::input(
+            FILE,
+            key,
+            format!("`-parallel`: {problem}"),
+            fix,
+        ))
     };
     let vf = props.void_fraction.name();
     if vf != "centre" {

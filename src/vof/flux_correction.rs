@@ -247,7 +247,10 @@ impl FluxCorrection {
                 }
             }
             rz = rz_new;
-            let (mut a_dir, dir) = (std::mem::take(&mut self.a_dir), std::mem::take(&mut self.dir));
+            let (mut a_dir, dir) = (
+                std::mem::take(&mut self.a_dir),
+                std::mem::take(&mut self.dir),
+            );
             self.apply(mesh, &dir, &mut a_dir)?;
             self.dir = dir;
             let d_ad = comms.reduced(dot(&self.dir, &a_dir), Op::Sum)?;
@@ -320,7 +323,9 @@ mod tests {
         let eps_new = [1.0, 1.0, 1.0, 0.6, 0.7, 1.0];
         let mut phi = vec![0.0; mesh.n_faces];
         let mut fc = FluxCorrection::new(&mesh, Vec::new());
-        let perf = fc.correct(&mesh, &mut phi, &eps_old, &eps_new, 0.1).unwrap();
+        let perf = fc
+            .correct(&mesh, &mut phi, &eps_old, &eps_new, 0.1)
+            .unwrap();
         assert!((perf.initial - 0.4 / 0.6).abs() < 1e-12, "{perf:?}");
         assert!(perf.fin <= TOLERANCE, "{perf:?}");
         // face i|i+1 carries the fluid volume that left cells 0..=i: 0, -4, -7, -3, 0 per s
