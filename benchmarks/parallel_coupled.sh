@@ -12,6 +12,7 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 end=${1:-0.2}
 work=${2:-$(mktemp -d)}
+mkdir -p "$work"
 export WM_PROJECT_DIR=${WM_PROJECT_DIR:-/usr/share/openfoam}
 export PATH="$here/target/release:$PATH"
 command -v mpirun > /dev/null || { echo "mpirun not found: run ./scripts/setup.sh" >&2; exit 1; }
