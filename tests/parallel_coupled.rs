@@ -41,36 +41,11 @@ mod common;
 use common::*;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-use std::sync::{Mutex, MutexGuard};
-
-/// One parallel run at a time (waiting Open MPI ranks poll: two 2-rank runs on the 2
-/// cores slow each other down several times over).
-static MPI: Mutex<()> = Mutex::new(());
-
-fn require_mpirun() -> MutexGuard<'static, ()> {
-    let guard = MPI.lock().unwrap_or_else(|e| e.into_inner());
-    let ok = Command::new("mpirun")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok,
-        "mpirun not found: the parallel tests need Open MPI's launcher\n  fix: run ./scripts/setup.sh (it installs openmpi-bin)"
-    );
-    guard
-}
+use std::process::Output;
 
 /// `mpirun -np N cfdemSolverVOF -parallel` in `dir`.
 fn mpirun(dir: &Path, np: usize) -> Output {
-    Command::new("mpirun")
-        .args(["--allow-run-as-root", "-np", &np.to_string()])
-        .arg(solver())
-        .arg("-parallel")
-        .current_dir(dir)
-        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
+    mpirun_np(dir, np, &solver())
 }
 
 /// pouringSmall in `dir` with 108 grains created on a lattice (see the module
@@ -116,17 +91,6 @@ fn prepare(dir: &Path, end: &str) -> PathBuf {
     }
     mesh_and_set_fields(&cfd);
     cfd
-}
-
-/// Decompose `cfd` in 2 (simple, 2 1 1).
-fn decompose(cfd: &Path) {
-    std::fs::write(
-        cfd.join("system/decomposeParDict"),
-        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
-         numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n",
-    )
-    .unwrap();
-    run_ok(cfd, "decomposePar", &[]);
 }
 
 /// The particle track: per (time, id) the position.
@@ -200,7 +164,7 @@ fn parallel_pouring_matches_serial() {
     let tmp = tempfile::tempdir().unwrap();
     let serial = prepare(&tmp.path().join("serial"), "0.1");
     let par = prepare(&tmp.path().join("parallel"), "0.1");
-    decompose(&par);
+    decompose_in_two(&par);
 
     let t = std::time::Instant::now();
     run_ok(&serial, solver().to_str().unwrap(), &[]);
@@ -314,21 +278,31 @@ fn check_refused(par: &Path, np: usize, expect: &[&str]) {
     );
 }
 
-#[test]
-fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
+/// pouringSmall prepared to 0.05 s, broken by `edit` (given the case root and the CFD
+/// folder), decomposed in 2, run on `np` ranks: refused with `expect`.
+fn refused(np: usize, edit: impl FnOnce(&Path, &Path), expect: &[&str]) {
     let _cores = require_mpirun();
     let tmp = tempfile::tempdir().unwrap();
     let par = prepare(tmp.path(), "0.05");
-    edit(
-        tmp.path(),
-        "DEM/in.liggghts_run",
-        "units           si\n",
-        "units           si\nprocessors      3 1 1\n",
-    );
-    decompose(&par);
-    check_refused(
-        &par,
+    edit(tmp.path(), &par);
+    decompose_in_two(&par);
+    check_refused(&par, np, expect);
+}
+
+#[test]
+fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
+    let grid = |root: &Path, _: &Path| {
+        let from = "units           si\n";
+        edit(
+            root,
+            "DEM/in.liggghts_run",
+            from,
+            "units           si\nprocessors      3 1 1\n",
+        );
+    };
+    refused(
         2,
+        grid,
         &[
             "DEM/in.liggghts_run",
             "processors",
@@ -340,18 +314,13 @@ fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
 
 #[test]
 fn parallel_refuses_a_mapping_across_subdomains() {
-    let _cores = require_mpirun();
-    let tmp = tempfile::tempdir().unwrap();
-    let par = prepare(tmp.path(), "0.05");
-    set_entry(
-        &par.join("constant/couplingProperties"),
-        "voidFractionModel",
-        "divided",
-    );
-    decompose(&par);
-    check_refused(
-        &par,
+    let divided = |_: &Path, cfd: &Path| {
+        let file = cfd.join("constant/couplingProperties");
+        set_entry(&file, "voidFractionModel", "divided");
+    };
+    refused(
         2,
+        divided,
         &[
             "constant/couplingProperties",
             "voidFractionModel",
@@ -363,13 +332,9 @@ fn parallel_refuses_a_mapping_across_subdomains() {
 
 #[test]
 fn parallel_case_decomposed_for_other_rank_count_is_refused() {
-    let _cores = require_mpirun();
-    let tmp = tempfile::tempdir().unwrap();
-    let par = prepare(tmp.path(), "0.05");
-    decompose(&par);
-    check_refused(
-        &par,
+    refused(
         1,
+        |_, _| {},
         &[
             "system/decomposeParDict",
             "numberOfSubdomains",

@@ -23,35 +23,11 @@ mod common;
 use cfdem_vof::post::check::TolSpec;
 use common::*;
 use std::path::Path;
-use std::process::{Command, Output};
-use std::sync::{Mutex, MutexGuard};
+use std::process::Output;
 
-/// One parallel run at a time: Open MPI's ranks poll while they wait, so two 2-rank runs
-/// side by side on the 2 cores of the machine slow each other down several times over.
-static MPI: Mutex<()> = Mutex::new(());
-
-/// Fail with the fix when mpirun is missing; hold the machine's cores for this test.
-fn require_mpirun() -> MutexGuard<'static, ()> {
-    let guard = MPI.lock().unwrap_or_else(|e| e.into_inner());
-    let ok = Command::new("mpirun")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok,
-        "mpirun not found: the parallel tests need Open MPI's launcher\n  fix: run ./scripts/setup.sh (it installs openmpi-bin)"
-    );
-    guard
-}
-
-/// `mpirun -np 2 PROGRAM -parallel` in `dir` (as root with --allow-run-as-root).
+/// `mpirun -np 2 PROGRAM -parallel` in `dir`.
 fn mpirun(dir: &Path, program: &str) -> Output {
-    Command::new("mpirun")
-        .args(["--allow-run-as-root", "-np", "2", program, "-parallel"])
-        .current_dir(dir)
-        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
+    mpirun_np(dir, 2, Path::new(program))
 }
 
 /// Run `program` on 2 ranks, require success, keep its log.
@@ -70,14 +46,8 @@ fn mpirun_ok(dir: &Path, program: &str) -> Output {
 
 /// Decompose a prepared case in 2 (simple, 2 1 1), results written at 17 digits.
 fn decompose(case: &Path) {
-    std::fs::write(
-        case.join("system/decomposeParDict"),
-        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
-         numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n",
-    )
-    .unwrap();
     set_entry(&case.join("system/controlDict"), "writePrecision", "17");
-    run_ok(case, "decomposePar", &[]);
+    decompose_in_two(case);
 }
 
 /// Runs the decomposed case `ours` with cfdemSolverVOF and a copy with interFoam, both on

@@ -266,6 +266,20 @@ impl Instance {
     /// `lammps_open_no_mpi(argc, argv, &handle)`. `args` must already
     /// contain the program name as `args[0]`.
     pub(crate) fn open(api: Arc<Api>, args: Vec<CString>) -> Result<Instance, Error> {
+        Instance::open_on(api, args, None)
+    }
+
+    /// `lammps_open(argc, argv, MPI_COMM_WORLD, &handle)`: LIGGGHTS on every rank of an
+    /// MPI job that the caller (OpenFOAM's Pstream) has initialised; a collective call.
+    pub(crate) fn open_world(api: Arc<Api>, args: Vec<CString>) -> Result<Instance, Error> {
+        let comm = api.comm_world.ok_or_else(|| Error::OpenFailed {
+            library: format!("{} (no ompi_mpi_comm_world: not Open MPI)", api.name),
+        })?;
+        Instance::open_on(api, args, Some(comm))
+    }
+
+    /// `lammps_open` on the communicator `comm`, or `lammps_open_no_mpi` without one.
+    fn open_on(api: Arc<Api>, args: Vec<CString>, comm: Option<usize>) -> Result<Instance, Error> {
         let argc = c_int::try_from(args.len()).map_err(|_| Error::TooManyArguments(args.len()))?;
         let mut argv: Vec<*mut c_char> = args.iter().map(|a| a.as_ptr() as *mut c_char).collect();
         argv.push(std::ptr::null_mut());
@@ -275,37 +289,16 @@ impl Instance {
             // SAFETY: `argv` holds `argc` valid NUL-terminated strings (owned
             // by `args`, which the instance keeps) followed by NULL, as C's
             // `main` would get; LAMMPS only reads them. `handle` is a valid
-            // out-pointer.
-            unsafe { (api.open_no_mpi)(argc, argv.as_mut_ptr(), &mut handle) };
-        }
-        if handle.is_null() {
-            return Err(Error::OpenFailed {
-                library: api.name.clone(),
-            });
-        }
-        Ok(Instance {
-            handle,
-            api,
-            _args: args,
-        })
-    }
-
-    /// `lammps_open(argc, argv, MPI_COMM_WORLD, &handle)`: LIGGGHTS on every rank of an
-    /// MPI job that the caller (OpenFOAM's Pstream) has initialised; a collective call.
-    pub(crate) fn open_world(api: Arc<Api>, args: Vec<CString>) -> Result<Instance, Error> {
-        let comm = api.comm_world.ok_or_else(|| Error::OpenFailed {
-            library: format!("{} (no ompi_mpi_comm_world: not Open MPI)", api.name),
-        })?;
-        let argc = c_int::try_from(args.len()).map_err(|_| Error::TooManyArguments(args.len()))?;
-        let mut argv: Vec<*mut c_char> = args.iter().map(|a| a.as_ptr() as *mut c_char).collect();
-        argv.push(std::ptr::null_mut());
-        let mut handle: *mut c_void = std::ptr::null_mut();
-        {
-            let _guard = call_lock();
-            // SAFETY: as in `open`; `comm` is Open MPI's MPI_COMM_WORLD (the address of
-            // `ompi_mpi_comm_world`, what mpi.h's MPI_COMM_WORLD expands to), valid once
-            // MPI is initialised, which the caller guarantees.
-            unsafe { (api.open)(argc, argv.as_mut_ptr(), comm as *mut c_void, &mut handle) };
+            // out-pointer. `comm` is Open MPI's MPI_COMM_WORLD (the address of
+            // `ompi_mpi_comm_world`, what mpi.h's MPI_COMM_WORLD expands to),
+            // valid once MPI is initialised, which `open_world`'s caller
+            // guarantees.
+            unsafe {
+                match comm {
+                    Some(c) => (api.open)(argc, argv.as_mut_ptr(), c as *mut c_void, &mut handle),
+                    None => (api.open_no_mpi)(argc, argv.as_mut_ptr(), &mut handle),
+                }
+            };
         }
         if handle.is_null() {
             return Err(Error::OpenFailed {

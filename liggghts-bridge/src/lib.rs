@@ -554,7 +554,9 @@ fn program_args(args: &[&str]) -> Result<Vec<CString>> {
     let mut c_args = Vec::with_capacity(args.len() + 1);
     c_args.push(CString::new(PROGRAM_NAME).expect("no NUL in the program name"));
     for (i, arg) in args.iter().enumerate() {
-        c_args.push(c_string(arg, || format!("command-line argument {}", i + 1))?);
+        c_args.push(c_string(arg, || {
+            format!("command-line argument {}", i + 1)
+        })?);
     }
     Ok(c_args)
 }

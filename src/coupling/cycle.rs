@@ -184,9 +184,8 @@ impl Coupling {
         let info = check_script(&script)?;
         check_conventions(&script, crate::foam::parallel::n_ranks() as usize)?;
         let start_dir = case_dir.join(start_time);
-        let restart = super::exchange::master_dir(case)
-            .join(start_time)
-            .join(RESTART_FILE);
+        let restart =
+            super::exchange::master_dir(case).join(format!("{start_time}/{RESTART_FILE}"));
         let run_script = if restart.is_file() {
             let out = case_dir.join("log.liggghts.restart.in");
             let changed = restart_script(&script, &restart, &out)?;
@@ -339,11 +338,7 @@ impl Coupling {
         c.dem.particles(&mut c.particles)?;
         super::dem::check_particles(&c.particles, &script)?;
         c.locate(case)?;
-        let outside = super::exchange::settle_owners(&mut c.located, &c.particles.id)?;
-        if let Some(i) = outside
-            .first()
-            .and_then(|id| c.particles.id.iter().position(|j| j == id))
-        {
+        if let Some(i) = super::exchange::first_unlocated(&mut c.located, &c.particles.id)? {
             return Err(Error::input(
                 &script.display().to_string(),
                 "create_atoms / insertion",
@@ -543,15 +538,7 @@ impl Coupling {
 
     fn couple(&mut self, case: &mut Case) -> Result<()> {
         self.dem.particles(&mut self.particles)?;
-        let u_max = case
-            .u()
-            .iter()
-            .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
-            .fold(0.0, f64::max);
-        let u_max = case
-            .mesh()
-            .comms
-            .reduced(u_max, crate::foam::parallel::Op::Max)?;
+        let u_max = super::exchange::max_speed(case)?;
         let dropped = self.health.check(
             &self.particles.id,
             &self.particles.x,

@@ -33,7 +33,7 @@ use super::forces::{FluidAtParticle, ParticleForce};
 use super::properties::{CouplingProperties, FILE};
 use super::void_fraction::Particle;
 use crate::error::{Error, Result};
-use crate::foam::parallel::{allgather, par_run, rank, sum_list};
+use crate::foam::parallel::{allgather, par_run, rank, sum_list, Op};
 use crate::foam::Case;
 
 /// Doubles per particle gathered: id, x, v, radius.
@@ -143,6 +143,25 @@ pub fn settle_owners(located: &mut [Particle], ids: &[i32]) -> Result<Vec<i32>> 
         }
     }
     Ok(lost)
+}
+
+/// [`settle_owners`] at the start of a run: the index of the first particle no rank
+/// found (it starts outside the mesh), if any.
+pub fn first_unlocated(located: &mut [Particle], ids: &[i32]) -> Result<Option<usize>> {
+    let outside = settle_owners(located, ids)?;
+    Ok(outside
+        .first()
+        .and_then(|id| ids.iter().position(|j| j == id)))
+}
+
+/// The largest fluid speed |U| over the cells of all ranks.
+pub fn max_speed(case: &Case) -> Result<f64> {
+    let local = case
+        .u()
+        .iter()
+        .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
+        .fold(0.0, f64::max);
+    Ok(case.mesh().comms.reduced(local, Op::Max)?)
 }
 
 /// Sum the forces and fluid states of the particles over the ranks (each particle's are

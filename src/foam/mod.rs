@@ -577,14 +577,6 @@ impl Case {
         unsafe { slice_mut(sh().foam_voidfraction(self.ptr()), self.mesh.n_cells) }
     }
 
-    /// Set eps_f of the cells and, in a parallel run, evaluate voidfraction's processor
-    /// patches (the values across that interpolation to the faces reads).
-    pub fn set_voidfraction(&mut self, eps: &[f64]) -> Result<()> {
-        self.voidfraction_mut().copy_from_slice(eps);
-        // SAFETY: the open case; collective in a parallel run.
-        check(unsafe { sh().foam_voidfraction_sync(self.ptr()) })
-    }
-
     /// A boundary patch of p_rgh (`fixes_value`: the pressure is imposed there, so the
     /// flux through the patch is free).
     pub fn p_rgh_patch(&mut self, patchi: usize) -> Result<FieldPatch<'_>> {
@@ -725,17 +717,8 @@ impl Case {
         DictFile::at(&self.file(rel_path)).keys(dict_path)
     }
 
-    /// The case's file `rel_path`; in a parallel run, where `processor<N>/` has no such
-    /// file, the undecomposed case's (as OpenFOAM reads constant/ and system/ dictionaries).
     pub fn file(&self, rel_path: &str) -> std::path::PathBuf {
-        let own = std::path::Path::new(&self.path()).join(rel_path);
-        if own.exists() || !parallel::par_run() {
-            return own;
-        }
-        match std::path::Path::new(&self.path()).parent() {
-            Some(root) if root.join(rel_path).exists() => root.join(rel_path),
-            _ => own,
-        }
+        parallel::case_file(&self.path(), rel_path)
     }
 
     /// phi on all faces (internal faces, then each patch's faces at their global index).

@@ -150,6 +150,30 @@ pub fn sum_list(values: &mut [f64]) -> Result<()> {
     check(unsafe { sh().foam_sum_list(values.as_mut_ptr(), n) })
 }
 
+/// The file `rel_path` of the case at `path` ([`super::Case::file`]); in a parallel run,
+/// where `processor<N>/` has no such file, the undecomposed case's (as OpenFOAM reads its
+/// constant/ and system/ dictionaries).
+pub fn case_file(path: &str, rel_path: &str) -> std::path::PathBuf {
+    let own = std::path::Path::new(path).join(rel_path);
+    if own.exists() || !par_run() {
+        return own;
+    }
+    match std::path::Path::new(path).parent() {
+        Some(root) if root.join(rel_path).exists() => root.join(rel_path),
+        _ => own,
+    }
+}
+
+impl super::Case {
+    /// Set eps_f of the cells and, in a parallel run, evaluate voidfraction's processor
+    /// patches (the values across that interpolation to the faces reads).
+    pub fn set_voidfraction(&mut self, eps: &[f64]) -> Result<()> {
+        self.voidfraction_mut().copy_from_slice(eps);
+        // SAFETY: the open case; collective in a parallel run.
+        check(unsafe { sh().foam_voidfraction_sync(self.ptr()) })
+    }
+}
+
 /// Whether OpenFOAM runs in parallel (false before a case is opened or without the shim).
 pub fn par_run() -> bool {
     // SAFETY: reads Pstream's state.

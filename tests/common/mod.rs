@@ -282,3 +282,44 @@ pub fn run_coupled_track(cfd: &Path) -> (String, String) {
         std::fs::read_to_string(cfd.join("postProcessing/particles/0/particleTrack.dat")).unwrap();
     (log, track)
 }
+
+/// One parallel run at a time: Open MPI's ranks poll while they wait, so two 2-rank runs
+/// side by side on the 2 cores of the machine slow each other down several times over.
+static MPI: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// Fail with the fix when mpirun is missing; hold the machine's cores for this test.
+pub fn require_mpirun() -> std::sync::MutexGuard<'static, ()> {
+    let guard = MPI.lock().unwrap_or_else(|e| e.into_inner());
+    let ok = Command::new("mpirun")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    assert!(
+        ok,
+        "mpirun not found: the parallel tests need Open MPI's launcher\n  fix: run ./scripts/setup.sh (it installs openmpi-bin)"
+    );
+    guard
+}
+
+/// `mpirun -np NP PROGRAM -parallel` in `dir` (as root with --allow-run-as-root).
+pub fn mpirun_np(dir: &Path, np: usize, program: &Path) -> Output {
+    Command::new("mpirun")
+        .args(["--allow-run-as-root", "-np", &np.to_string()])
+        .arg(program)
+        .arg("-parallel")
+        .current_dir(dir)
+        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
+}
+
+/// Decompose a prepared case in 2 (system/decomposeParDict: simple, 2 1 1; decomposePar).
+pub fn decompose_in_two(case: &Path) {
+    std::fs::write(
+        case.join("system/decomposeParDict"),
+        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
+         numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n",
+    )
+    .unwrap();
+    run_ok(case, "decomposePar", &[]);
+}
