@@ -199,7 +199,18 @@ pub fn preflight(script: &Path, screen: &Path) -> Result<()> {
         let serial = screen.with_extension("preflight.in");
         std::fs::write(&serial, copy)
             .map_err(|e| Error::Usage(format!("cannot write {}: {e}", display(&serial))))?;
-        return run_child(PREFLIGHT_FLAG, &serial, screen, None);
+        // an error names the script itself (the copy keeps its lines)
+        return run_child(PREFLIGHT_FLAG, &serial, screen, None).map_err(|e| match e {
+            Error::Input {
+                key, problem, fix, ..
+            } => Error::Input {
+                file: display(script),
+                key,
+                problem,
+                fix,
+            },
+            other => other,
+        });
     }
     run_child(PREFLIGHT_FLAG, script, screen, None)
 }
