@@ -289,17 +289,17 @@ fn refused(np: usize, edit: impl FnOnce(&Path, &Path), expect: &[&str]) {
     check_refused(&par, np, expect);
 }
 
+/// An edit of the DEM script for [`refused`].
+fn in_dem_script(from: &'static str, to: &'static str) -> impl FnOnce(&Path, &Path) {
+    move |root, _| edit(root, "DEM/in.liggghts_run", from, to)
+}
+
 #[test]
 fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
-    let grid = |root: &Path, _: &Path| {
-        let from = "units           si\n";
-        edit(
-            root,
-            "DEM/in.liggghts_run",
-            from,
-            "units           si\nprocessors      3 1 1\n",
-        );
-    };
+    let grid = in_dem_script(
+        "units           si\n",
+        "units           si\nprocessors      3 1 1\n",
+    );
     refused(
         2,
         grid,
@@ -340,6 +340,22 @@ fn parallel_case_decomposed_for_other_rank_count_is_refused() {
             "numberOfSubdomains",
             "decomposed for 2 ranks (processor0 .. processor1), and mpirun started 1",
             "fix: run `mpirun -np 2 cfdemSolverVOF -parallel`",
+        ],
+    );
+}
+
+#[test]
+fn parallel_liggghts_script_error_names_the_line() {
+    // checked by the master in a serial child process (its `processors` line left out)
+    let (from, to) = ("integr all nve/sphere", "integr all nve/spheer");
+    let typo = in_dem_script(from, to);
+    refused(
+        2,
+        typo,
+        &[
+            "DEM/in.liggghts_run",
+            "LIGGGHTS stopped at line",
+            "nve/spheer",
         ],
     );
 }
