@@ -851,7 +851,7 @@ pub fn topology(mesh: &Mesh) -> MeshTopology {
     .with_boxes(boxes)
 }
 
-/// The mesh's extent along `g` (the largest minus the smallest face-centre height).
+/// The mesh's extent along `g` (the largest minus the smallest face-centre height, all ranks).
 pub fn extent_along(mesh: &crate::foam::Mesh, g: [f64; 3]) -> f64 {
     let (lo, hi) = mesh
         .face_centres
@@ -860,6 +860,12 @@ pub fn extent_along(mesh: &crate::foam::Mesh, g: [f64; 3]) -> f64 {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
             (lo.min(h), hi.max(h))
         });
+    // over all ranks' subdomains (collective in a parallel run)
+    use crate::foam::parallel::Op;
+    let (lo, hi) = (
+        mesh.comms.reduced(lo, Op::Min).unwrap_or(lo),
+        mesh.comms.reduced(hi, Op::Max).unwrap_or(hi),
+    );
     let mag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
     if mag > 0.0 && hi > lo {
         (hi - lo) / mag

@@ -421,6 +421,12 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
             (lo.min(x), hi.max(x))
         });
+    // the whole mesh's in a parallel run (every rank makes the same verdicts)
+    use crate::foam::parallel::Op;
+    let h = (
+        mesh.comms.reduced(h.0, Op::Min)?,
+        mesh.comms.reduced(h.1, Op::Max)?,
+    );
     Ok(Scene {
         dem,
         phases,
