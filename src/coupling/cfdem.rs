@@ -39,7 +39,8 @@ const OUTPUT: &str = "no effect: the outputs are the fields voidfraction, Ksl, U
                       times, postProcessing/particles/<time>/particleTrack.dat and VTK/particles";
 const EXCHANGE: &str = "mapped: LIGGGHTS runs in this process through its library, as with \
                         CFDEM's twoWayMPI; the script is this model's liggghtsPath (our liggghtsScript)";
-const SERIAL_ONLY: &str = "runs here are serial: use `dataExchangeModel twoWayMPI;`";
+const ONE2ONE: &str = "the many-to-many exchange is not implemented (parallel runs use \
+                       twoWayMPI's all-to-all, docs/parallel.md): use `dataExchangeModel twoWayMPI;`";
 
 /// CFDEM's infrastructure keys that take one word.
 pub const INFRA_KEYS: &[InfraKey] = &[
@@ -135,7 +136,7 @@ pub const INFRA_KEYS: &[InfraKey] = &[
                 "particles read from VTK files are not implemented: use `dataExchangeModel \
                  twoWayMPI;` with a LIGGGHTS script, and `momCoupleModels (noCouple);` for one-way coupling",
             ),
-            ("twoWayOne2One", SERIAL_ONLY),
+            ("twoWayOne2One", ONE2ONE),
             (
                 "noDataExchange",
                 "a coupled run needs LIGGGHTS: use `dataExchangeModel twoWayMPI;`, or remove \
@@ -423,7 +424,9 @@ pub fn void_fraction_rule(key: &str) -> Option<Rule> {
         }
         "scaleUpVol" | "weight" => Rule::Number(1.0, "the particles' volume would be scaled"),
         "verbose" | "cfdemUseOnly" => Rule::NoEffect("log output only"),
-        "procBoundaryCorrection" => Rule::NoEffect("runs here are serial"),
+        "procBoundaryCorrection" => {
+            Rule::NoEffect("the spreading models run serially (refused under -parallel)")
+        }
         "interpolation" => Rule::Off("CFDEM's interpolated divided mapping is not implemented"),
         _ => return None,
     })
