@@ -54,10 +54,12 @@ import sys
 work = sys.argv[1]
 def timers(path):
     out = {}
+    # "  name  <wall> s  <share> %" (and, since main's CPU timers, "  <cpu> s" after it)
     for line in open(path):
         parts = line.split()
-        if len(parts) >= 3 and parts[-1] == "%":
-            out[" ".join(parts[:-4])] = float(parts[-4])
+        if "%" in parts:
+            i = parts.index("%")
+            out[" ".join(parts[:i - 3])] = float(parts[i - 3])
     return out
 def steps(log):
     return sum(1 for l in open(log) if l.startswith("Time = "))
