@@ -673,7 +673,7 @@ fn read_forces(r: &Reader<'_>, notes: &mut Notes) -> Result<(Vec<String>, ForceS
 
 /// The gravity of constant/g, for Archimedes ([`crate::foam_text::gravity`]).
 fn gravity(case: &Case) -> Result<[f64; 3]> {
-    crate::foam_text::gravity(std::path::Path::new(&case.path())).map_err(|e| match e {
+    crate::foam_text::gravity(&case.file(crate::foam_text::G_FILE)).map_err(|e| match e {
         Error::Input {
             file,
             key,

@@ -101,12 +101,12 @@ pub fn dimensioned(text: &str) -> Option<f64> {
 /// The file of the gravity, relative to the case.
 pub const G_FILE: &str = "constant/g";
 
-/// The gravity vector `value (gx gy gz);` of `<case>/constant/g` (read as a file: OpenFOAM's
+/// The gravity vector `value (gx gy gz);` of the file `file` (a case's constant/g; read as a file: OpenFOAM's
 /// dictionary API refuses its class uniformDimensionedVectorField), with `#include`s and
 /// macros resolved; errors name the file, the key and the fix.
-pub fn gravity(case: &Path) -> Result<[f64; 3]> {
+pub fn gravity(file: &Path) -> Result<[f64; 3]> {
     let bad = |problem: String, fix: &str| Error::input(G_FILE, "value", problem, fix);
-    let d = read(&case.join(G_FILE)).map_err(|e| {
+    let d = read(file).map_err(|e| {
         bad(
             format!("cannot read the gravity: {e}"),
             "give constant/g a `value (gx gy gz);` entry",

@@ -146,7 +146,8 @@ fn at_line(file: &str, line: i32) -> String {
 
 /// The gravity vector of constant/g ([`crate::foam_text::gravity`]).
 pub fn gravity(case: &Case) -> Result<[f64; 3]> {
-    crate::foam_text::gravity(std::path::Path::new(&case.path()))
+    // the undecomposed case's file in a parallel run (Case::file)
+    crate::foam_text::gravity(&case.file(crate::foam_text::G_FILE))
 }
 
 /// The upward unit vector -g/|g| from constant/g.
