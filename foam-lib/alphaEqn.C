@@ -72,6 +72,14 @@ int foam_alpha1_store_copy(FoamCase* c)
 {
     return guarded([&]()
     {
+        // interFoam's `volScalarField alpha10("alpha10", alpha1)`: a copy of the values,
+        // internal and boundary. The copy is kept from one corrector to the next, so it is
+        // refreshed by forced assignment (==): a plain `=` goes through the patches'
+        // operator=, and inletOutlet's blends the new values with the copy's own refValue
+        // by the copy's valueFraction, which would be the one of the corrector that created
+        // the copy (a restart creates it at another time step, and the copy's patch values
+        // then differ: the pure-VOF restart from 0.5 s left the run by 2.5e-20 on one face
+        // of damBreak's atmosphere, docs/reliability.md).
         const volScalarField& alpha1 = c->mixture->alpha1();
         if (!c->alpha1Copy)
         {
@@ -79,7 +87,7 @@ int foam_alpha1_store_copy(FoamCase* c)
         }
         else
         {
-            *c->alpha1Copy = alpha1;
+            *c->alpha1Copy == alpha1;
         }
     });
 }
