@@ -29,6 +29,15 @@ pub enum Error {
         /// Each setting, what is wrong with it and the fix.
         issues: Vec<Issue>,
     },
+    /// A file that cannot be read, written or edited (no dictionary key concerned, or the
+    /// key is added by the caller, who knows which setting the file came from).
+    #[error("{file}: {problem}")]
+    File {
+        /// The file (relative to the case, or as the user named it).
+        file: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// The command line cannot be used.
     #[error("{0}")]
     Usage(String),
@@ -59,6 +68,23 @@ fn list_issues(issues: &[Issue]) -> String {
 }
 
 impl Error {
+    /// A file that cannot be used ([`Error::File`]).
+    pub fn file(file: impl std::fmt::Display, problem: impl Into<String>) -> Self {
+        Error::File {
+            file: file.to_string(),
+            problem: problem.into(),
+        }
+    }
+
+    /// The file (if the error names one) and the problem, for a caller that puts the error
+    /// into its own context (another file and key).
+    pub fn into_file_and_problem(self) -> (Option<String>, String) {
+        match self {
+            Error::File { file, problem } => (Some(file), problem),
+            e => (None, e.to_string()),
+        }
+    }
+
     /// An input error.
     pub fn input(
         file: &str,

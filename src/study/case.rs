@@ -34,7 +34,7 @@ const SOLVER_OUTPUTS: &[(&str, &str)] = &[
 pub use crate::coupling::track::TRACK_COLUMNS;
 
 /// Resolves `target` (a key path under `case` or `liggghts:NAME`).
-pub fn resolve(case: &Path, target: &str) -> std::result::Result<Target, String> {
+pub fn resolve(case: &Path, target: &str) -> Result<Target> {
     if let Some(name) = target.strip_prefix("liggghts:") {
         return Ok(Target::Liggghts(name.trim().to_string()));
     }
@@ -48,17 +48,21 @@ pub fn resolve(case: &Path, target: &str) -> std::result::Result<Target, String>
             });
         }
     }
-    Err(format!(
+    Err(Error::Usage(format!(
         "no file of the case holds `{target}` (the key path starts with a file under the case, e.g. \
          `constant/couplingProperties/porousSphereProps/a`, or is `liggghts:NAME`)"
-    ))
+    )))
 }
 
 /// The DEM scripts of the coupled case `case` (liggghtsScript, liggghtsInitScript).
-fn dem_scripts(case: &Path) -> std::result::Result<Vec<PathBuf>, String> {
+fn dem_scripts(case: &Path) -> Result<Vec<PathBuf>> {
     let props = case.join("constant/couplingProperties");
-    let text = std::fs::read_to_string(&props)
-        .map_err(|_| "the case is not coupled (no constant/couplingProperties)".to_string())?;
+    let text = std::fs::read_to_string(&props).map_err(|_| {
+        Error::file(
+            "constant/couplingProperties",
+            "the case is not coupled (no constant/couplingProperties)",
+        )
+    })?;
     let mut out = Vec::new();
     for key in ["liggghtsScript", "liggghtsInitScript"] {
         if let Ok(t) = keypath::find(&text, &[key]) {
@@ -118,31 +122,26 @@ fn liggghts_names(text: &str) -> Vec<String> {
         .collect()
 }
 
-/// Sets `value` at `target` in the case `case` (in place); the error names the file.
-pub fn apply(
-    case: &Path,
-    target: &Target,
-    value: &NewValue,
-) -> std::result::Result<(), (String, String)> {
+/// Sets `value` at `target` in the case `case` (in place); the error ([`Error::File`]) names
+/// the file, relative to the case.
+pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
     match target {
         Target::Dict { file, path } => {
             let p = case.join(file);
-            let text = std::fs::read_to_string(&p)
-                .map_err(|e| (file.display().to_string(), e.to_string()))?;
+            let in_file = |e: &dyn std::fmt::Display| Error::file(file.display(), e.to_string());
+            let text = std::fs::read_to_string(&p).map_err(|e| in_file(&e))?;
             let segs: Vec<&str> = path.iter().map(String::as_str).collect();
-            let new = keypath::set(&text, &segs, value)
-                .map_err(|e| (file.display().to_string(), e.to_string()))?;
-            write_atomic(&p, &new).map_err(|e| (file.display().to_string(), e))
+            let new = keypath::set(&text, &segs, value).map_err(|e| in_file(&e))?;
+            write_atomic(&p, &new).map_err(|e| in_file(&e))
         }
         Target::Liggghts(name) => {
-            let scripts =
-                dem_scripts(case).map_err(|e| ("constant/couplingProperties".into(), e))?;
+            let scripts = dem_scripts(case)?;
             let mut found = Vec::new();
             let mut names = Vec::new();
             for s in &scripts {
                 let shown = s.strip_prefix(case).unwrap_or(s).display().to_string();
                 let text =
-                    std::fs::read_to_string(s).map_err(|e| (shown.clone(), e.to_string()))?;
+                    std::fs::read_to_string(s).map_err(|e| Error::file(&shown, e.to_string()))?;
                 let ranges = liggghts_values(&text, name);
                 names.extend(liggghts_names(&text));
                 if ranges.is_empty() {
@@ -158,7 +157,7 @@ pub fn apply(
                             t.clone()
                         }
                         _ => {
-                            return Err((
+                            return Err(Error::file(
                                 shown,
                                 format!(
                                     "variable {name}: the value `{}` does not fit `{old}` (a {})",
@@ -170,7 +169,7 @@ pub fn apply(
                     };
                     new.replace_range(r.clone(), &v);
                 }
-                write_atomic(s, &new).map_err(|e| (shown.clone(), e))?;
+                write_atomic(s, &new).map_err(|e| Error::file(&shown, e.to_string()))?;
                 found.push(shown);
             }
             if found.is_empty() {
@@ -178,7 +177,7 @@ pub fn apply(
                     .iter()
                     .map(|s| s.strip_prefix(case).unwrap_or(s).display().to_string())
                     .collect();
-                return Err((
+                return Err(Error::file(
                     shown.join(", "),
                     format!(
                         "no `variable {name} equal <value>` line and no command with `{name} <value>` in the DEM \
@@ -193,11 +192,11 @@ pub fn apply(
 }
 
 /// Writes `text` to `path` through a temporary file and a rename.
-pub fn write_atomic(path: &Path, text: &str) -> std::result::Result<(), String> {
+pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
     let tmp = path.with_extension("study-tmp");
     std::fs::write(&tmp, text)
         .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))
+        .map_err(|e| Error::Usage(format!("cannot write {}: {e}", path.display())))
 }
 
 /// Checks everything that can be checked on the template before a variant runs: each
@@ -217,7 +216,7 @@ pub fn check(spec: &Spec) -> Result<Vec<Vec<Target>>> {
                 Error::input(
                     &file,
                     &key,
-                    e,
+                    e.to_string(),
                     "name an existing entry of the template case",
                 )
             })?;
@@ -226,10 +225,11 @@ pub fn check(spec: &Spec) -> Result<Vec<Vec<Target>>> {
                 // nested, so that DEM scripts in ../DEM (or ../../) stay inside the scratch folder
                 let copy = scratch.path().join("a/b/c/case");
                 let _ = std::fs::remove_dir_all(scratch.path().join("a"));
-                copy_files_for(&case, &copy, &target).map_err(Error::Usage)?;
-                apply(&copy, &target, v).map_err(|(f, e)| {
+                copy_files_for(&case, &copy, &target)?;
+                apply(&copy, &target, v).map_err(|e| {
+                    let (f, e) = e.into_file_and_problem();
                     Error::input(
-                        &format!("{} (template {f})", file),
+                        &format!("{} (template {})", file, f.unwrap_or_default()),
                         &format!("{key} `{t}`"),
                         e,
                         "fix the key path or the value in the spec (the template's entry must exist and the \
@@ -247,7 +247,7 @@ pub fn check(spec: &Spec) -> Result<Vec<Vec<Target>>> {
 
 /// Copies what applying `target` reads and writes: the dictionary file, or couplingProperties
 /// and the DEM scripts (keeping their relative places).
-fn copy_files_for(case: &Path, copy: &Path, target: &Target) -> std::result::Result<(), String> {
+fn copy_files_for(case: &Path, copy: &Path, target: &Target) -> Result<()> {
     let files: Vec<PathBuf> = match target {
         Target::Dict { file, .. } => vec![case.join(file)],
         Target::Liggghts(_) => {
@@ -264,8 +264,9 @@ fn copy_files_for(case: &Path, copy: &Path, target: &Target) -> std::result::Res
         }
         let rel = pathdiff(&f, case);
         let dst = copy.join(rel);
-        std::fs::create_dir_all(dst.parent().unwrap_or(copy)).map_err(|e| e.to_string())?;
-        std::fs::copy(&f, &dst).map_err(|e| format!("{}: {e}", f.display()))?;
+        std::fs::create_dir_all(dst.parent().unwrap_or(copy))
+            .map_err(|e| Error::Usage(e.to_string()))?;
+        std::fs::copy(&f, &dst).map_err(|e| Error::file(f.display(), e.to_string()))?;
     }
     Ok(())
 }
@@ -377,7 +378,7 @@ fn check_metrics(spec: &Spec, case: &Path) -> Result<()> {
 /// Copies the template to `dst` for a variant: everything but the results of earlier runs in
 /// the case folder (time folders but 0, postProcessing, VTK, processor*, log.*, and the mesh
 /// when blockMeshDict makes it) and the study folder itself.
-pub fn clone_template(spec: &Spec, dst: &Path) -> std::result::Result<(), String> {
+pub fn clone_template(spec: &Spec, dst: &Path) -> Result<()> {
     let case = spec.template.join(&spec.study.case);
     let skip_mesh = case.join("system/blockMeshDict").is_file();
     let output = std::fs::canonicalize(&spec.output).ok();
@@ -405,15 +406,11 @@ pub fn clone_template(spec: &Spec, dst: &Path) -> std::result::Result<(), String
     })
 }
 
-fn copy_tree(
-    src: &Path,
-    dst: &Path,
-    skip: &dyn Fn(&Path) -> bool,
-) -> std::result::Result<(), String> {
-    std::fs::create_dir_all(dst).map_err(|e| format!("{}: {e}", dst.display()))?;
-    let entries = std::fs::read_dir(src).map_err(|e| format!("{}: {e}", src.display()))?;
+fn copy_tree(src: &Path, dst: &Path, skip: &dyn Fn(&Path) -> bool) -> Result<()> {
+    std::fs::create_dir_all(dst).map_err(|e| Error::file(dst.display(), e.to_string()))?;
+    let entries = std::fs::read_dir(src).map_err(|e| Error::file(src.display(), e.to_string()))?;
     for e in entries {
-        let e = e.map_err(|e| e.to_string())?;
+        let e = e.map_err(|e| Error::Usage(e.to_string()))?;
         let p = e.path();
         if skip(&p) {
             continue;
@@ -422,7 +419,7 @@ fn copy_tree(
         if p.is_dir() {
             copy_tree(&p, &to, skip)?;
         } else {
-            std::fs::copy(&p, &to).map_err(|err| format!("{}: {err}", p.display()))?;
+            std::fs::copy(&p, &to).map_err(|err| Error::file(p.display(), err.to_string()))?;
         }
     }
     Ok(())
@@ -434,16 +431,16 @@ pub fn prepare_variant(
     targets: &[Vec<Target>],
     v: &Variant,
     dir: &Path,
-) -> std::result::Result<(), String> {
+) -> Result<()> {
     if dir.exists() {
         std::fs::remove_dir_all(dir)
-            .map_err(|e| format!("cannot remove {}: {e}", dir.display()))?;
+            .map_err(|e| Error::Usage(format!("cannot remove {}: {e}", dir.display())))?;
     }
     clone_template(spec, dir)?;
     let case = dir.join(&spec.study.case);
     for (ts, value) in targets.iter().zip(&v.values) {
         for t in ts {
-            apply(&case, t, value).map_err(|(f, e)| format!("{f}: {e}"))?;
+            apply(&case, t, value)?;
         }
     }
     Ok(())
@@ -511,13 +508,13 @@ mod tests {
             &NewValue::Text("big".into()),
         )
         .unwrap_err();
-        assert!(e.1.contains("does not fit"), "{e:?}");
+        assert!(e.to_string().contains("does not fit"), "{e:?}");
         let e = apply(
             &case,
             &Target::Liggghts("nope".into()),
             &NewValue::Integer(1),
         )
         .unwrap_err();
-        assert!(e.1.contains("variables there: dp, r"), "{e:?}");
+        assert!(e.to_string().contains("variables there: dp, r"), "{e:?}");
     }
 }

@@ -121,7 +121,7 @@ fn run(a: &Args) -> Result<u8> {
     if a.prepare_only {
         for v in &todo {
             let dir = spec.output.join(&v.name);
-            case::prepare_variant(&spec, &targets, v, &dir).map_err(Error::Usage)?;
+            case::prepare_variant(&spec, &targets, v, &dir)?;
             println!("prepared {}", dir.display());
         }
         return Ok(0);
@@ -181,7 +181,7 @@ fn report(spec: &spec::Spec, all: &[variants::Variant]) -> Result<()> {
     }
     let write = |name: &str, text: String| {
         let p = spec.output.join(name);
-        case::write_atomic(&p, &text).map_err(Error::Usage)?;
+        case::write_atomic(&p, &text)?;
         Ok::<_, Error>(p)
     };
     std::fs::create_dir_all(&spec.output)

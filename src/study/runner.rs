@@ -41,8 +41,8 @@ pub fn read_status(dir: &Path) -> Option<Status> {
     toml::from_str(&text).ok()
 }
 
-fn write_status(dir: &Path, s: &Status) -> std::result::Result<(), String> {
-    let text = toml::to_string(s).map_err(|e| e.to_string())?;
+fn write_status(dir: &Path, s: &Status) -> Result<()> {
+    let text = toml::to_string(s).map_err(|e| Error::Usage(e.to_string()))?;
     case::write_atomic(&dir.join(STATUS_FILE), &text)
 }
 
@@ -138,13 +138,13 @@ fn wait_with_cpu(pid: i32) -> std::io::Result<(std::process::ExitStatus, f64)> {
     ))
 }
 
-/// Runs `cmd` with bash in `dir`, output to `log`; its CPU time, or Err(message) on failure
-/// or interruption.
-fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<f64, String> {
+/// Runs `cmd` with bash in `dir`, output to `log`; its CPU time, or the error
+/// ([`Error::Usage`], the message recorded in the status file) on failure or interruption.
+fn run_command(cmd: &str, dir: &Path, log: &Path) -> Result<f64> {
     use std::os::unix::process::CommandExt;
-    let out =
-        std::fs::File::create(log).map_err(|e| format!("cannot create {}: {e}", log.display()))?;
-    let err = out.try_clone().map_err(|e| e.to_string())?;
+    let out = std::fs::File::create(log)
+        .map_err(|e| Error::Usage(format!("cannot create {}: {e}", log.display())))?;
+    let err = out.try_clone().map_err(|e| Error::Usage(e.to_string()))?;
     let mut command = Command::new("bash");
     command
         .arg("-c")
@@ -174,13 +174,13 @@ fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<f64, St
     }
     let mut guard = RUNNING
         .lock()
-        .map_err(|_| "internal: lock poisoned".to_string())?;
+        .map_err(|_| Error::Usage("internal: lock poisoned".into()))?;
     if interrupted() {
-        return Err("interrupted".into());
+        return Err(Error::Usage("interrupted".into()));
     }
     let child = command
         .spawn()
-        .map_err(|e| format!("cannot start bash for `{cmd}`: {e}"))?;
+        .map_err(|e| Error::Usage(format!("cannot start bash for `{cmd}`: {e}")))?;
     let pid = child.id() as i32;
     guard.push(pid);
     drop(guard);
@@ -189,9 +189,9 @@ fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<f64, St
     if let Ok(mut g) = RUNNING.lock() {
         g.retain(|p| *p != pid);
     }
-    let (status, cpu) = status.map_err(|e| e.to_string())?;
+    let (status, cpu) = status.map_err(|e| Error::Usage(e.to_string()))?;
     if interrupted() {
-        return Err("interrupted".into());
+        return Err(Error::Usage("interrupted".into()));
     }
     if status.success() {
         return Ok(cpu);
@@ -205,13 +205,13 @@ fn run_command(cmd: &str, dir: &Path, log: &Path) -> std::result::Result<f64, St
         .take(8)
         .collect();
     let tail: Vec<&str> = tail.into_iter().rev().collect();
-    Err(format!(
+    Err(Error::Usage(format!(
         "`{cmd}` failed ({status}); last lines of {}:\n{}",
         log.file_name()
             .map(|n| n.to_string_lossy().to_string())
             .unwrap_or_default(),
         tail.join("\n")
-    ))
+    )))
 }
 
 /// Runs the study's setup commands once in the study folder (a marker file records it).
@@ -230,7 +230,7 @@ pub fn run_setup(spec: &Spec) -> Result<()> {
             Error::input(
                 &spec.file(),
                 &format!("study.setup[{k}]"),
-                e,
+                e.to_string(),
                 "fix the setup command (see its log)",
             )
         })?;
@@ -272,7 +272,7 @@ fn run_variant(spec: &Spec, targets: &[Vec<Target>], v: &Variant, dir: &Path) ->
         return fail(status, format!("preparing the clone: {e}"));
     }
     if let Err(e) = write_status(dir, &status) {
-        return fail(status, e);
+        return fail(status, e.to_string());
     }
     let case = dir.join(&spec.study.case);
     let start = Instant::now();
@@ -281,7 +281,7 @@ fn run_variant(spec: &Spec, targets: &[Vec<Target>], v: &Variant, dir: &Path) ->
             Ok(cpu) => status.cpu_time += cpu,
             Err(e) => {
                 status.wall_time = start.elapsed().as_secs_f64();
-                return fail(status, e);
+                return fail(status, e.to_string());
             }
         }
     }
@@ -289,7 +289,7 @@ fn run_variant(spec: &Spec, targets: &[Vec<Target>], v: &Variant, dir: &Path) ->
     status.state = "done".into();
     match write_status(dir, &status) {
         Ok(()) => Outcome::Done,
-        Err(e) => fail(status, e),
+        Err(e) => fail(status, e.to_string()),
     }
 }
 
