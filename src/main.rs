@@ -4,6 +4,8 @@
 
 use std::process::ExitCode;
 
+mod study_cli;
+
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
     let flag = args.get(1).map(String::as_str);
@@ -19,7 +21,7 @@ fn main() -> ExitCode {
     }
     if flag == Some("study") {
         // Parameter studies: `cfdemSolverVOF study SPEC.toml [options]`
-        return ExitCode::from(cfdem_vof::study::main(&args[1..]));
+        return ExitCode::from(study_cli::main(&args[1..]));
     }
     if flag == Some("check") {
         // The preflight check alone: `cfdemSolverVOF check [-case DIR]`

@@ -20,49 +20,32 @@ pub mod summary;
 pub mod variants;
 
 use crate::error::{Error, Result};
-use clap::Parser;
 use std::path::PathBuf;
 
-/// Command line of `cfdemSolverVOF study`.
-#[derive(Debug, Parser)]
-#[command(
-    name = "cfdemSolverVOF study",
-    about = "Run a parameter study: variants of a template case, metrics into a CSV and plots"
-)]
-pub struct Args {
+/// What `cfdemSolverVOF study` is asked to do (the binary parses its command line into it).
+#[derive(Debug, Clone, Default)]
+pub struct Options {
     /// The study spec (TOML; format in docs/studies.md).
     pub spec: PathBuf,
     /// List the variants and their status, run nothing.
-    #[arg(long)]
     pub list: bool,
     /// Only these variants, e.g. `0,3-5`.
-    #[arg(long)]
     pub only: Option<String>,
     /// Prepare the clones (mesh not made, nothing run).
-    #[arg(long)]
     pub prepare_only: bool,
     /// Collect the metrics and plots of the finished variants, run nothing.
-    #[arg(long)]
     pub report_only: bool,
     /// Variants run at once (default: the spec's `jobs`, else the number of cores).
-    #[arg(long)]
     pub jobs: Option<usize>,
 }
 
 /// Exit status of an interrupted study (as a shell gives for SIGINT).
 pub const EXIT_INTERRUPTED: u8 = 130;
 
-/// Runs the study command; the exit status: 0, 1 (a variant failed or bad input) or 130
-/// (interrupted).
-pub fn main(args: &[String]) -> u8 {
-    let a = match Args::try_parse_from(args) {
-        Ok(a) => a,
-        Err(e) => {
-            let _ = e.print();
-            return if e.use_stderr() { 2 } else { 0 };
-        }
-    };
-    match run(&a) {
+/// Runs the study; the exit status: 0, 1 (a variant failed or bad input, reported on
+/// stderr) or 130 (interrupted).
+pub fn main(a: &Options) -> u8 {
+    match run(a) {
         Ok(code) => code,
         Err(e) => {
             eprintln!(
@@ -74,7 +57,7 @@ pub fn main(args: &[String]) -> u8 {
     }
 }
 
-fn run(a: &Args) -> Result<u8> {
+fn run(a: &Options) -> Result<u8> {
     let spec = spec::load(&a.spec)?;
     let all = variants::expand(&spec)?;
     let targets = case::check(&spec)?;
