@@ -17,10 +17,16 @@ mod ffi {
 }
 pub mod locate;
 
+mod case_dict;
 mod dict_file;
+mod mesh;
 pub mod parallel;
+mod time;
 
 pub use dict_file::DictFile;
+pub use mesh::{
+    CouplingFields, Cyclic, FieldPatch, LduSystem, Mesh, Patch, Processor, SolverPerf, TimeInfo,
+};
 pub use parallel::Comms;
 
 use std::ffi::{CStr, CString};
@@ -163,166 +169,6 @@ pub fn flush() {
         // SAFETY: no arguments; flushes C++ streams.
         unsafe { lib.foam_flush() }
     }
-}
-
-/// Geometry of one boundary patch as the finite-volume discretisation sees it.
-#[derive(Debug, Clone)]
-pub struct Patch {
-    /// Patch name (boundary file).
-    pub name: String,
-    /// fvPatch type: wall, patch, empty, symmetryPlane, wedge, cyclic, ...
-    pub kind: String,
-    /// First face of the patch in the global face numbering.
-    pub start: usize,
-    /// Number of finite-volume faces (0 for empty patches).
-    pub size: usize,
-    /// Processor or cyclic patch.
-    pub coupled: bool,
-    /// Cell next to each face.
-    pub face_cells: &'static [i32],
-    /// Linear interpolation weights of the face cell (the owner side) of each face.
-    pub weights: &'static [f64],
-    /// A cyclic patch: its partner patch and how the two are related (else `None`).
-    pub cyclic: Option<Cyclic>,
-    /// Coupled patches: the vectors from the face cell to the cell across each face
-    /// (fvPatch::delta); empty for the other patches.
-    pub delta: &'static [[f64; 3]],
-    /// A processor (or processorCyclic) patch of a decomposed case: the cells across are on
-    /// another rank, their values come from OpenFOAM's processor patch evaluation.
-    pub processor: Option<Processor>,
-}
-
-/// A processor patch: how the two sides are related.
-#[derive(Debug, Clone, Copy)]
-pub struct Processor {
-    /// The two sides are related by a translation or coincide (no rotation).
-    pub parallel: bool,
-}
-
-/// The pairing of a cyclic patch with its partner: face `i` of the two patches is the same
-/// face seen from either side.
-#[derive(Debug, Clone, Copy)]
-pub struct Cyclic {
-    /// Index of the partner patch.
-    pub neighbour_patch: usize,
-    /// The partner is a translation of this patch (no rotation).
-    pub parallel: bool,
-    /// The cell across each face (the partner's face cells).
-    pub neighbour_cells: &'static [i32],
-}
-
-impl Patch {
-    /// Global face indices of the patch.
-    pub fn faces(&self) -> std::ops::Range<usize> {
-        self.start..self.start + self.size
-    }
-}
-
-/// The static mesh: borrowed arrays of the fvMesh (OpenFOAM numbering).
-#[derive(Debug, Clone)]
-pub struct Mesh {
-    /// Number of cells.
-    pub n_cells: usize,
-    /// Number of internal faces.
-    pub n_internal_faces: usize,
-    /// Number of faces (internal and boundary).
-    pub n_faces: usize,
-    /// Cell centres.
-    pub cell_centres: &'static [[f64; 3]],
-    /// Cell volumes.
-    pub cell_volumes: &'static [f64],
-    /// Owner cell of each internal face.
-    pub owner: &'static [i32],
-    /// Neighbour cell of each internal face.
-    pub neighbour: &'static [i32],
-    /// Face area vectors (Sf) of all faces.
-    pub face_areas: &'static [[f64; 3]],
-    /// Face centres of all faces.
-    pub face_centres: &'static [[f64; 3]],
-    /// |Sf| of all faces (0 on empty patches).
-    pub mag_face_areas: &'static [f64],
-    /// Linear interpolation weights (owner side) of the internal faces.
-    pub weights: &'static [f64],
-    /// Boundary patches in order.
-    pub patches: Vec<Patch>,
-    /// The other ranks of a parallel run (processor patches, reductions).
-    pub comms: Comms,
-}
-
-/// One boundary patch of a volume or surface field.
-#[derive(Debug)]
-pub struct FieldPatch<'a> {
-    /// fvPatchField type (zeroGradient, fixedValue, inletOutlet, ...).
-    pub kind: String,
-    /// Face values.
-    pub values: &'a mut [f64],
-    /// Whether the condition fixes the face value.
-    pub fixes_value: bool,
-    /// Processor/cyclic condition.
-    pub coupled: bool,
-    /// A wetting (alphaContactAngle) condition.
-    pub contact_angle: bool,
-}
-
-/// The momentum exchange fields of UEqn (see [`Case::coupling_fields_mut`]).
-pub struct CouplingFields<'a> {
-    /// Implicit drag coefficient per unit volume, kg/(m3 s).
-    pub ksl: &'a mut [f64],
-    /// Drag-weighted mean particle velocity.
-    pub us: &'a mut [[f64; 3]],
-    /// Explicit force density on the fluid, N/m3.
-    pub f_explicit: &'a mut [[f64; 3]],
-}
-
-/// Performance of a linear solve.
-#[derive(Debug, Clone, Copy)]
-pub struct SolverPerf {
-    /// Initial residual.
-    pub initial_residual: f64,
-    /// Final residual.
-    pub final_residual: f64,
-    /// Iterations.
-    pub n_iterations: i32,
-}
-
-/// Time state of the case.
-#[derive(Debug, Clone, Copy)]
-pub struct TimeInfo {
-    /// Current time value.
-    pub value: f64,
-    /// Current time step.
-    pub delta_t: f64,
-    /// endTime of controlDict.
-    pub end_time: f64,
-    /// Time index (0 at start of a fresh run).
-    pub time_index: i32,
-    /// Time index at start.
-    pub start_time_index: i32,
-    /// The current time is a write time.
-    pub write_time: bool,
-    /// CPU time used.
-    pub elapsed_cpu: f64,
-    /// Wall clock time used.
-    pub elapsed_clock: f64,
-}
-
-/// Matrix of a scalar equation in OpenFOAM's LDU layout with the patch coefficients of
-/// fvMatrix.
-pub struct LduSystem<'a> {
-    /// Diagonal (cells), without the patch terms.
-    pub diag: &'a [f64],
-    /// Upper coefficients (internal faces).
-    pub upper: &'a [f64],
-    /// Lower coefficients (internal faces).
-    pub lower: &'a [f64],
-    /// Source (cells), without the patch terms.
-    pub source: &'a [f64],
-    /// fvMatrix::internalCoeffs of the patch faces (face-indexed, all faces; the
-    /// internal-face entries are not read): added to the diagonal of the face cell.
-    pub internal_coeffs: &'a [f64],
-    /// fvMatrix::boundaryCoeffs of the patch faces (face-indexed): added to the source on
-    /// non-coupled patches, the coupling to the cell across on cyclic ones.
-    pub boundary_coeffs: &'a [f64],
 }
 
 /// Call a shim lookup that fills a text buffer: 0 found, 1 not found, else an error.
@@ -698,29 +544,6 @@ impl Case {
         Ok(usize::try_from(cell).ok())
     }
 
-    /// Read a dictionary file of the case (e.g. `constant/couplingProperties`) with
-    /// OpenFOAM's parser; `Ok(false)` if the file does not exist or has no FoamFile header
-    /// (OpenFOAM treats such a file as absent).
-    pub fn read_dict(&mut self, rel_path: &str) -> Result<bool> {
-        Ok(DictFile::read(&self.file(rel_path))?.is_some_and(|d| d.has_header()))
-    }
-
-    /// An entry (`a/b/key` path) of a dictionary read by [`Case::read_dict`], as text, and
-    /// its line in the file; a sub-dictionary reads `{dictionary}`.
-    pub fn dict_entry(&self, rel_path: &str, key_path: &str) -> Result<Option<(String, i32)>> {
-        DictFile::at(&self.file(rel_path)).entry(key_path)
-    }
-
-    /// The keys of the dictionary at `dict_path` ("" = top level) of a read dictionary;
-    /// sub-dictionaries end with '/'.
-    pub fn dict_keys(&self, rel_path: &str, dict_path: &str) -> Result<Vec<String>> {
-        DictFile::at(&self.file(rel_path)).keys(dict_path)
-    }
-
-    fn file(&self, rel_path: &str) -> std::path::PathBuf {
-        std::path::Path::new(&self.path()).join(rel_path)
-    }
-
     /// phi on all faces (internal faces, then each patch's faces at their global index).
     pub fn phi_all_faces(&mut self, out: &mut [f64]) -> Result<()> {
         let ni = self.mesh.n_internal_faces;
@@ -748,131 +571,5 @@ impl Case {
         // SAFETY: valid pointers.
         check(unsafe { sh().foam_phase_densities(self.ptr(), &mut r1, &mut r2) })?;
         Ok((r1, r2))
-    }
-
-    /// An entry of the solver dictionary of `field` in system/fvSolution, as text.
-    pub fn solver_dict_entry(&self, field: &str, key: &str) -> Result<Option<String>> {
-        let f = CString::new(field).expect("field name without NUL");
-        let k = CString::new(key).expect("key without NUL");
-        // SAFETY: valid strings and buffer.
-        lookup(|b, n| unsafe {
-            sh().foam_solver_dict_entry(self.ptr(), f.as_ptr(), k.as_ptr(), b, n)
-        })
-    }
-
-    /// An entry of system/controlDict, as text.
-    pub fn control_dict_entry(&self, key: &str) -> Result<Option<String>> {
-        let k = CString::new(key).expect("key without NUL");
-        // SAFETY: valid strings and buffer.
-        lookup(|b, n| unsafe { sh().foam_control_dict_entry(self.ptr(), k.as_ptr(), b, n) })
-    }
-
-    /// The scheme of `kind` (div, ddt, grad, interpolation, laplacian, snGrad) for `name`.
-    pub fn scheme(&self, kind: &str, name: &str) -> Result<String> {
-        let k = CString::new(kind).expect("kind without NUL");
-        let n = CString::new(name).expect("name without NUL");
-        let mut buf = vec![0 as c_char; 1024];
-        // SAFETY: valid strings and buffer.
-        check(unsafe {
-            sh().foam_scheme(
-                self.ptr(),
-                k.as_ptr(),
-                n.as_ptr(),
-                buf.as_mut_ptr(),
-                buf.len() as c_int,
-            )
-        })?;
-        Ok(cstr(buf.as_ptr()))
-    }
-
-    /// Time state.
-    pub fn time(&self) -> Result<TimeInfo> {
-        // SAFETY: plain data.
-        let mut t: ffi::FoamTimeInfo = unsafe { std::mem::zeroed() };
-        // SAFETY: valid case.
-        check(unsafe { sh().foam_time(self.ptr(), &mut t) })?;
-        Ok(TimeInfo {
-            value: t.value,
-            delta_t: t.delta_t,
-            end_time: t.end_time,
-            time_index: t.time_index,
-            start_time_index: t.start_time_index,
-            write_time: t.write_time != 0,
-            elapsed_cpu: t.elapsed_cpu,
-            elapsed_clock: t.elapsed_clock,
-        })
-    }
-
-    /// Time::run(): false once endTime is reached.
-    pub fn run(&mut self) -> Result<bool> {
-        let mut r = 0;
-        // SAFETY: valid case.
-        check(unsafe { sh().foam_run(self.ptr(), &mut r) })?;
-        Ok(r != 0)
-    }
-
-    /// Time::setDeltaT (adjusting to hit write times, as OpenFOAM does).
-    pub fn set_delta_t(&mut self, dt: f64) -> Result<()> {
-        // SAFETY: valid case.
-        check(unsafe { sh().foam_set_delta_t(self.ptr(), dt) })
-    }
-
-    /// ++runTime.
-    pub fn increment_time(&mut self) -> Result<()> {
-        // SAFETY: valid case.
-        check(unsafe { sh().foam_increment_time(self.ptr()) })
-    }
-
-    /// Name of the current time (directory name; the start time's before the first step).
-    pub fn time_name(&self) -> String {
-        // SAFETY: valid case.
-        cstr(unsafe { sh().foam_time_name(self.ptr()) })
-    }
-
-    /// runTime.write(): writes the fields at write times.
-    pub fn write(&mut self) -> Result<()> {
-        // SAFETY: valid case.
-        let rc = unsafe { sh().foam_write(self.ptr()) };
-        flush();
-        check(rc)
-    }
-
-    /// Whether the start time's uniform/cfdemSolverVOF was read: the exact time, time step
-    /// and write schedule of the run that wrote it are restored, and phi is used as written.
-    pub fn restored(&self) -> bool {
-        // SAFETY: valid case.
-        unsafe { sh().foam_restored(self.ptr()) != 0 }
-    }
-
-    /// Print OpenFOAM's ExecutionTime line.
-    pub fn print_execution_time(&mut self) -> Result<()> {
-        // SAFETY: valid case.
-        let rc = unsafe { sh().foam_print_execution_time(self.ptr()) };
-        flush();
-        check(rc)
-    }
-
-    /// pimple.loop(): whether another outer corrector is due.
-    pub fn pimple_loop(&mut self) -> Result<bool> {
-        let mut r = 0;
-        // SAFETY: valid case.
-        let rc = unsafe { sh().foam_pimple_loop(self.ptr(), &mut r) };
-        flush();
-        check(rc)?;
-        Ok(r != 0)
-    }
-
-    /// alpha2 = 1 - alpha1, mixture.correct(), rho and eps_f*rho.
-    pub fn mixture_correct(&mut self) -> Result<()> {
-        // SAFETY: valid case.
-        check(unsafe { sh().foam_mixture_correct(self.ptr()) })
-    }
-
-    /// interFoam's UEqn and pEqn loop with porosity, then turbulence->correct().
-    pub fn momentum_pressure(&mut self) -> Result<()> {
-        // SAFETY: valid case.
-        let rc = unsafe { sh().foam_momentum_pressure(self.ptr()) };
-        flush();
-        check(rc)
     }
 }
