@@ -31,10 +31,25 @@ fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
-/// The upstream dam break to 0.1 s (writes at 0.05 and 0.1, writePrecision 17); a copy
-/// killed while writing 0.1 (simulated: 0.1 with the in-progress marker and alpha.water cut
-/// in half) restarts from 0.05 with a message and writes 0.1 byte for byte as the
-/// uninterrupted run did.
+/// The fields a pure-VOF restart must write byte for byte as the uninterrupted run did.
+const VOF_FIELDS: [&str; 6] = ["alpha.water", "U", "p_rgh", "p", "phi", "alphaPhi0.water"];
+
+fn assert_same_fields(full: &Path, restarted: &Path, time: &str, what: &str) {
+    for f in VOF_FIELDS {
+        assert!(
+            read(&full.join(time).join(f)) == read(&restarted.join(time).join(f)),
+            "{what}: {time}/{f} differs from the uninterrupted run"
+        );
+    }
+}
+
+/// The upstream dam break to 0.55 s (writes every 0.05 s, writePrecision 17).
+/// - A copy killed while writing 0.1 (simulated: 0.1 with the in-progress marker and
+///   alpha.water cut in half) restarts from 0.05 with a message and writes 0.1 byte for byte
+///   as the uninterrupted run did.
+/// - A copy restarted from 0.5 writes 0.55 byte for byte. Before the fix of the shim's alpha10
+///   (foam-lib/alphaEqn.C) this restart left the run at the second step after 0.5 s (one face
+///   of the atmosphere patch, 2.5e-20 in alpha.water) and every field of 0.55 differed.
 #[test]
 fn pure_vof_restart_passes_over_an_incomplete_time_and_is_bit_for_bit() {
     let tmp = tempfile::tempdir().unwrap();
@@ -42,18 +57,25 @@ fn pure_vof_restart_passes_over_an_incomplete_time_and_is_bit_for_bit() {
     upstream_dam_break(&full);
     let control = full.join("system/controlDict");
     set_application(&full, "cfdemSolverVOF");
-    set_entry(&control, "endTime", "0.1");
+    set_entry(&control, "endTime", "0.55");
     set_entry(&control, "writePrecision", "17");
     set_entry(&control, "startFrom", "latestTime");
     run_solver(&full);
-    assert!(full.join("0.1/uniform/cfdemSolverVOF").is_file());
+    assert!(full.join("0.55/uniform/cfdemSolverVOF").is_file());
     assert!(!full
         .join("0.1")
         .join(cfdem_vof::restart::WRITING_MARKER)
         .exists());
 
+    // killed while writing 0.1; run to 0.1 (endTime does not change the time steps before it)
     let killed = tmp.path().join("killed");
     copy_dir(&full, &killed);
+    for t in [
+        "0.15", "0.2", "0.25", "0.3", "0.35", "0.4", "0.45", "0.5", "0.55",
+    ] {
+        std::fs::remove_dir_all(killed.join(t)).unwrap();
+    }
+    set_entry(&killed.join("system/controlDict"), "endTime", "0.1");
     let alpha = killed.join("0.1/alpha.water");
     let text = read(&alpha);
     std::fs::write(&alpha, &text[..text.len() / 2]).unwrap();
@@ -71,12 +93,15 @@ fn pure_vof_restart_passes_over_an_incomplete_time_and_is_bit_for_bit() {
     assert!(log.contains("Restart: phi read as written"), "{log}");
     assert!(killed.join("0.1.incomplete/alpha.water").is_file());
     assert_eq!(read(&killed.join("0.05/alpha.water")), before_005);
-    for f in ["alpha.water", "U", "p_rgh", "phi", "alphaPhi0.water"] {
-        assert!(
-            read(&full.join("0.1").join(f)) == read(&killed.join("0.1").join(f)),
-            "0.1/{f} differs from the uninterrupted run"
-        );
-    }
+    assert_same_fields(&full, &killed, "0.1", "restarted from 0.05");
+
+    // restarted from 0.5
+    let later = tmp.path().join("from0.5");
+    copy_dir(&full, &later);
+    std::fs::remove_dir_all(later.join("0.55")).unwrap();
+    let log = run_solver(&later);
+    assert!(log.contains("Restart: time 0.5"), "{log}");
+    assert_same_fields(&full, &later, "0.55", "restarted from 0.5");
 }
 
 /// The rows of the elevation file of the run started at `start`, and the column of
