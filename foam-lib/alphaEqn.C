@@ -139,6 +139,12 @@ int foam_mixture_correct(FoamCase* c)
             c->laminarTransport->correct();
             *c->rhoPhi == c->rho0*(*c->phi);
         }
+        // The coupling sets eps_f's internal field only (foam_voidfraction): evaluate its
+        // boundary conditions (zeroGradient, ...) for the momentum and pressure equations,
+        // as CFDEM's void fraction models do. Left alone, the patch values stayed those of
+        // the start of the run, and a restart (which evaluates them from the field read)
+        // left the coupled run in the first step (docs/reliability.md).
+        c->voidfraction->correctBoundaryConditions();
         *c->rhoEps == (*c->voidfraction)*(*c->rho);
     });
 }

@@ -116,9 +116,12 @@ fn elevation(cfd: &Path, start: &str) -> (Vec<Vec<f64>>, usize) {
 
 /// tests/cases/pouringSmall to 0.3 s (pouring ends at 0.2 s) written every 0.1 s, restarted
 /// from 0.1 (while pouring) and from 0.2: the run script's create_box becomes read_restart,
-/// the particle count matches the uninterrupted run at every step, and after the pouring the
-/// level matches to 1e-6 m (grains inserted after a restart are placed by a re-seeded random
-/// generator: a few um while pouring).
+/// the particle count matches the uninterrupted run at every step. Restarted after the
+/// pouring, the run is the uninterrupted one bit for bit: the level of every step is equal
+/// and the fields of 0.3 are byte for byte (before eps_f's boundary conditions were evaluated
+/// in the shim, the first step after the restart differed: 1.9e-9 m here). Restarted while
+/// pouring, the grains inserted after the restart are placed by a re-seeded random generator
+/// (4.6 um measured; bound 2e-5 m).
 #[test]
 fn coupled_restart_continues_the_particles() {
     let _guard = serial();
@@ -133,7 +136,7 @@ fn coupled_restart_continues_the_particles() {
     assert!(cfd.join("0.1/liggghts.restart").is_file());
     assert!(cfd.join("0.1/uniform/couplingParticles").is_file());
     let (reference, count) = elevation(&cfd, "0");
-    for (start, level_tol) in [("0.1", 2e-5), ("0.2", 1e-6)] {
+    for (start, level_tol) in [("0.1", 2e-5), ("0.2", 0.0)] {
         let dir = tmp.path().join(format!("restart{start}"));
         copy_dir(&cfd, &dir);
         for t in ["0.2", "0.3"].iter().filter(|t| **t > start) {
@@ -155,8 +158,24 @@ fn coupled_restart_continues_the_particles() {
         }
         println!("restart from {start}: max |d level| {worst:e} m");
         assert!(
-            worst < level_tol,
+            worst <= level_tol,
             "restart from {start}: level off by {worst:e} m"
         );
+        if start == "0.2" {
+            for f in [
+                "alpha.water",
+                "U",
+                "p_rgh",
+                "phi",
+                "voidfraction",
+                "Ksl",
+                "Us",
+            ] {
+                assert!(
+                    read(&cfd.join("0.3").join(f)) == read(&dir.join("0.3").join(f)),
+                    "restart from 0.2: 0.3/{f} differs from the uninterrupted run"
+                );
+            }
+        }
     }
 }
