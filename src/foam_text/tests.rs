@@ -253,14 +253,14 @@ fn gravity_names_the_file_the_key_and_the_fix() {
                         dimensions [0 1 -2 0 0 0 0];\nvalue (0 $g0 0);\n",
     )
     .unwrap();
-    assert_eq!(gravity(dir.path()).unwrap(), [0.0, -9.81, 0.0]);
+    assert_eq!(gravity(&g).unwrap(), [0.0, -9.81, 0.0]);
     std::fs::write(&g, "value (0 down 0);\n").unwrap();
-    let e = gravity(dir.path()).unwrap_err().to_string();
+    let e = gravity(&g).unwrap_err().to_string();
     assert!(
         e.starts_with("constant/g: `value`:") && e.contains("( 0 down 0 )") && e.contains("fix:"),
         "{e}"
     );
     std::fs::remove_file(&g).unwrap();
-    let e = gravity(dir.path()).unwrap_err().to_string();
+    let e = gravity(&g).unwrap_err().to_string();
     assert!(e.contains("no such file") && e.contains("fix:"), "{e}");
 }
