@@ -1,8 +1,13 @@
 //! The reduced stability map (docs/stability.md): the corner variants of the shipped
-//! stability studies on their template (tutorials/studies/stability), 0.01 s each, run with
-//! `cfdemSolverVOF study`, and their classes in variants.csv. Each corner's class is the one
-//! the full map measured; the last corner is the explicit DEM drag at 10 tau_p run anyway
-//! (`preflightCheck warn`), which the run-time guard must stop (failed, not ran).
+//! stability studies on their templates, run with `cfdemSolverVOF study`, and their classes
+//! in study.csv. Each corner's class is the one the full map measured.
+//!
+//! - The settling grain (tutorials/studies/stability), 0.01 s each; the last corner is the
+//!   explicit DEM drag at 10 tau_p run anyway (`preflightCheck warn`), which the run-time
+//!   guard must stop (failed, not ran).
+//! - The dense pouring (tutorials/studies/stabilityPour), 0.04 s each: 216 grains entering
+//!   the water at 10 m/s across two cyclic pairs (ran), and at 2.6 DEM steps per contact
+//!   (refused; run anyway, the guard stops it at 0.033 s: failed).
 
 mod common;
 
@@ -213,8 +218,9 @@ fn corner_parameters() -> String {
         .join("\n")
 }
 
-#[test]
-fn corner_variants_of_the_stability_map() {
+/// Runs the study `parameters` (zipped `[[parameter]]` blocks) on `template` to `end_time`
+/// and returns the class of each variant, in variant order.
+fn classes(template: &str, parameters: &str, end_time: f64) -> Vec<String> {
     let tmp = tempfile::tempdir().unwrap();
     let spec = format!(
         r#"[study]
@@ -224,19 +230,18 @@ output = "{out}"
 combine = "product"
 run = ["cp 0/alpha.water.orig 0/alpha.water", "blockMesh", "setFields", "cfdemSolverVOF"]
 
-{corner_parameters}
+{parameters}
 [[parameter]]
 name = "endTime"
-values = [0.01]
+values = [{end_time:?}]
 set = ["system/controlDict/endTime"]
 
 [[metric]]
 name = "steps"
 kind = "steps"
 "#,
-        template = repo("tutorials/studies/stability").display(),
+        template = repo(template).display(),
         out = tmp.path().join("corners.run").display(),
-        corner_parameters = corner_parameters(),
     );
     let path = tmp.path().join("corners.toml");
     std::fs::write(&path, spec).unwrap();
@@ -253,15 +258,105 @@ kind = "steps"
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     let class = header.iter().position(|h| *h == "class").unwrap();
     let rows: Vec<&str> = lines.collect();
-    assert_eq!(rows.len(), CORNERS.len(), "{text}");
-    for (k, corner) in CORNERS.iter().enumerate() {
-        let name = format!("{k:03}");
-        let row = rows
-            .iter()
-            .find(|r| r.split(',').next() == Some(name.as_str()))
-            .unwrap_or_else(|| panic!("no row of variant {name}"));
-        let got = row.split(',').nth(class).unwrap_or("?");
+    (0..rows.len())
+        .map(|k| {
+            let name = format!("{k:03}");
+            let row = rows
+                .iter()
+                .find(|r| r.split(',').next() == Some(name.as_str()))
+                .unwrap_or_else(|| panic!("no row of variant {name}:\n{text}"));
+            row.split(',').nth(class).unwrap_or("?").to_string()
+        })
+        .collect()
+}
+
+#[test]
+fn corner_variants_of_the_stability_map() {
+    let got = classes("tutorials/studies/stability", &corner_parameters(), 0.01);
+    assert_eq!(got.len(), CORNERS.len(), "{got:?}");
+    for (corner, got) in CORNERS.iter().zip(&got) {
         println!("{}: {got}", corner.label);
-        assert_eq!(got, corner.class, "{}: {row}", corner.label);
+        assert_eq!(got, corner.class, "{}", corner.label);
+    }
+}
+
+/// The pouring corners: label, vz, couplingInterval, DEM step, sides (wall or cyclic),
+/// preflightCheck, the class.
+const POURING: &[(&str, f64, u32, f64, &str, &str, &str)] = &[
+    (
+        "10 m/s across cyclic faces",
+        -10.0,
+        50,
+        2e-5,
+        "cyclic",
+        "refuse",
+        "ran",
+    ),
+    (
+        "2.6 DEM steps per contact",
+        -1.0,
+        5,
+        2e-4,
+        "wall",
+        "refuse",
+        "refused",
+    ),
+    (
+        "2.6 DEM steps per contact run anyway",
+        -1.0,
+        5,
+        2e-4,
+        "wall",
+        "warn",
+        "failed",
+    ),
+];
+
+#[test]
+fn corner_variants_of_the_pouring_map() {
+    let list = |f: &dyn Fn(&(&str, f64, u32, f64, &str, &str, &str)) -> String| {
+        POURING.iter().map(f).collect::<Vec<_>>().join(", ")
+    };
+    let cyclic = |c: &(&str, f64, u32, f64, &str, &str, &str)| c.4 == "cyclic";
+    let pick = |yes: &str, no: &str| list(&|c| if cyclic(c) { yes.into() } else { no.into() });
+    let blocks: [(&str, &str, String); 9] = [
+        ("vz", "\"liggghts:vz\"", list(&|c| format!("{:?}", c.1))),
+        (
+            "couplingInterval",
+            "\"constant/couplingProperties/couplingInterval\", \"liggghts:couple_every\"",
+            list(&|c| c.2.to_string()),
+        ),
+        (
+            "demDt",
+            "\"liggghts:timestep\"",
+            list(&|c| format!("{:e}", c.3)),
+        ),
+        (
+            "sideType",
+            "\"system/blockMeshDict/sideType\"",
+            list(&|c| format!("\"{}\"", c.4)),
+        ),
+        ("side", "\"liggghts:side\"", pick("\"p\"", "\"f\"")),
+        ("ox", "\"liggghts:ox\"", pick("0.0", "0.5")),
+        ("xw0", "\"liggghts:xw0\"", pick("-1.0", "0.0")),
+        ("xw1", "\"liggghts:xw1\"", pick("1.04", "0.04")),
+        (
+            "preflightCheck",
+            "\"constant/couplingProperties/preflightCheck\"",
+            list(&|c| format!("\"{}\"", c.5)),
+        ),
+    ];
+    let parameters = blocks
+        .iter()
+        .map(|(name, set, values)| {
+            format!("[[parameter]]\nname = \"{name}\"\nvalues = [{values}]\nset = [{set}]\nzip = \"corner\"\n")
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let got = classes("tutorials/studies/stabilityPour", &parameters, 0.04);
+    assert_eq!(got.len(), POURING.len(), "{got:?}");
+    for (corner, got) in POURING.iter().zip(&got) {
+        println!("{}: {got}", corner.0);
+        assert_eq!(got, corner.6, "{}", corner.0);
     }
 }

@@ -351,6 +351,7 @@ impl Coupling {
             ));
         }
         c.map_porosity(case);
+        super::clipping::check_first_mapping(case, &c.props, &c.mapping, &c.topo.volumes)?;
         c.eps_old.copy_from_slice(&c.eps_new);
         if restarted {
             c.restore_particle_state(&start_dir)?;

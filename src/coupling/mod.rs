@@ -4,6 +4,7 @@
 pub mod auto;
 pub mod cfdem;
 pub mod cfdem_script;
+pub mod clipping;
 pub mod cycle;
 pub mod dem;
 pub mod dem_script;

@@ -35,6 +35,13 @@ pub const EXPLICIT_DRAG_WARN: f64 = 1.0;
 /// at 1.3 and 0.26 steps per contact (its speed passed the physical bound: 1.9 and 41 m/s),
 /// bounced above its release height at 0.51, and came to rest at 2.6 steps and above.
 pub const CONTACT_STEPS_REFUSE: f64 = 2.0;
+/// ... and below which it is refused in a scene of more than one grain, where grains meet
+/// each other and a grain can sit in several contacts at once (a stiffer, faster system than
+/// one grain on the floor). Measured (stabilityPourContact, stabilityPourContactLimit,
+/// docs/stability.md): 216 grains poured at 1 m/s into water failed at 2.6 steps per contact
+/// (a grain at 3.4 m/s, above its physical bound 2.9 m/s, 33 ms after the entry) and ran at
+/// 3.1, 3.6, 4.2, 4.7 and 5.2 steps.
+pub const CONTACT_STEPS_REFUSE_MANY: f64 = 3.0;
 /// DEM steps per Hertz contact below which the rebound error exceeds 0.5 % (settling3,
 /// docs/tradeoffs.md "DEM step": 42 steps -0.45 %, 17 steps -1.14 %, 3.4 steps -1.21 %,
 /// all of them ran).
@@ -46,6 +53,14 @@ pub const CONTACT_STEPS_WARN: f64 = 40.0;
 /// stabilitySRLimit (docs/stability.md): at SR 0.5, run anyway, centre kept 17 % of the
 /// grain's volume on the mesh, divided and kernel pushed alpha to 1.0004 and 1.0008.
 pub const SR_WARN: f64 = 3.0;
+/// SR below which `voidFractionModel centre` is refused for moving grains (more than one) in
+/// a closed box: a cell collecting grain centres beyond 1 - alphaMin is clipped, the volume
+/// the clip drops changes as the grains move, which a closed incompressible box cannot
+/// follow (src/coupling/clipping.rs). Measured (stabilityPourSR, docs/stability.md): 216
+/// grains poured into a closed tank failed with centre at SR 2, 1.67, 1.25 and 1 (alpha up
+/// to 1.011, clipping from 0.03 s on) and ran at SR 2.5, 3.3 and 5; the porous sphere
+/// (a = 4) ran at every SR from 0.5 to 5.
+pub const CENTRE_CLOSED_SR: f64 = 2.5;
 
 /// One grain type of the DEM script.
 #[derive(Debug, Clone, PartialEq)]
@@ -85,6 +100,8 @@ pub struct DemScene {
     pub count: usize,
     /// The grains start as a packing: `read_data` or `create_atoms` on a lattice region.
     pub packed: bool,
+    /// The grains move: the script integrates them (`fix ... nve...`).
+    pub moving: bool,
 }
 
 /// The count given to a lattice `create_atoms` (its number is LIGGGHTS' to compute).
@@ -165,6 +182,7 @@ pub fn scene_of(commands: &[Command], shown: &str, data_dir: &Path) -> Result<De
                     }
                 }
                 "couple/cfd/force/implicit" => scene.implicit_drag = true,
+                style if style.starts_with("nve") => scene.moving = true,
                 style if style.starts_with("insert/") => {
                     scene.count += c.number_after("nparticles").map_or(MANY, |n| n as usize);
                     if c.after("vel") != Some("constant") {
@@ -359,6 +377,8 @@ pub struct Scene {
     pub height: f64,
     /// Smallest and largest cell size V^(1/3).
     pub h: (f64, f64),
+    /// No patch imposes the pressure (a closed box).
+    pub closed: bool,
 }
 
 /// Reads the scene of `case`.
@@ -421,7 +441,9 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
             (lo.min(x), hi.max(x))
         });
+    let closed = !super::clipping::open(case)?;
     Ok(Scene {
+        closed,
         dem,
         phases,
         delta_t: case.time()?.delta_t,
@@ -532,6 +554,17 @@ pub fn assess(
                 }
                 _ => None,
             };
+            let (contact_refuse, contact_measured) = if scene.dem.count > 1 {
+                (
+                    CONTACT_STEPS_REFUSE_MANY,
+                    "more than one grain: stabilityPourContactLimit: 216 grains poured into water failed at 2.6 steps, ran at 3.1 and above",
+                )
+            } else {
+                (
+                    CONTACT_STEPS_REFUSE,
+                    "stabilityContact: 1.3 steps failed, 0.51 bounced above the release height, 2.6 came to rest",
+                )
+            };
             let mut verdicts = Vec::new();
             let ratio = scene.delta_t / tau;
             let check = |name, file: &str, key, verdict| Check {
@@ -584,6 +617,19 @@ pub fn assess(
                             sr.0
                         ),
                     )
+                } else if scene.closed
+                    && scene.dem.moving
+                    && scene.dem.count > 1
+                    && props.void_fraction_name == "centre"
+                    && sr.0 < CENTRE_CLOSED_SR * (1.0 - 1e-9)
+                {
+                    Verdict::Refuse(
+                        format!(
+                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres are clipped at alphaMin, the clipped volume changes as the grains move, which the closed box cannot follow, and alpha leaves [0, 1] (stabilityPourSR: failed at SR 2, 1.67, 1.25, 1; ran at 2.5 and above)",
+                            sr.0
+                        ),
+                        "use `voidFractionModel porousSphere;` with `porousSphereProps { a 4; }` (stabilityPourSR: ran at every SR from 0.5 to 5), or cells of SR 2.5 or more".to_string(),
+                    )
                 } else if sr.0 < SR_WARN * (1.0 - 1e-9) && !matches!(props.void_fraction_name.as_str(), "porousSphere" | "bigParticle") {
                     Verdict::Warn(format!(
                         "SR {:.2} < {SR_WARN}: the settling velocity is off by more than 0.5 % (srSweep: +2.6 % at SR 4 in oil, +46 % at SR 1; the porous sphere a = 4 brings SR 1 to 0.5 %)",
@@ -598,13 +644,13 @@ pub fn assess(
                 &scene.script,
                 "timestep",
                 match contact_steps {
-                    Some(n) if n < CONTACT_STEPS_REFUSE => Verdict::Refuse(
+                    Some(n) if n < contact_refuse => Verdict::Refuse(
                         format!(
-                            "{n:.2} DEM steps per Hertz contact (< {CONTACT_STEPS_REFUSE}): the contact is not resolved (stabilityContact: 1.3 steps failed, 0.51 bounced above the release height, 2.6 came to rest)"
+                            "{n:.2} DEM steps per Hertz contact (< {contact_refuse}): the contact is not resolved ({contact_measured})"
                         ),
                         format!(
                             "set `timestep` below {:.3e} s (couplingInterval up by the same factor), for 0.5 % rebounds below {:.3e} s",
-                            scene.dem.timestep.unwrap_or(0.0) * n / CONTACT_STEPS_REFUSE,
+                            scene.dem.timestep.unwrap_or(0.0) * n / contact_refuse,
                             scene.dem.timestep.unwrap_or(0.0) * n / CONTACT_STEPS_WARN
                         ),
                     ),

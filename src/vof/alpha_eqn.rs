@@ -439,6 +439,14 @@ impl AlphaEqn {
             for (i, p) in mesh.patches.iter().enumerate() {
                 case.alpha1_value_coeffs(i, &mut self.vic[i], &mut self.vbc[i])?;
                 for (j, f) in p.faces().enumerate() {
+                    if couples(p) {
+                        // a coupled patch's upwind weights (w, 1 - w) of this step's flux:
+                        // OpenFOAM's phi, which weighed them, lacks the flux correction, and
+                        // a face whose flux the correction reverses would be taken downwind
+                        // (alpha below 0 next to cyclic faces: stabilityPourCyclic)
+                        let w = pos0(self.phi[f]);
+                        (self.vic[i][j], self.vbc[i][j]) = (w, 1.0 - w);
+                    }
                     self.internal_coeffs[f] = self.phi[f] * self.vic[i][j];
                     self.boundary_coeffs[f] = -self.phi[f] * self.vbc[i][j];
                 }
