@@ -280,9 +280,19 @@ fn corner_variants_of_the_stability_map() {
     }
 }
 
-/// The pouring corners: label, vz, couplingInterval, DEM step, sides (wall or cyclic),
+/// A pouring corner: label, vz, couplingInterval, DEM step, sides (wall or cyclic),
 /// preflightCheck, the class.
-const POURING: &[(&str, f64, u32, f64, &str, &str, &str)] = &[
+type PouringCorner = (
+    &'static str,
+    f64,
+    u32,
+    f64,
+    &'static str,
+    &'static str,
+    &'static str,
+);
+
+const POURING: &[PouringCorner] = &[
     (
         "10 m/s across cyclic faces",
         -10.0,
@@ -314,10 +324,9 @@ const POURING: &[(&str, f64, u32, f64, &str, &str, &str)] = &[
 
 #[test]
 fn corner_variants_of_the_pouring_map() {
-    let list = |f: &dyn Fn(&(&str, f64, u32, f64, &str, &str, &str)) -> String| {
-        POURING.iter().map(f).collect::<Vec<_>>().join(", ")
-    };
-    let cyclic = |c: &(&str, f64, u32, f64, &str, &str, &str)| c.4 == "cyclic";
+    let list =
+        |f: &dyn Fn(&PouringCorner) -> String| POURING.iter().map(f).collect::<Vec<_>>().join(", ");
+    let cyclic = |c: &PouringCorner| c.4 == "cyclic";
     let pick = |yes: &str, no: &str| list(&|c| if cyclic(c) { yes.into() } else { no.into() });
     let blocks: [(&str, &str, String); 9] = [
         ("vz", "\"liggghts:vz\"", list(&|c| format!("{:?}", c.1))),

@@ -7,10 +7,10 @@
 //! gives back. A box with an open patch lets that volume in or out; a closed box (no patch
 //! imposes the pressure) is incompressible and rigid, so no flux can follow it, the VOF flux
 //! cannot be made consistent with the change of eps_f (src/vof/flux_correction.rs), and alpha
-//! leaves [0, 1]. Measured (stabilityPourAlphaMin): 216 grains poured onto an fcc bed (eps_f
-//! 0.20 ... 0.27 with the centre and divided models) in a closed tank failed in 6 of the 7
-//! variants whose first mapping clipped cells (alpha up to 1.0148), and ran in the 3 that
-//! clipped none.
+//! leaves [0, 1]. Measured (stabilityPourAlphaMinLimit, docs/stability.md): 216 grains
+//! poured onto an fcc bed (eps_f 0.20 ... 0.27 with the centre and divided models) in a
+//! closed tank failed in 6 of the 7 variants whose first mapping clipped cells (alpha up to
+//! 1.0148), and ran in the 3 that clipped none.
 
 use super::properties::{CouplingProperties, MomCouple, FILE};
 use super::void_fraction::Mapping;
@@ -58,13 +58,15 @@ pub fn refusal(clip: Clipping, alpha_min: f64, model: &str, open: bool) -> Optio
             "refused by the preflight check: the grains' first mapping clips {} cells at alphaMin \
              {alpha_min} (their eps_f down to {:.3}) in a closed box (no patch imposes the \
              pressure): the volume the clip drops changes as the grains move, a closed \
-             incompressible box cannot follow, and alpha leaves [0, 1] (stabilityPourAlphaMin: \
-             6 of 7 such variants failed, alpha up to 1.015)",
+             incompressible box cannot follow, and alpha leaves [0, 1] \
+             (stabilityPourAlphaMinLimit: 6 of the 7 variants that clipped failed, alpha up to \
+             1.015)",
             clip.cells, clip.eps_min
         ),
         format!(
             "set alphaMin below {:.3} (the packing's smallest eps_f; stabilityPourAlphaMin ran \
-             with alphaMin 0.1 at eps_f 0.196 and 0.2 at 0.269), or pack the grains less densely",
+             with alphaMin 0.1 on a bed mapped down to eps_f 0.196 (centre) and 0.2 on 0.229 \
+             (divided)), or pack the grains less densely",
             clip.eps_min
         ),
     ))

@@ -56,7 +56,7 @@ pub const SR_WARN: f64 = 3.0;
 /// SR below which `voidFractionModel centre` is refused for moving grains (more than one) in
 /// a closed box: a cell collecting grain centres beyond 1 - alphaMin is clipped, the volume
 /// the clip drops changes as the grains move, which a closed incompressible box cannot
-/// follow (src/coupling/clipping.rs). Measured (stabilityPourSR, docs/stability.md): 216
+/// follow (src/coupling/clipping.rs). Measured (stabilityPourSRLimit, docs/stability.md): 216
 /// grains poured into a closed tank failed with centre at SR 2, 1.67, 1.25 and 1 (alpha up
 /// to 1.011, clipping from 0.03 s on) and ran at SR 2.5, 3.3 and 5; the porous sphere
 /// (a = 4) ran at every SR from 0.5 to 5.
@@ -625,7 +625,7 @@ pub fn assess(
                 {
                     Verdict::Refuse(
                         format!(
-                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres are clipped at alphaMin, the clipped volume changes as the grains move, which the closed box cannot follow, and alpha leaves [0, 1] (stabilityPourSR: failed at SR 2, 1.67, 1.25, 1; ran at 2.5 and above)",
+                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres are clipped at alphaMin, the clipped volume changes as the grains move, which the closed box cannot follow, and alpha leaves [0, 1] (stabilityPourSRLimit: 216 grains poured into a closed tank failed at SR 2, 1.67, 1.25 and 1, ran at 2.5)",
                             sr.0
                         ),
                         "use `voidFractionModel porousSphere;` with `porousSphereProps { a 4; }` (stabilityPourSR: ran at every SR from 0.5 to 5), or cells of SR 2.5 or more".to_string(),
