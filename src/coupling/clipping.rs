@@ -74,7 +74,7 @@ pub fn refusal(clip: Clipping, alpha_min: f64, model: &str, open: bool) -> Optio
 
 /// The check of a run's first mapping (called once the initial particles are mapped): a
 /// refusal stops the run, or with `preflightCheck warn` is printed. One-way runs (the fluid
-/// sees no eps_f) are not checked.
+/// sees no eps_f) and grains that never move are not checked.
 pub fn check_first_mapping(
     case: &mut Case,
     props: &CouplingProperties,
@@ -85,6 +85,11 @@ pub fn check_first_mapping(
         return Ok(());
     }
     let clip = clipping(mapping, volumes, props.alpha_min);
+    // grains that never move (no `fix nve...`: a fixed packing) keep what the clip drops
+    // constant: nothing for the box to follow (staticPacking's centre variant clips)
+    if clip.cells == 0 || !super::preflight::scene(case, props)?.dem.moving {
+        return Ok(());
+    }
     match refusal(
         clip,
         props.alpha_min,
