@@ -150,6 +150,32 @@ fn a_grain_larger_than_its_cell_is_refused_with_the_centre_model() {
     assert!(text.contains("porousSphere"), "names the fix: {text}");
 }
 
+/// The centre model below SR 2.5 for moving grains in a closed box (the pouring template with
+/// grains of 5 mm on cells of 10 mm: SR 2) is refused, naming the porous sphere; the template
+/// itself (SR 2.5) is not (`no_shipped_tutorial_is_refused`).
+#[test]
+fn centre_below_sr_2_5_in_a_closed_box_is_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("pour");
+    copy_dir(&repo("tutorials/studies/stabilityPour"), &dir);
+    edit(
+        &dir,
+        "DEM/in.liggghts_run",
+        "variable        dp equal 0.004",
+        "variable        dp equal 0.005",
+    );
+    let cfd = dir.join("CFD");
+    run_ok(&cfd, "blockMesh", &[]);
+    std::fs::copy(cfd.join("0/alpha.water.orig"), cfd.join("0/alpha.water")).unwrap();
+    let out = run_in(&cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&out.stdout);
+    println!("{text}");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(text.contains("REFUSED (mapping): SR 2.00 < 2.5"), "{text}");
+    assert!(text.contains("closed box"), "{text}");
+    assert!(text.contains("porousSphere"), "names the fix: {text}");
+}
+
 /// Every shipped coupled case: copied, meshed, checked; none refused.
 #[test]
 fn no_shipped_tutorial_is_refused() {
@@ -167,6 +193,8 @@ fn no_shipped_tutorial_is_refused() {
         "studies/settlingSR",
         "studies/couette",
         "studies/staticPacking",
+        "studies/stability",
+        "studies/stabilityPour",
     ];
     let tmp = tempfile::tempdir().unwrap();
     for name in cases {
