@@ -15,6 +15,7 @@
 use super::properties::{CouplingProperties, MomCouple, FILE};
 use super::void_fraction::Mapping;
 use crate::error::{Error, Result};
+use crate::foam::parallel::Op;
 use crate::foam::Case;
 
 /// The first mapping's clipped cells and their smallest unclipped eps_f.
@@ -84,7 +85,11 @@ pub fn check_first_mapping(
     if props.mom_couple == MomCouple::Off {
         return Ok(());
     }
-    let clip = clipping(mapping, volumes, props.alpha_min);
+    // the whole mesh's in a parallel run (every rank makes the same verdict)
+    let comms = case.mesh().comms;
+    let mut clip = clipping(mapping, volumes, props.alpha_min);
+    clip.cells = comms.reduced(clip.cells as f64, Op::Sum)? as usize;
+    clip.eps_min = comms.reduced(clip.eps_min, Op::Min)?;
     // grains that never move (no `fix nve...`: a fixed packing) keep what the clip drops
     // constant: nothing for the box to follow (staticPacking's centre variant clips)
     if clip.cells == 0 || !super::preflight::scene(case, props)?.dem.moving {
@@ -108,14 +113,14 @@ pub fn check_first_mapping(
     }
 }
 
-/// Whether some patch of `case` imposes p_rgh (the box is open).
+/// Whether some patch of `case` imposes p_rgh (the box is open), on any rank.
 pub fn open(case: &mut Case) -> Result<bool> {
+    let mut open = false;
     for p in 0..case.mesh().patches.len() {
-        if case.p_rgh_patch(p)?.fixes_value {
-            return Ok(true);
-        }
+        open |= case.p_rgh_patch(p)?.fixes_value;
     }
-    Ok(false)
+    let comms = case.mesh().comms;
+    Ok(comms.reduced(f64::from(u8::from(open)), Op::Max)? > 0.0)
 }
 
 #[cfg(test)]

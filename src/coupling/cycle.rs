@@ -16,7 +16,7 @@ use super::health::ParticleHealth;
 use super::locate::{locate_particles, MeshWalk, WalkLocator};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
-use super::timers::{Phase, Timers};
+use super::timers::{Phase, Spent, Stamp, Timers};
 use super::track::{ParticleTrack, TrackRows, TrackSelection};
 use super::void_fraction::{self, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace};
 use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
@@ -103,8 +103,8 @@ pub struct Coupling {
     /// The mesh graph of the smoothing model (empty with `smoothingModel off`).
     diffusion: DiffusionMesh,
     smoothing_work: Vec<f64>,
-    /// Wall time of the smoothing in this step's coupling.
-    smoothing_time: std::time::Duration,
+    /// Wall and CPU time of the smoothing in this step's coupling.
+    smoothing_time: Spent,
 }
 
 /// Fill the fluid's momentum exchange fields from the particles' drag. Implicit:
@@ -180,11 +180,12 @@ impl Coupling {
     ) -> Result<Coupling> {
         let track = ParticleTrack::new(TrackSelection::read(case)?);
         let case_dir = PathBuf::from(case.path());
-        let script = case_dir.join(&props.liggghts_script);
+        let script = super::exchange::case_root(case).join(&props.liggghts_script);
         let info = check_script(&script)?;
-        check_conventions(&script)?;
+        check_conventions(&script, crate::foam::parallel::n_ranks() as usize)?;
         let start_dir = case_dir.join(start_time);
-        let restart = start_dir.join(RESTART_FILE);
+        let restart =
+            super::exchange::master_dir(case).join(format!("{start_time}/{RESTART_FILE}"));
         let run_script = if restart.is_file() {
             let out = case_dir.join("log.liggghts.restart.in");
             let changed = restart_script(&script, &restart, &out)?;
@@ -243,6 +244,7 @@ impl Coupling {
         for line in super::auto::choose(&scene, &mut props, is_3d(case.mesh())) {
             println!("{line}");
         }
+        super::exchange::refuse_unsupported(&props)?;
         let report = super::preflight::assess(&scene, &mut props, &topo, &FoamLocator(case));
         print!("{}", report.text());
         if let Some(e) = report.refusal() {
@@ -330,13 +332,13 @@ impl Coupling {
             vtk_index: None,
             diffusion,
             smoothing_work: Vec::new(),
-            smoothing_time: std::time::Duration::ZERO,
+            smoothing_time: Spent::default(),
         };
         // Initial particles: sound, and all inside the mesh.
         c.dem.particles(&mut c.particles)?;
         super::dem::check_particles(&c.particles, &script)?;
         c.locate(case)?;
-        if let Some(i) = c.located.iter().position(|p| p.cell.is_none()) {
+        if let Some(i) = super::exchange::first_unlocated(&mut c.located, &c.particles.id)? {
             return Err(Error::input(
                 &script.display().to_string(),
                 "create_atoms / insertion",
@@ -357,7 +359,7 @@ impl Coupling {
             c.restore_particle_state(&start_dir)?;
         }
         if c.props.mom_couple != MomCouple::Off {
-            case.voidfraction_mut().copy_from_slice(&c.eps_new);
+            case.set_voidfraction(&c.eps_new)?;
             case.mixture_correct()?;
         }
         case.enable_coupling()?;
@@ -497,7 +499,7 @@ impl Coupling {
         }
         if self.props.mom_couple != MomCouple::Off {
             self.eps_new.copy_from_slice(&self.eps_mapped);
-            let t = std::time::Instant::now();
+            let t = Stamp::now();
             let report = smoothen_void_fraction(
                 self.props.smoothing.as_mut(),
                 &self.diffusion,
@@ -529,7 +531,7 @@ impl Coupling {
             let dem = &mut self.dem;
             timers.time(Phase::Liggghts, || dem.run(n_dem))?;
         }
-        self.smoothing_time = std::time::Duration::ZERO;
+        self.smoothing_time = Spent::default();
         timers.time(Phase::Coupling, || self.couple(case))?;
         timers.rebook(Phase::Coupling, Phase::Smoothing, self.smoothing_time);
         Ok(())
@@ -537,11 +539,7 @@ impl Coupling {
 
     fn couple(&mut self, case: &mut Case) -> Result<()> {
         self.dem.particles(&mut self.particles)?;
-        let u_max = case
-            .u()
-            .iter()
-            .map(|u| (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt())
-            .fold(0.0, f64::max);
+        let u_max = super::exchange::max_speed(case)?;
         let dropped = self.health.check(
             &self.particles.id,
             &self.particles.x,
@@ -562,13 +560,7 @@ impl Coupling {
             );
         }
         self.locate(case)?;
-        let lost: Vec<i32> = self
-            .located
-            .iter()
-            .zip(&self.particles.id)
-            .filter(|(p, _)| p.cell.is_none())
-            .map(|(_, id)| *id)
-            .collect();
+        let lost = super::exchange::settle_owners(&mut self.located, &self.particles.id)?;
         if !lost.is_empty() && self.props.lost_particles == LostParticles::Stop {
             return Err(Error::input(
                 FILE,
@@ -681,6 +673,8 @@ impl Coupling {
             }
             self.limited_total += limited;
         }
+        let (forces, fluid) = (&mut self.forces, &mut self.particle_fluid);
+        super::exchange::sum_forces(forces, fluid, &mut self.total_force)?;
 
         if let Some((i, f)) = self
             .total_force
@@ -709,7 +703,7 @@ impl Coupling {
             );
         }
         if let Some(cf) = case.coupling_fields_mut() {
-            let t = std::time::Instant::now();
+            let t = Stamp::now();
             let report = smoothen_exchange(
                 self.props.smoothing.as_mut(),
                 &self.diffusion,
@@ -742,7 +736,7 @@ impl Coupling {
             }
         }
         if self.props.mom_couple != MomCouple::Off {
-            case.voidfraction_mut().copy_from_slice(&self.eps_new);
+            case.set_voidfraction(&self.eps_new)?;
         }
         Ok(())
     }
@@ -858,7 +852,7 @@ pub fn topology(mesh: &Mesh) -> MeshTopology {
     .with_boxes(boxes)
 }
 
-/// The mesh's extent along `g` (the largest minus the smallest face-centre height).
+/// The mesh's extent along `g` (the largest minus the smallest face-centre height, all ranks).
 pub fn extent_along(mesh: &crate::foam::Mesh, g: [f64; 3]) -> f64 {
     let (lo, hi) = mesh
         .face_centres
@@ -867,6 +861,12 @@ pub fn extent_along(mesh: &crate::foam::Mesh, g: [f64; 3]) -> f64 {
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
             (lo.min(h), hi.max(h))
         });
+    // over all ranks' subdomains (collective in a parallel run)
+    use crate::foam::parallel::Op;
+    let (lo, hi) = (
+        mesh.comms.reduced(lo, Op::Min).unwrap_or(lo),
+        mesh.comms.reduced(hi, Op::Max).unwrap_or(hi),
+    );
     let mag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
     if mag > 0.0 && hi > lo {
         (hi - lo) / mag

@@ -8,6 +8,7 @@ pub mod clipping;
 pub mod cycle;
 pub mod dem;
 pub mod dem_script;
+pub mod exchange;
 pub mod fluid_velocity;
 pub mod forces;
 pub mod health;

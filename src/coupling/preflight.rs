@@ -12,7 +12,7 @@
 //! set`.
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::dem_script::{self, Command};
 use super::forces::{FluidAtParticle, ParticleState};
@@ -383,7 +383,7 @@ pub struct Scene {
 
 /// Reads the scene of `case`.
 pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
-    let dir = PathBuf::from(case.path());
+    let dir = super::exchange::case_root(case);
     let script = dir.join(&props.liggghts_script);
     // LIGGGHTS runs in the case directory: read_data paths are relative to it
     let dem = dem_scene(&script, &props.liggghts_script.display().to_string(), &dir)?;
@@ -441,6 +441,12 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         .fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
             (lo.min(x), hi.max(x))
         });
+    // the whole mesh's in a parallel run (every rank makes the same verdicts)
+    use crate::foam::parallel::Op;
+    let h = (
+        mesh.comms.reduced(h.0, Op::Min)?,
+        mesh.comms.reduced(h.1, Op::Max)?,
+    );
     let closed = !super::clipping::open(case)?;
     Ok(Scene {
         closed,

@@ -717,8 +717,8 @@ impl Case {
         DictFile::at(&self.file(rel_path)).keys(dict_path)
     }
 
-    fn file(&self, rel_path: &str) -> std::path::PathBuf {
-        std::path::Path::new(&self.path()).join(rel_path)
+    pub fn file(&self, rel_path: &str) -> std::path::PathBuf {
+        parallel::case_file(&self.path(), rel_path)
     }
 
     /// phi on all faces (internal faces, then each patch's faces at their global index).
