@@ -141,13 +141,20 @@ fn a_grain_larger_than_its_cell_is_refused_with_the_centre_model() {
             "set             atom 1 diameter 0.0067 density 1500",
         )],
     );
-    let out = run_in(&cfd, &solver(), &["check"]);
-    let text = String::from_utf8_lossy(&out.stdout);
+    let text = check_refused(&cfd, "REFUSED (mapping)");
+    assert!(text.contains("voidFractionModel"), "{text}");
+}
+
+/// `cfdemSolverVOF check` on `cfd`: exit status 2, the report holds `refusal` and names the
+/// porous sphere as the fix; the report.
+fn check_refused(cfd: &std::path::Path, refusal: &str) -> String {
+    let out = run_in(cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
     println!("{text}");
     assert_eq!(out.status.code(), Some(2));
-    assert!(text.contains("REFUSED (mapping)"), "{text}");
-    assert!(text.contains("voidFractionModel"), "{text}");
+    assert!(text.contains(refusal), "{text}");
     assert!(text.contains("porousSphere"), "names the fix: {text}");
+    text
 }
 
 /// The centre model below SR 2.5 for moving grains in a closed box (the pouring template with
@@ -167,13 +174,8 @@ fn centre_below_sr_2_5_in_a_closed_box_is_refused() {
     let cfd = dir.join("CFD");
     run_ok(&cfd, "blockMesh", &[]);
     std::fs::copy(cfd.join("0/alpha.water.orig"), cfd.join("0/alpha.water")).unwrap();
-    let out = run_in(&cfd, &solver(), &["check"]);
-    let text = String::from_utf8_lossy(&out.stdout);
-    println!("{text}");
-    assert_eq!(out.status.code(), Some(2));
-    assert!(text.contains("REFUSED (mapping): SR 2.00 < 2.5"), "{text}");
+    let text = check_refused(&cfd, "REFUSED (mapping): SR 2.00 < 2.5");
     assert!(text.contains("closed box"), "{text}");
-    assert!(text.contains("porousSphere"), "names the fix: {text}");
 }
 
 /// Every shipped coupled case: copied, meshed, checked; none refused.
