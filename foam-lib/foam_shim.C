@@ -24,6 +24,8 @@
 #include "cyclicFvPatch.H"
 #include "processorFvPatch.H"
 
+#include <algorithm>
+
 using namespace Foam;
 
 std::string foamShimLastError;
@@ -290,6 +292,60 @@ int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p)
             grad_p[3*i] = gradp[i].x();
             grad_p[3*i + 1] = gradp[i].y();
             grad_p[3*i + 2] = gradp[i].z();
+        }
+    });
+}
+
+int foam_cell_force_densities(FoamCase* c, double* div_tau, double* surface_tension)
+{
+    return guarded([&]()
+    {
+        const fvMesh& mesh = *c->mesh;
+        const volVectorField& U = *c->U;
+        const auto copy = [](const volVectorField& f, double* out)
+        {
+            forAll(f, i)
+            {
+                out[3*i] = f[i].x();
+                out[3*i + 1] = f[i].y();
+                out[3*i + 2] = f[i].z();
+            }
+        };
+        if (div_tau)
+        {
+            // Explicit Gauss sums (no fvSchemes entry but snGrad and grad needed):
+            // laplacian(mu, U) = sum_f mu_f |Sf| snGrad(U), div(T) = sum_f Sf & T_f, over V.
+            const volScalarField mu
+            (
+                c->mixture
+              ? c->mixture->mu()
+              : c->rho0*c->laminarTransport->nu()
+            );
+            const volVectorField laplacian
+            (
+                fvc::surfaceIntegrate(linearInterpolate(mu)*mesh.magSf()*fvc::snGrad(U))
+            );
+            const volTensorField muDevGradUT(mu*dev(T(fvc::grad(U))));
+            const volVectorField divDev
+            (
+                fvc::surfaceIntegrate(mesh.Sf() & linearInterpolate(muDevGradUT))
+            );
+            copy(laplacian + divDev, div_tau);
+        }
+        if (surface_tension)
+        {
+            if (c->mixture)
+            {
+                copy
+                (
+                    fvc::reconstruct(c->mixture->surfaceTensionForce()*mesh.magSf()),
+                    surface_tension
+                );
+            }
+            else
+            {
+                std::fill(surface_tension, surface_tension + 3*mesh.nCells(), 0.0);
+            }
         }
     });
 }

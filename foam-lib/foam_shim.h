@@ -203,6 +203,14 @@ const double* foam_rho(const FoamCase* c);
 /* Dynamic viscosity mu of the mixture and the gradient of the full pressure p (cells),
  * into caller buffers of n_cells and 3*n_cells values. */
 int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p);
+/* Force densities of the fluid at the cells, for the force models viscForce and
+ * surfaceTensionForce (src/coupling/forces/): into caller buffers of 3*n_cells values, each
+ * skipped when null. div_tau: the divergence of the viscous stress, laplacian(mu, U) +
+ * div(mu dev(grad(U)^T)) with the mixture's laminar mu (CFDEMcoupling's divTauField with
+ * the sign of the stress), by Gauss' theorem with linear face values. surface_tension:
+ * reconstruct(interpolate(sigma K) snGrad(alpha1) |Sf|), interFoam's surface-tension face
+ * force at the cells (zero in a single-phase case). */
+int foam_cell_force_densities(FoamCase* c, double* div_tau, double* surface_tension);
 /* The cell holding point x (3 values), searched from `hint` (or -1); *cell = -1 outside. */
 int foam_find_cell(const FoamCase* c, const double* x, int hint, int* cell);
 /* For the walking locate (src/coupling/locate.rs): the owner cell of every face (internal

@@ -217,8 +217,8 @@ fn cfdem_models_we_do_not_have_name_the_nearest() {
         ),
         (
             "(DiFeliceDrag gradPForce)",
-            "(DiFeliceDrag gradPForce viscForce)",
-            &["forceModels", "viscForce", "div(tau)", "docs/cfdem.md"],
+            "(DiFeliceDrag gradPForce MeiLift)",
+            &["forceModels", "MeiLift", "no lift force", "`gradPForce`"],
         ),
     ];
     for (from, to, expect) in cases {

@@ -318,10 +318,15 @@ pub fn force_rule(model: &str, key: &str) -> Option<Rule> {
         ("DiFeliceDrag", "model") | ("GidaspowDrag", "phi") | ("virtualMassForce", "Cadd") => {
             Rule::Ours
         }
-        ("gradPForce" | "viscForce", "addedMassCoeff") => Rule::Number(
+        ("gradPForce" | "viscForce", "useAddedMass" | "addedMassCoeff") => Rule::Number(
             0.0,
-            "an added-mass factor on the force; use virtualMassForce",
+            "an added-mass factor (1 + c) on the force; use virtualMassForce",
         ),
+        ("viscForce", "treatForceExplicit") => Rule::NoEffect(
+            "CFDEM's model type A sets treatForceDEM true for viscForce: it acts on the \
+             particles only, there as here",
+        ),
+        ("surfaceTensionForce", "stfFieldName") => Rule::Field("surfaceTensionForce"),
         ("gradPForce", "useU") => Rule::Off("the dynamic pressure 0.5 rho U^2 in place of p"),
         ("Archimedes", "twoDimensional") => Rule::Off("a 2D disc volume in place of the sphere's"),
         ("virtualMassForce", "splitUrelCalculation") => {
@@ -386,6 +391,8 @@ const KNOWN_PROPS_KEYS: &[&str] = &[
     "scale",
     "scaleDrag",
     "addedMassCoeff",
+    "useAddedMass",
+    "stfFieldName",
     "useU",
     "twoDimensional",
     "splitUrelCalculation",
@@ -467,8 +474,6 @@ const MISSING: &[(&str, &str, &str, &str)] = &[
     ("voidFractionModel", "IB", "porousSphere", "resolved (immersed-boundary) particles are not supported; porousSphere is the unresolved model for particles as large as a cell"),
     ("voidFractionModel", "dividedMS", "divided", "multisphere particles are not supported"),
     ("voidFractionModel", "off", "centre", "CFDEM's off keeps eps_f = 1; here `momCoupleModels (noCouple);` keeps the fluid free of particles (one-way)"),
-    ("forceModels", "viscForce", "gradPForce", "the viscous part of the generalized buoyancy, -Vp div(tau), needs the divergence of the fluid's viscous stress at the cells, which the OpenFOAM shim does not export yet; remove viscForce (the particles then miss -Vp div(tau), docs/cfdem.md)"),
-    ("forceModels", "surfaceTensionForce", "gradPForce", "Vp times the interface's surface-tension force density needs interFoam's sigma kappa grad(alpha) at the cells, which the OpenFOAM shim does not export yet; remove it (gradPForce includes the capillary pressure jump, docs/cfdem.md)"),
     ("forceModels", "gradPForceSmooth", "gradPForce", "the smoothed pressure gradient is not implemented"),
     ("forceModels", "KochHillRWDrag", "KochHillDrag", "the random-walk variant is not implemented"),
     ("forceModels", "BeetstraDragPoly", "BeetstraDrag", "the polydisperse variant is not implemented"),

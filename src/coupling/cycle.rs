@@ -11,7 +11,7 @@ use super::dem::{
     without_trailing_run, Dem, ParticleData, RESTART_FILE,
 };
 use super::fluid_velocity::{Kernel, Sample};
-use super::forces::{FluidAtParticle, ParticleForce, ParticleState};
+use super::forces::{CellForceDensities, FluidAtParticle, ParticleForce, ParticleState};
 use super::health::ParticleHealth;
 use super::locate::{locate_particles, MeshWalk, WalkLocator};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
@@ -73,6 +73,7 @@ pub struct Coupling {
     eps_new: Vec<f64>,
     mu: Vec<f64>,
     grad_p: Vec<[f64; 3]>,
+    cell_forces: CellForceDensities,
     forces: Vec<ParticleForce>,
     total_force: Vec<[f64; 3]>,
     particle_fluid: Vec<FluidAtParticle>,
@@ -314,6 +315,7 @@ impl Coupling {
             eps_new: vec![1.0; n],
             mu: vec![0.0; n],
             grad_p: vec![[0.0; 3]; n],
+            cell_forces: CellForceDensities::default(),
             forces: Vec::new(),
             total_force: Vec::new(),
             particle_fluid: Vec::new(),
@@ -394,14 +396,13 @@ impl Coupling {
                 )
             })?;
             self.forces.push(s.force);
-            self.particle_fluid.push(FluidAtParticle {
-                u: s.uf,
-                eps: 1.0,
-                rho: 0.0,
-                mu: 0.0,
-                grad_p: [0.0; 3],
-                ddt_slip: [0.0; 3],
-            });
+            let (u, eps) = (s.uf, 1.0);
+            let fluid = FluidAtParticle {
+                u,
+                eps,
+                ..FluidAtParticle::default()
+            };
+            self.particle_fluid.push(fluid);
             if let Some(slip) = s.slip {
                 self.slip_history.insert(*id, slip);
             }
@@ -586,6 +587,8 @@ impl Coupling {
         self.particle_fluid.clear();
         if np > 0 {
             case.fluid_properties(&mut self.mu, &mut self.grad_p)?;
+            self.cell_forces
+                .fill(case, self.props.forces.cell_fields())?;
         }
         let u = if np > 0 {
             case.u().to_vec()
@@ -603,15 +606,9 @@ impl Coupling {
         let model = &mut self.props.fluid_velocity;
         for i in 0..np {
             let w = &self.mapping.weights[i];
-            let mut f = FluidAtParticle {
-                u: [0.0; 3],
-                eps: 0.0,
-                rho: 0.0,
-                mu: 0.0,
-                grad_p: [0.0; 3],
-                ddt_slip: [0.0; 3],
-            };
+            let mut f = FluidAtParticle::default();
             for &(c, wc) in w {
+                self.cell_forces.add_weighted(c, wc, &mut f);
                 for k in 0..3 {
                     f.u[k] += wc * u[c][k];
                     f.grad_p[k] += wc * self.grad_p[c][k];

@@ -449,9 +449,8 @@ pub(crate) fn terminal(
         eps: 1.0,
         rho: phase.rho,
         mu: phase.mu,
-        grad_p: [0.0; 3],
         // terminal velocity: no acceleration, no added-mass force
-        ddt_slip: [0.0; 3],
+        ..FluidAtParticle::default()
     };
     let k_at = |v: f64| props.forces.evaluate(&fluid, &state(v)).k;
     let vp = PI / 6.0 * grain.diameter.powi(3);

@@ -363,8 +363,7 @@ mod tests {
             eps: 1.0,
             rho: 0.0,
             mu: 0.0,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
+            ..FluidAtParticle::default()
         }
     }
 

@@ -15,9 +15,9 @@
 mod ffi {
     include!(concat!(env!("OUT_DIR"), "/foam_bindings.rs"));
 }
-pub mod locate;
-
+mod cell_forces;
 mod dict_file;
+pub mod locate;
 pub mod parallel;
 
 pub use dict_file::DictFile;

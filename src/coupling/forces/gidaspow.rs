@@ -69,8 +69,7 @@ mod tests {
             eps,
             rho: 1000.0,
             mu: 1e-3,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
+            ..FluidAtParticle::default()
         }
     }
 

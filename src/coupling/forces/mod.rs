@@ -21,35 +21,42 @@
 //! | `gradPForce` | [`GradPForce`] | pressure-gradient force `-Vp grad p` (buoyancy included) |
 //! | `Archimedes` | [`Archimedes`] | buoyancy alone `-rho_f Vp g` (not with gradPForce: [`ForceSetError::DoubleBuoyancy`]) |
 //! | `virtualMassForce` | [`VirtualMassForce`] | added mass `C_add rho_f Vp d(u_f - u_p)/dt` |
+//! | `viscForce` | [`ViscForce`] | viscous stress `Vp div(tau)` |
+//! | `surfaceTensionForce` | [`SurfaceTensionForce`] | surface tension `Vp f_sigma` (CFDEM-PFM) |
 //!
-//! CFDEMcoupling's `viscForce` and `surfaceTensionForce` are not here: they need the
-//! divergence of the fluid's viscous stress and the interface's surface-tension force
-//! density at the cells, which the OpenFOAM shim does not export (docs/cfdem.md).
+//! viscForce and surfaceTensionForce need cell fields of the fluid solver ([`CellFields`]),
+//! which [`CellForceDensities`] fetches from the OpenFOAM shim only when a model asks for them.
 //!
 //! [`settling`] holds the single-particle settling reference solutions (terminal velocity and
 //! the velocity history) used by the sedimentation tutorials.
 
 mod archimedes;
 mod beetstra;
+mod cell_fields;
 mod di_felice;
 mod gidaspow;
 mod grad_p;
 mod koch_hill;
 mod schiller_naumann;
 pub mod settling;
+mod surface_tension;
 mod virtual_mass;
+mod visc;
 
 pub use archimedes::Archimedes;
 pub use beetstra::BeetstraDrag;
+pub use cell_fields::{CellFields, CellForceDensities};
 pub use di_felice::DiFeliceDrag;
 pub use gidaspow::GidaspowDrag;
 pub use grad_p::GradPForce;
 pub use koch_hill::KochHillDrag;
 pub use schiller_naumann::SchillerNaumannDrag;
+pub use surface_tension::SurfaceTensionForce;
 pub use virtual_mass::VirtualMassForce;
+pub use visc::ViscForce;
 
-/// The fluid state seen by one particle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// The fluid state seen by one particle (`Default`: all zero, to accumulate into).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct FluidAtParticle {
     /// Fluid velocity at the particle (the cell value), m/s.
     pub u: [f64; 3],
@@ -65,6 +72,12 @@ pub struct FluidAtParticle {
     /// the previous coupling step over the CFD time step (zero at the particle's first
     /// step, and unless a selected model [`uses_slip_rate`](ForceModel::uses_slip_rate)).
     pub ddt_slip: [f64; 3],
+    /// Divergence of the fluid's viscous stress, `div tau`, Pa/m (zero unless a selected
+    /// model asks for it: [`CellFields::div_tau`]).
+    pub div_tau: [f64; 3],
+    /// The fluid's surface-tension force density, N/m3 (zero unless a selected model asks
+    /// for it: [`CellFields::surface_tension`]; zero without an interface).
+    pub surface_tension: [f64; 3],
 }
 
 /// The state of one (spherical) particle.
@@ -119,6 +132,10 @@ pub trait ForceModel: std::fmt::Debug + Send + Sync {
     fn uses_slip_rate(&self) -> bool {
         false
     }
+    /// The cell fields of the fluid solver the model needs in [`FluidAtParticle`].
+    fn cell_fields(&self) -> CellFields {
+        CellFields::default()
+    }
 }
 
 /// The variant of the Di Felice voidage correction (CFDEMcoupling's model A and B).
@@ -145,7 +162,7 @@ pub struct ForceProps {
 }
 
 /// The names [`new_model`] accepts.
-pub const MODEL_NAMES: [&str; 8] = [
+pub const MODEL_NAMES: [&str; 10] = [
     "DiFeliceDrag",
     "SchillerNaumannDrag",
     "GidaspowDrag",
@@ -154,6 +171,8 @@ pub const MODEL_NAMES: [&str; 8] = [
     "gradPForce",
     "Archimedes",
     "virtualMassForce",
+    "viscForce",
+    "surfaceTensionForce",
 ];
 
 /// The drag models among [`MODEL_NAMES`].
@@ -186,6 +205,8 @@ pub fn new_model(name: &str, props: &ForceProps) -> Result<Box<dyn ForceModel>, 
         "gradPForce" => Ok(Box::new(GradPForce)),
         "Archimedes" => Ok(Box::new(Archimedes { g: props.gravity })),
         "virtualMassForce" => Ok(Box::new(props.virtual_mass)),
+        "viscForce" => Ok(Box::new(ViscForce)),
+        "surfaceTensionForce" => Ok(Box::new(SurfaceTensionForce)),
         _ => Err(UnknownModel {
             name: name.to_string(),
         }),
@@ -254,6 +275,13 @@ impl ForceSet {
     /// Whether a model needs [`FluidAtParticle::ddt_slip`].
     pub fn uses_slip_rate(&self) -> bool {
         self.models.iter().any(|m| m.uses_slip_rate())
+    }
+
+    /// The cell fields the models need.
+    pub fn cell_fields(&self) -> CellFields {
+        self.models
+            .iter()
+            .fold(CellFields::default(), |a, m| a.or(m.cell_fields()))
     }
 
     /// The models, in selection order.
@@ -345,8 +373,7 @@ mod tests {
             eps,
             rho: 1000.0,
             mu: 1e-3,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
+            ..FluidAtParticle::default()
         }
     }
 
@@ -371,8 +398,7 @@ mod tests {
             eps: 1.0,
             rho: 1000.0,
             mu: 1e-3,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
+            ..FluidAtParticle::default()
         };
         (fluid, ParticleState { v, diameter: 1e-3 })
     }
@@ -424,6 +450,26 @@ mod tests {
         assert!(!a.uses_slip_rate());
         let vm = ForceSet::new(&["DiFeliceDrag", "gradPForce", "virtualMassForce"], &props);
         assert!(vm.unwrap().uses_slip_rate());
+    }
+
+    /// The cell fields are fetched only for the models that need them.
+    #[test]
+    fn cell_fields_follow_the_selection() {
+        let props = ForceProps::default();
+        let set = |names: &[&str]| ForceSet::new(names, &props).unwrap().cell_fields();
+        assert_eq!(set(&["DiFeliceDrag", "gradPForce"]), CellFields::default());
+        assert!(!set(&["DiFeliceDrag", "gradPForce"]).any());
+        let v = set(&["DiFeliceDrag", "viscForce"]);
+        assert!(v.div_tau && !v.surface_tension);
+        let s = set(&["KochHillDrag", "surfaceTensionForce"]);
+        assert!(!s.div_tau && s.surface_tension);
+        let both = set(&[
+            "gradPForce",
+            "viscForce",
+            "KochHillDrag",
+            "surfaceTensionForce",
+        ]);
+        assert!(both.div_tau && both.surface_tension);
     }
 
     /// Hydrostatic water (grad p = rho g) at rest: gradPForce alone and Archimedes alone

@@ -51,8 +51,7 @@ impl SettlingCase {
             eps: self.eps,
             rho: self.rho_f,
             mu: self.mu_f,
-            grad_p: [0.0; 3],
-            ddt_slip: [0.0; 3],
+            ..FluidAtParticle::default()
         };
         // z points up: sinking at v is a velocity of -v along z.
         let p = ParticleState {

@@ -130,8 +130,7 @@ pub fn law_gradient(law: &dyn ForceModel, eps: f64, us: f64, d: f64, l: Liquid) 
         eps,
         rho: l.rho,
         mu: l.mu,
-        grad_p: [0.0; 3],
-        ddt_slip: [0.0; 3],
+        ..FluidAtParticle::default()
     };
     let p = crate::coupling::forces::ParticleState {
         v: [0.0; 3],
