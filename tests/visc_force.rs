@@ -14,10 +14,13 @@
 //! - Couette flow (walls at -+0.0005 m/s, no source): div(tau) = 0, viscForce = 0.
 //!
 //! viscForce is the track's force minus the drag law evaluated at the track's fluid velocity
-//! and void fraction (the same code the solver ran). The track has 10 significant digits and
-//! the drag is up to 160 times viscForce here (0.0125 m/s peak speed), so the difference is
-//! known to about 160 * 5e-10 = 1e-7 of viscForce; the steady state is reached to 2e-9. The
-//! bars: 1e-6 of Vp S for Poiseuille (relative), and 1e-6 Vp S for Couette (absolute).
+//! and void fraction (the same code the solver ran). The track has 10 significant digits
+//! (rounding 5e-10 relative of the force and of the fluid velocity), and the drag is up to
+//! 730 times viscForce here (the inner grain: 4.8e-6 N against 6.5e-9 N), so the difference
+//! is known to 730 * 2 * 5e-10 = 7.3e-7 of viscForce; the steady state is reached to 2e-9.
+//! The bars: 2e-6 of Vp S for Poiseuille (relative), and 2e-6 Vp S for Couette (absolute;
+//! its drag is smaller). A viscForce of the wrong sign, a missing wall or cyclic face in the
+//! shim's sums, or the stress without mu misses by 1 and more (relative).
 //! Measured: see docs/cfdem.md ("viscForce and surfaceTensionForce").
 
 mod common;
@@ -55,7 +58,7 @@ pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 5e-5
 create_atoms 1 single 0.01025 0.00025 0.0005 units box
 create_atoms 1 single 0.01025 0.00275 0.0005 units box
 set group all diameter 5e-4 density 2500\nfix held all move linear 0 0 0
-fix cfd all couple/cfd couple_every 100 mpi\nfix cfd2 all couple/cfd/force
+fix cfd all couple/cfd couple_every 100 mpi\nfix cfd2 all couple/cfd/force/implicit
 thermo_style custom step atoms ke\nthermo 100000\nthermo_modify lost ignore norm no\n";
 
 /// The Couette study's case in `dir` with mu_f = 0.1 Pa s, 1 mm thick, 40 x 20 cells, the
@@ -149,8 +152,8 @@ fn visc_force_in_poiseuille_and_couette_flow() {
             "Poiseuille y = {y}: viscForce {f:?}, -Vp S = {:e}, rel. err {err:e}",
             -vp_s
         );
-        assert!(err <= 1e-6, "y = {y}: {f:?} against -Vp S = {:e}", -vp_s);
-        assert!(f[1].abs() <= 1e-6 * vp_s && f[2] == 0.0, "{f:?}");
+        assert!(err <= 2e-6, "y = {y}: {f:?} against -Vp S = {:e}", -vp_s);
+        assert!(f[1].abs() <= 2e-6 * vp_s && f[2] == 0.0, "{f:?}");
     }
 
     let couette = visc_forces(&prepare(&tmp.path().join("couette"), false));
@@ -158,6 +161,6 @@ fn visc_force_in_poiseuille_and_couette_flow() {
     for (y, f) in &couette {
         let rel = f.iter().map(|c| c.abs()).fold(0.0, f64::max) / vp_s;
         println!("Couette y = {y}: viscForce {f:?}, |F| / (Vp S) = {rel:e}");
-        assert!(rel <= 1e-6, "y = {y}: {f:?}");
+        assert!(rel <= 2e-6, "y = {y}: {f:?}");
     }
 }

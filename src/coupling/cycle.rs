@@ -396,13 +396,11 @@ impl Coupling {
                 )
             })?;
             self.forces.push(s.force);
-            let (u, eps) = (s.uf, 1.0);
-            let fluid = FluidAtParticle {
-                u,
-                eps,
+            self.particle_fluid.push(FluidAtParticle {
+                u: s.uf,
+                eps: 1.0,
                 ..FluidAtParticle::default()
-            };
-            self.particle_fluid.push(fluid);
+            });
             if let Some(slip) = s.slip {
                 self.slip_history.insert(*id, slip);
             }

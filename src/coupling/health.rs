@@ -105,7 +105,8 @@ impl ParticleHealth {
                     UNSTABLE_FIX,
                 ));
             }
-            if s / bound > self.worst.0 / self.worst.1.max(f64::MIN_POSITIVE) {
+            // bound = 0 (no gravity, fluid and particles at rest) leaves s = 0: 0/0 would trap
+            if bound > 0.0 && s / bound > self.worst.0 / self.worst.1.max(f64::MIN_POSITIVE) {
                 self.worst = (s, bound);
             }
         }
