@@ -39,7 +39,9 @@ const dictionary* subDictAt(const dictionary& d, const std::string& path)
         const std::string key = rest.substr(0, slash);
         rest = slash == std::string::npos ? "" : rest.substr(slash + 1);
         if (key.empty()) continue;
-        const entry* e = cur->findEntry(word(key), keyType::LITERAL);
+        // As OpenFOAM's subDict: the literal key (a pattern key too, by its text), else a
+        // pattern key that matches (CFDEM's `"(twoWayMPIProps|M2MProps)" { ... }`).
+        const entry* e = cur->findEntry(word(key, false), keyType::REGEX);
         if (!e || !e->isDict()) return nullptr;
         cur = &e->dict();
     }
@@ -140,7 +142,7 @@ int foam_dict_entry(const char* path, const char* key_path, char* buf, int buf_l
             slash == std::string::npos ? &d : subDictAt(d, keyPath.substr(0, slash));
         const std::string key = slash == std::string::npos ? keyPath : keyPath.substr(slash + 1);
         if (!parent) return;
-        const entry* e = parent->findEntry(word(key), keyType::REGEX);
+        const entry* e = parent->findEntry(word(key, false), keyType::REGEX);
         if (!e) return;
         found = 0;
         *line = e->startLineNumber();

@@ -24,7 +24,8 @@ const HEADER: &str =
 /// The physics of settlingSmall's own couplingProperties (centre, Di Felice A + gradPForce,
 /// implicit, the d(eps_f)/dt source on) in CFDEM-PFM's spelling, with every infrastructure
 /// key of CFDEM's tutorials (cfdemSolverPiso/ErgunTestMPI, cfdemSolverMultiphase/damBreak)
-/// and Props of models that are not selected.
+/// and Props of models that are not selected; the engine and twoWayMPI Props as OpenFOAM
+/// pattern keys, as CFDEM-PUBLIC's settlingTestMPI writes them.
 const CFDEM_STYLE: &str = r#"
 syncMode false;
 verbose;
@@ -54,8 +55,8 @@ RongDragProps { verbose true; }
 centreProps { alphaMin 0.3; }
 dividedProps { alphaMin 0.01; scaleUpVol 1.0; }
 bigParticleProps { maxCellsPerParticle 1000; alphaMin 0.30; scaleUpVol 1.0; }
-engineProps { treeSearch true; }
-twoWayMPIProps { liggghtsPath "../DEM/in.liggghts_run"; }
+"(engineProps|turboEngineM2MProps)" { treeSearch true; }
+"(twoWayMPIProps|M2MProps)" { liggghtsPath "../DEM/in.liggghts_run"; }
 twoWayM2MProps { maxNumberOfParticles 10100; liggghtsPath "../DEM/in.liggghts_run"; }
 oneWayVTKProps { couplingFilename "vtk_out%4.4d.vtk"; maxNumberOfParticles 30000; }
 constDiffSmoothingProps { lowerLimit 0.1; upperLimit 1e10; smoothingLength 5e-3; }
@@ -85,7 +86,7 @@ const CFDEM_KEYS: &[&str] = &[
     "RongDragProps",
     "dividedProps",
     "bigParticleProps",
-    "engineProps/treeSearch",
+    "(engineProps|turboEngineM2MProps)/treeSearch",
     "twoWayMPIProps/liggghtsPath",
     "twoWayM2MProps",
     "oneWayVTKProps",

@@ -640,9 +640,59 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
+/// The model whose `<model>Props` the top-level key `key` is: `key` without `Props`, or, for
+/// an OpenFOAM pattern key (`"(twoWayMPIProps|M2MProps)"`, which CFDEM's `subDict` matches as
+/// OpenFOAM does), the first of `selected` whose Props it matches, else the first
+/// alternative of the pattern that ends in `Props` (the Props of a model not selected).
+pub fn props_model<'a>(key: &str, selected: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    if let Some(model) = key.strip_suffix("Props") {
+        if !key.contains(['(', '|', '*', '[']) {
+            return Some(model.to_string());
+        }
+    }
+    let pattern = regex::Regex::new(&format!("^(?:{key})$")).ok()?;
+    selected
+        .into_iter()
+        .find(|m| pattern.is_match(&format!("{m}Props")))
+        .map(str::to_string)
+        .or_else(|| {
+            key.split(['(', '|', ')'])
+                .find_map(|alt| alt.strip_suffix("Props").filter(|m| !m.is_empty()))
+                .map(str::to_string)
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// CFDEM-PUBLIC's settlingTestMPI writes `"(twoWayMPIProps|M2MProps)"`: the Props of the
+    /// selected twoWayMPI; a pattern of models none of which is selected names its first one.
+    #[test]
+    fn pattern_props_keys_name_their_model() {
+        let selected = ["twoWayMPI", "engine", "DiFeliceDrag"];
+        assert_eq!(
+            props_model("DiFeliceDragProps", selected).as_deref(),
+            Some("DiFeliceDrag")
+        );
+        assert_eq!(
+            props_model("(twoWayMPIProps|M2MProps)", selected).as_deref(),
+            Some("twoWayMPI")
+        );
+        assert_eq!(
+            props_model("(engineProps|turboEngineM2MProps)", selected).as_deref(),
+            Some("engine")
+        );
+        assert_eq!(
+            props_model("(fooProps|barProps)", selected).as_deref(),
+            Some("foo")
+        );
+        assert_eq!(
+            props_model("DiFelice.*Props", selected).as_deref(),
+            Some("DiFeliceDrag")
+        );
+        assert_eq!(props_model("liggghtsScript", selected), None);
+    }
 
     #[test]
     fn nearest_names() {

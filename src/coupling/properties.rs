@@ -289,7 +289,7 @@ fn check_keys(r: &Reader<'_>, sel: &Selection, notes: &mut Notes) -> Result<()> 
         if known {
             continue;
         }
-        let Some(model) = key.strip_suffix("Props") else {
+        let Some(model) = cfdem::props_model(&key, sel.models.iter().map(|m| m.0.as_str())) else {
             issues.push(Issue {
                 key: key.clone(),
                 problem: format!("unknown key `{key}`"),
@@ -297,9 +297,9 @@ fn check_keys(r: &Reader<'_>, sel: &Selection, notes: &mut Notes) -> Result<()> 
             });
             continue;
         };
-        let Some(family) = sel.family(model) else {
+        let Some(family) = sel.family(&model) else {
             let selected: Vec<&str> = sel.models.iter().map(|(m, _)| m.as_str()).collect();
-            let near = cfdem::nearest(model, &selected);
+            let near = cfdem::nearest(&model, &selected);
             let ours: Vec<&str> = VOID_FRACTION_MODELS
                 .iter()
                 .chain(FORCE_MODELS)
@@ -307,7 +307,7 @@ fn check_keys(r: &Reader<'_>, sel: &Selection, notes: &mut Notes) -> Result<()> 
                 .chain(smoothing::MODEL_NAMES)
                 .copied()
                 .collect();
-            let typo = !cfdem::is_model(model, &ours) && cfdem::edit_distance(model, near) <= 2;
+            let typo = !cfdem::is_model(&model, &ours) && cfdem::edit_distance(&model, near) <= 2;
             if !near.is_empty() && typo {
                 issues.push(Issue {
                     key: key.clone(),
@@ -329,7 +329,7 @@ fn check_keys(r: &Reader<'_>, sel: &Selection, notes: &mut Notes) -> Result<()> 
                 problem: format!("expected a dictionary, found `{}`", text.trim()),
                 fix: format!(
                     "write `{key} {{ ... }}` with keys among: {}",
-                    cfdem::valid_keys(|k| sel.rule(model, family, k)).join(", ")
+                    cfdem::valid_keys(|k| sel.rule(&model, family, k)).join(", ")
                 ),
                 key: key.clone(),
             });
@@ -338,12 +338,12 @@ fn check_keys(r: &Reader<'_>, sel: &Selection, notes: &mut Notes) -> Result<()> 
         for sub in r.sub_keys(&key)? {
             let path = format!("{key}/{sub}");
             let text = r.text(&path)?.unwrap_or_default();
-            match sel.rule(model, family, &sub) {
+            match sel.rule(&model, family, &sub) {
                 None => issues.push(Issue {
                     problem: format!("unknown key `{sub}`"),
                     fix: format!(
                         "valid keys of {key}: {}",
-                        cfdem::valid_keys(|k| sel.rule(model, family, k)).join(", ")
+                        cfdem::valid_keys(|k| sel.rule(&model, family, k)).join(", ")
                     ),
                     key: path,
                 }),

@@ -62,7 +62,7 @@ mod tests {
             rho: 1000.0,
             mu: 1e-3,
             grad_p: [1e3, 2e3, 3e3],
-            ddt_slip: [0.0; 3],
+            ..FluidAtParticle::default()
         };
         let p = ParticleState {
             v: [0.0, -0.04, 0.0],

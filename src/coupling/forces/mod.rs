@@ -347,6 +347,13 @@ impl<T: DragLaw> ForceModel for T {
     }
 }
 
+/// `out += s v`, for the forces that are a particle volume times a force density.
+fn add_scaled(out: &mut [f64; 3], s: f64, v: [f64; 3]) {
+    for (o, c) in out.iter_mut().zip(v) {
+        *o += s * c;
+    }
+}
+
 /// The solid fraction `phi = 1 - eps` at the particle, for the laws of dense suspensions
 /// (which need `0 < eps`, `d > 0`, `mu > 0`).
 fn solid_fraction(fluid: &FluidAtParticle, d: f64) -> f64 {

@@ -42,10 +42,7 @@ impl ForceModel for SurfaceTensionForce {
     }
 
     fn add(&self, fluid: &FluidAtParticle, p: &ParticleState, out: &mut ParticleForce) {
-        let vp = p.volume();
-        for (f, s) in out.other.iter_mut().zip(fluid.surface_tension) {
-            *f += vp * s;
-        }
+        super::add_scaled(&mut out.other, p.volume(), fluid.surface_tension);
     }
 }
 

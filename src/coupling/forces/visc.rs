@@ -40,10 +40,7 @@ impl ForceModel for ViscForce {
     }
 
     fn add(&self, fluid: &FluidAtParticle, p: &ParticleState, out: &mut ParticleForce) {
-        let vp = p.volume();
-        for (f, t) in out.other.iter_mut().zip(fluid.div_tau) {
-            *f += vp * t;
-        }
+        super::add_scaled(&mut out.other, p.volume(), fluid.div_tau);
     }
 }
 
