@@ -251,6 +251,8 @@ fn foam_hint(message: &str, key: Option<&str>, has_file: bool) -> String {
     } else if message.contains("expected scalar") || message.contains("read beyond EOF") {
         format!("give {entry} a value of the right type: a finite number (OpenFOAM reads no nan or inf)")
     } else if message.contains("Entry '") || message.contains("is undefined") {
+        // The missing entry itself, not the dictionary that lacks it (`key` may be that).
+        let entry = missing_key(message).map_or(entry, |k| format!("`{k}`"));
         format!("add {entry} to the dictionary named above (a syntax error before it, such as a missing `;`, can hide it)")
     } else if has_file {
         "correct the entry at the file and line named above".into()
@@ -261,3 +263,22 @@ fn foam_hint(message: &str, key: Option<&str>, has_file: bool) -> String {
 
 /// Result of the solver's functions.
 pub type Result<T> = std::result::Result<T, Error>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A cfdemSolverPiso fvSolution without pcorrFinal: OpenFOAM names the dictionary
+    /// (`solvers`) as the place; the fix names the missing entry.
+    #[test]
+    fn missing_entry_fix_names_the_entry() {
+        let text = "Entry 'pcorrFinal' not found in dictionary \"case/system/fvSolution.solvers\"";
+        let fix = foam_hint(text, Some("solvers"), true);
+        assert!(
+            fix.starts_with("add `pcorrFinal` to the dictionary"),
+            "{fix}"
+        );
+        let fix = foam_hint("keyword nAlphaCorr is undefined", None, false);
+        assert!(fix.starts_with("add `nAlphaCorr` to"), "{fix}");
+    }
+}
