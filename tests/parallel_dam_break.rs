@@ -12,8 +12,8 @@
 //!   processorCyclic patch for the x pair. Bar 1e-11: measured 2.6e-13 at 0.3 s, the
 //!   round-off level the serial cyclic test measures against serial interFoam (2.6e-13);
 //!   a missing synchronisation of the limiter gives 9e-4 there.
-//! - a coupled case under -parallel is refused before the first step (coupled runs are
-//!   serial for now).
+//! - an undecomposed case under -parallel is refused before the first step (coupled runs
+//!   on 2 ranks: tests/parallel_coupled.rs).
 //!
 //! mpirun (Debian's openmpi-bin, installed by scripts/setup.sh) is required: without it
 //! the tests fail, naming the fix.
@@ -23,35 +23,11 @@ mod common;
 use cfdem_vof::post::check::TolSpec;
 use common::*;
 use std::path::Path;
-use std::process::{Command, Output};
-use std::sync::{Mutex, MutexGuard};
+use std::process::Output;
 
-/// One parallel run at a time: Open MPI's ranks poll while they wait, so two 2-rank runs
-/// side by side on the 2 cores of the machine slow each other down several times over.
-static MPI: Mutex<()> = Mutex::new(());
-
-/// Fail with the fix when mpirun is missing; hold the machine's cores for this test.
-fn require_mpirun() -> MutexGuard<'static, ()> {
-    let guard = MPI.lock().unwrap_or_else(|e| e.into_inner());
-    let ok = Command::new("mpirun")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    assert!(
-        ok,
-        "mpirun not found: the parallel tests need Open MPI's launcher\n  fix: run ./scripts/setup.sh (it installs openmpi-bin)"
-    );
-    guard
-}
-
-/// `mpirun -np 2 PROGRAM -parallel` in `dir` (as root with --allow-run-as-root).
+/// `mpirun -np 2 PROGRAM -parallel` in `dir`.
 fn mpirun(dir: &Path, program: &str) -> Output {
-    Command::new("mpirun")
-        .args(["--allow-run-as-root", "-np", "2", program, "-parallel"])
-        .current_dir(dir)
-        .env("WM_PROJECT_DIR", "/usr/share/openfoam")
-        .output()
-        .unwrap_or_else(|e| panic!("cannot run mpirun: {e}"))
+    mpirun_np(dir, 2, Path::new(program))
 }
 
 /// Run `program` on 2 ranks, require success, keep its log.
@@ -70,14 +46,8 @@ fn mpirun_ok(dir: &Path, program: &str) -> Output {
 
 /// Decompose a prepared case in 2 (simple, 2 1 1), results written at 17 digits.
 fn decompose(case: &Path) {
-    std::fs::write(
-        case.join("system/decomposeParDict"),
-        "FoamFile { version 2.0; format ascii; class dictionary; object decomposeParDict; }\n\
-         numberOfSubdomains 2;\nmethod simple;\ncoeffs { n (2 1 1); }\n",
-    )
-    .unwrap();
     set_entry(&case.join("system/controlDict"), "writePrecision", "17");
-    run_ok(case, "decomposePar", &[]);
+    decompose_in_two(case);
 }
 
 /// Runs the decomposed case `ours` with cfdemSolverVOF and a copy with interFoam, both on
@@ -140,38 +110,6 @@ fn parallel_processor_beside_cyclic_matches_interfoam_parallel() {
         assert!(boundary.contains(kind), "processor0 has a `{kind}` patch");
     }
     check_parallel_parity(&ours, 7, 1e-11);
-}
-
-#[test]
-fn parallel_coupled_case_is_refused() {
-    let _cores = require_mpirun();
-    let tmp = tempfile::tempdir().unwrap();
-    let case = tmp.path().join("coupled");
-    upstream_dam_break(&case);
-    decompose(&case);
-    std::fs::write(
-        case.join("constant/couplingProperties"),
-        "FoamFile { version 2.0; format ascii; class dictionary; object couplingProperties; }\n\
-         couplingInterval 100;\n",
-    )
-    .unwrap();
-    set_application(&case, "cfdemSolverVOF");
-    let out = mpirun(&case, solver().to_str().unwrap());
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    println!("{stderr}");
-    assert!(!out.status.success(), "a coupled -parallel run must fail");
-    for e in [
-        "constant/couplingProperties",
-        "coupled runs",
-        "serial for now",
-        "fix: run without -parallel",
-    ] {
-        assert!(stderr.contains(e), "the error names `{e}`");
-    }
-    assert!(
-        !case.join("processor0/0.001").exists() && !case.join("processor0/0.05").exists(),
-        "no time directory written"
-    );
 }
 
 #[test]

@@ -11,7 +11,8 @@
 //! internalField   nonuniform List<scalar> 2268{0};
 //! ```
 //!
-//! C++ style comments (`//`, `/* */`), strings and `#{ ... #}` verbatim blocks are skipped.
+//! The tokens are those of [`crate::foam_text::lexer`] (comments, strings and `#{ ... #}`
+//! verbatim blocks skipped).
 //! The `boundaryField` is not read. Any other top-level entry can be read as a scalar or a
 //! vector with [`read_entry`] (used for the `value` of `constant/g`).
 //!
@@ -26,6 +27,7 @@ mod parser;
 #[cfg(test)]
 mod tests;
 
+use crate::foam_text::access::NumberOrVector;
 use parser::Parser;
 
 /// A single scalar or vector value.
@@ -165,14 +167,38 @@ pub fn parse_field(text: &str, path: &Path) -> Result<FoamField> {
     let mut p = Parser::new(text, path);
     let header = p.header()?;
     if !p.seek_top_level("internalField")? {
-        return Err(p.err_at(p.lex.line, "no `internalField` entry"));
+        return Err(p.err_at(p.lex.line(), "no `internalField` entry"));
     }
-    let internal = p.internal_field()?;
+    let internal = match p.internal_field() {
+        Ok(f) => f,
+        // `uniform $value;` (often of an `#include`d file), `uniform #eval{...};`: the file
+        // as OpenFOAM reads it
+        Err(e) if text.contains('$') || text.contains("#eval") => {
+            expanded_internal(text, path).ok_or(e)?
+        }
+        Err(e) => return Err(e),
+    };
     Ok(FoamField {
         path: path.to_path_buf(),
         header,
         internal,
     })
+}
+
+/// A uniform `internalField` given by macros or `#eval`, read from the expanded file
+/// ([`crate::foam_text::parse`]); `None` if it is not one.
+fn expanded_internal(text: &str, path: &Path) -> Option<InternalField> {
+    let d = crate::foam_text::parse(text, path).ok()?;
+    let t = d.tokens("internalField")?;
+    let num = |w: &String| w.parse::<f64>().ok().filter(|x| x.is_finite());
+    let value = match t.as_slice() {
+        [u, x] if u == "uniform" => Value::Scalar(num(x)?),
+        [u, o, x, y, z, c] if u == "uniform" && o == "(" && c == ")" => {
+            Value::Vector([num(x)?, num(y)?, num(z)?])
+        }
+        _ => return None,
+    };
+    Some(InternalField::Uniform(value))
 }
 
 /// Reads the top-level entry `key` of the OpenFOAM file `path` as a scalar or a vector,
@@ -181,17 +207,26 @@ pub fn read_entry(path: &Path, key: &str) -> Result<Option<Value>> {
     parse_entry(&read_text(path)?, path, key)
 }
 
-/// Parses the top-level entry `key` of the text of an OpenFOAM file (see [`read_entry`]);
-/// `path` is used in error messages only.
+/// Parses the top-level entry `key` of the text of an OpenFOAM file (see [`read_entry`]),
+/// read as OpenFOAM reads it ([`crate::foam_text::parse`]: `#include`, `$macro`, `#eval`);
+/// `path` names the file in errors and anchors relative `#include`s.
 pub fn parse_entry(text: &str, path: &Path, key: &str) -> Result<Option<Value>> {
-    let mut p = Parser::new(text, path);
-    p.header()?;
-    if !p.seek_top_level(key)? {
-        return Ok(None);
+    Parser::new(text, path).header()?;
+    let d = crate::foam_text::parse(text, path)?;
+    let line = d.entry(key).map_or(0, |e| e.line);
+    match d.number_or_vector(key) {
+        _ if d.get(key).is_none() => Ok(None),
+        Some(NumberOrVector::Number(x)) => Ok(Some(Value::Scalar(x))),
+        Some(NumberOrVector::Vector(v)) => Ok(Some(Value::Vector(v))),
+        None => Err(Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            msg: format!(
+                "expected a number or a vector `(x y z)` for `{key}`, found `{}`",
+                d.tokens(key).unwrap_or_default().join(" ")
+            ),
+        }),
     }
-    let v = p.value()?;
-    p.expect_punct(b';')?;
-    Ok(Some(v))
 }
 
 /// Reads a file as text, refusing gzip-compressed files.
