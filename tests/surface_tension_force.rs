@@ -39,27 +39,23 @@ liggghtsScript      "../DEM/in.liggghts_run";
 lostParticles       stop;
 "#;
 
-const SCRIPT: &str = "atom_style granular\natom_modify map array\nboundary f f f\nnewton off
-communicate single vel yes\nunits si\nregion domain block 0 0.1 0 0.05 0 0.0025 units box
-create_box 1 domain\nneighbor 1e-4 bin\nneigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype 5.e6
-fix m2 all property/global poissonsRatio peratomtype 0.45
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 1e-5
-create_atoms 1 single 0.08125 0.03625 0.00125 units box
-create_atoms 1 single 0.09125 0.03625 0.00125 units box
-create_atoms 1 single 0.06875 0.03625 0.00125 units box
-set group all diameter 5e-4 density 2500\nfix held all move linear 0 0 0
-fix cfd all couple/cfd couple_every 100 mpi\nfix cfd2 all couple/cfd/force/implicit
-thermo_style custom step atoms ke\nthermo 100000\nthermo_modify lost ignore norm no\n";
-
 /// periodicBlob at rest, one coupled step, the three grains.
 fn prepare(dir: &Path) -> std::path::PathBuf {
     let cfd = dir.join("CFD");
     copy_dir(&repo("tests/cases/periodicBlob"), &cfd);
     std::fs::create_dir_all(dir.join("DEM")).unwrap();
-    std::fs::write(dir.join("DEM/in.liggghts_run"), SCRIPT).unwrap();
+    let script = held_grains_script(
+        "f f f",
+        "0 0.1 0 0.05 0 0.0025",
+        "1e-5",
+        &[
+            "0.08125 0.03625 0.00125",
+            "0.09125 0.03625 0.00125",
+            "0.06875 0.03625 0.00125",
+        ],
+        "5e-4",
+    );
+    std::fs::write(dir.join("DEM/in.liggghts_run"), script).unwrap();
     std::fs::write(cfd.join("constant/couplingProperties"), COUPLING).unwrap();
     edit(&cfd, "0/U", "uniform (0.5 0.25 0)", "uniform (0 0 0)");
     let control = "system/controlDict";

@@ -47,27 +47,20 @@ liggghtsScript      "../DEM/in.liggghts_run";
 lostParticles       stop;
 "#;
 
-const SCRIPT: &str = "atom_style granular\natom_modify map array\nboundary p f f\nnewton off
-communicate single vel yes\nunits si\nregion domain block 0 0.02 0 0.01 0 0.001 units box
-create_box 1 domain\nneighbor 1e-4 bin\nneigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype 5.e6
-fix m2 all property/global poissonsRatio peratomtype 0.45
-fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3
-fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
-pair_style gran model hertz tangential history\npair_coeff * *\ntimestep 5e-5
-create_atoms 1 single 0.01025 0.00025 0.0005 units box
-create_atoms 1 single 0.01025 0.00275 0.0005 units box
-set group all diameter 5e-4 density 2500\nfix held all move linear 0 0 0
-fix cfd all couple/cfd couple_every 100 mpi\nfix cfd2 all couple/cfd/force/implicit
-thermo_style custom step atoms ke\nthermo 100000\nthermo_modify lost ignore norm no\n";
-
 /// The Couette study's case in `dir` with mu_f = 0.1 Pa s, 1 mm thick, 40 x 20 cells, the
 /// two held grains, 2 s; `poiseuille`: walls at rest and the body force S.
 fn prepare(dir: &Path, poiseuille: bool) -> PathBuf {
     let cfd = dir.join("CFD");
     copy_dir(&repo("tutorials/studies/couette/CFD"), &cfd);
     std::fs::create_dir_all(dir.join("DEM")).unwrap();
-    std::fs::write(dir.join("DEM/in.liggghts_run"), SCRIPT).unwrap();
+    let script = held_grains_script(
+        "p f f",
+        "0 0.02 0 0.01 0 0.001",
+        "5e-5",
+        &["0.01025 0.00025 0.0005", "0.01025 0.00275 0.0005"],
+        "5e-4",
+    );
+    std::fs::write(dir.join("DEM/in.liggghts_run"), script).unwrap();
     std::fs::write(cfd.join("constant/couplingProperties"), COUPLING).unwrap();
     for _ in 0..2 {
         edit(

@@ -323,3 +323,32 @@ pub fn decompose_in_two(case: &Path) {
     .unwrap();
     run_ok(case, "decomposePar", &[]);
 }
+
+/// A LIGGGHTS run script of grains of diameter `d` held in place (fix move, v = 0) at
+/// `atoms` (`x y z` each) in the box `region` (`xlo xhi ylo yhi zlo zhi`) with `boundary`,
+/// DEM step `dt`, coupled every 100 DEM steps with the implicit DEM drag.
+pub fn held_grains_script(
+    boundary: &str,
+    region: &str,
+    dt: &str,
+    atoms: &[&str],
+    d: &str,
+) -> String {
+    let atoms: String = atoms
+        .iter()
+        .map(|a| format!("create_atoms 1 single {a} units box\n"))
+        .collect();
+    format!(
+        "atom_style granular\natom_modify map array\nboundary {boundary}\nnewton off
+communicate single vel yes\nunits si\nregion domain block {region} units box
+create_box 1 domain\nneighbor 1e-4 bin\nneigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype 5.e6
+fix m2 all property/global poissonsRatio peratomtype 0.45
+fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3
+fix m4 all property/global coefficientFriction peratomtypepair 1 0.5
+pair_style gran model hertz tangential history\npair_coeff * *\ntimestep {dt}
+{atoms}set group all diameter {d} density 2500\nfix held all move linear 0 0 0
+fix cfd all couple/cfd couple_every 100 mpi\nfix cfd2 all couple/cfd/force/implicit
+thermo_style custom step atoms ke\nthermo 100000\nthermo_modify lost ignore norm no\n"
+    )
+}
