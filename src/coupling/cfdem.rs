@@ -319,10 +319,15 @@ pub fn force_rule(model: &str, key: &str) -> Option<Rule> {
         ("DiFeliceDrag", "model") | ("GidaspowDrag", "phi") | ("virtualMassForce", "Cadd") => {
             Rule::Ours
         }
-        ("gradPForce" | "viscForce", "addedMassCoeff") => Rule::Number(
+        ("gradPForce" | "viscForce", "useAddedMass" | "addedMassCoeff") => Rule::Number(
             0.0,
-            "an added-mass factor on the force; use virtualMassForce",
+            "an added-mass factor (1 + c) on the force; use virtualMassForce",
         ),
+        ("viscForce", "treatForceExplicit") => Rule::NoEffect(
+            "CFDEM's model type A sets treatForceDEM true for viscForce: it acts on the \
+             particles only, there as here",
+        ),
+        ("surfaceTensionForce", "stfFieldName") => Rule::Field("surfaceTensionForce"),
         ("gradPForce", "useU") => Rule::Off("the dynamic pressure 0.5 rho U^2 in place of p"),
         ("Archimedes", "twoDimensional") => Rule::Off("a 2D disc volume in place of the sphere's"),
         ("virtualMassForce", "splitUrelCalculation") => {
@@ -387,6 +392,8 @@ const KNOWN_PROPS_KEYS: &[&str] = &[
     "scale",
     "scaleDrag",
     "addedMassCoeff",
+    "useAddedMass",
+    "stfFieldName",
     "useU",
     "twoDimensional",
     "splitUrelCalculation",
@@ -470,8 +477,6 @@ const MISSING: &[(&str, &str, &str, &str)] = &[
     ("voidFractionModel", "IB", "porousSphere", "resolved (immersed-boundary) particles are not supported; porousSphere is the unresolved model for particles as large as a cell"),
     ("voidFractionModel", "dividedMS", "divided", "multisphere particles are not supported"),
     ("voidFractionModel", "off", "centre", "CFDEM's off keeps eps_f = 1; here `momCoupleModels (noCouple);` keeps the fluid free of particles (one-way)"),
-    ("forceModels", "viscForce", "gradPForce", "the viscous part of the generalized buoyancy, -Vp div(tau), needs the divergence of the fluid's viscous stress at the cells, which the OpenFOAM shim does not export yet; remove viscForce (the particles then miss -Vp div(tau), docs/cfdem.md)"),
-    ("forceModels", "surfaceTensionForce", "gradPForce", "Vp times the interface's surface-tension force density needs interFoam's sigma kappa grad(alpha) at the cells, which the OpenFOAM shim does not export yet; remove it (gradPForce includes the capillary pressure jump, docs/cfdem.md)"),
     ("forceModels", "gradPForceSmooth", "gradPForce", "the smoothed pressure gradient is not implemented"),
     ("forceModels", "KochHillRWDrag", "KochHillDrag", "the random-walk variant is not implemented"),
     ("forceModels", "BeetstraDragPoly", "BeetstraDrag", "the polydisperse variant is not implemented"),
@@ -638,9 +643,59 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     row[b.len()]
 }
 
+/// The model whose `<model>Props` the top-level key `key` is: `key` without `Props`, or, for
+/// an OpenFOAM pattern key (`"(twoWayMPIProps|M2MProps)"`, which CFDEM's `subDict` matches as
+/// OpenFOAM does), the first of `selected` whose Props it matches, else the first
+/// alternative of the pattern that ends in `Props` (the Props of a model not selected).
+pub fn props_model<'a>(key: &str, selected: impl IntoIterator<Item = &'a str>) -> Option<String> {
+    if let Some(model) = key.strip_suffix("Props") {
+        if !key.contains(['(', '|', '*', '[']) {
+            return Some(model.to_string());
+        }
+    }
+    let pattern = regex::Regex::new(&format!("^(?:{key})$")).ok()?;
+    selected
+        .into_iter()
+        .find(|m| pattern.is_match(&format!("{m}Props")))
+        .map(str::to_string)
+        .or_else(|| {
+            key.split(['(', '|', ')'])
+                .find_map(|alt| alt.strip_suffix("Props").filter(|m| !m.is_empty()))
+                .map(str::to_string)
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// CFDEM-PUBLIC's settlingTestMPI writes `"(twoWayMPIProps|M2MProps)"`: the Props of the
+    /// selected twoWayMPI; a pattern of models none of which is selected names its first one.
+    #[test]
+    fn pattern_props_keys_name_their_model() {
+        let selected = ["twoWayMPI", "engine", "DiFeliceDrag"];
+        assert_eq!(
+            props_model("DiFeliceDragProps", selected).as_deref(),
+            Some("DiFeliceDrag")
+        );
+        assert_eq!(
+            props_model("(twoWayMPIProps|M2MProps)", selected).as_deref(),
+            Some("twoWayMPI")
+        );
+        assert_eq!(
+            props_model("(engineProps|turboEngineM2MProps)", selected).as_deref(),
+            Some("engine")
+        );
+        assert_eq!(
+            props_model("(fooProps|barProps)", selected).as_deref(),
+            Some("foo")
+        );
+        assert_eq!(
+            props_model("DiFelice.*Props", selected).as_deref(),
+            Some("DiFeliceDrag")
+        );
+        assert_eq!(props_model("liggghtsScript", selected), None);
+    }
 
     #[test]
     fn nearest_names() {

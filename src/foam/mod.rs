@@ -18,6 +18,7 @@ mod ffi {
 pub mod locate;
 
 mod case_dict;
+mod cell_forces;
 mod dict_file;
 mod mesh;
 pub mod parallel;
