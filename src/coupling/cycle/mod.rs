@@ -4,7 +4,7 @@
 //! the fluid and the particles' dragforce. The VOF and PISO of the step then use eps_f.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use super::dem::{
     check_conventions, check_script, couple_every_line, preflight, restart_script, run_init,
@@ -17,45 +17,19 @@ use super::locate::{locate_particles, MeshWalk, WalkLocator};
 use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
 use super::timers::{Phase, Spent, Stamp, Timers};
-use super::track::{ParticleTrack, TrackRows, TrackSelection};
-use super::void_fraction::{self, CellLocator, Mapping, MeshTopology, Particle, PeriodicFace};
-use super::vtk::{write_vtp, ParticleFrame, PvdIndex};
+use super::track::{ParticleTrack, TrackSelection};
+use super::void_fraction::{Mapping, MeshTopology, Particle};
+use super::vtk::PvdIndex;
 use crate::error::{Error, Result};
-use crate::foam::{Case, CouplingFields, Mesh};
+use crate::foam::{Case, CouplingFields};
 use crate::vof::Porosity;
 
-/// Locates points with OpenFOAM's fvMesh::findCell.
-pub struct FoamLocator<'a>(pub &'a Case);
+mod mesh;
+mod output;
+mod restart;
 
-impl CellLocator for FoamLocator<'_> {
-    fn find_cell(&self, p: [f64; 3], hint: Option<usize>) -> Option<usize> {
-        self.0.find_cell(p, hint).ok().flatten()
-    }
-}
-
-/// The faces of the translational cyclic patches of `mesh`, each seen from its own side,
-/// with the translation of its pair (the partner's face centre minus this one's).
-fn periodic_faces(mesh: &Mesh) -> Vec<PeriodicFace> {
-    let mut faces = Vec::new();
-    for p in &mesh.patches {
-        let Some(cyclic) = p.cyclic.filter(|c| c.parallel) else {
-            continue;
-        };
-        let other = &mesh.patches[cyclic.neighbour_patch];
-        for i in 0..p.size {
-            let (a, b) = (
-                mesh.face_centres[p.start + i],
-                mesh.face_centres[other.start + i],
-            );
-            faces.push(PeriodicFace {
-                cell: p.face_cells[i] as usize,
-                across: cyclic.neighbour_cells[i] as usize,
-                t: [b[0] - a[0], b[1] - a[1], b[2] - a[2]],
-            });
-        }
-    }
-    faces
-}
+pub use mesh::{extent_along, is_3d, topology, FoamLocator};
+use restart::RESTART_LOSSES;
 
 /// The coupling state of a run.
 pub struct Coupling {
@@ -154,18 +128,6 @@ pub fn momentum_exchange(
             }
         }
     }
-}
-
-/// What a restart cannot take over from the run that wrote the time (printed at a restart;
-/// docs/reliability.md).
-const RESTART_LOSSES: &str =
-    "LIGGGHTS restart: not restored: the random generator of the insertion \
-region (LIGGGHTS re-seeds it: grains inserted after the restart are placed elsewhere than in \
-the uninterrupted run; their number and times are kept), the fluidVelocityModel's history of \
-each particle (rebuilt from zero), and the counts of the log (lost, dropped, limited particles)";
-
-fn to_err(file: &Path, e: std::io::Error) -> Error {
-    Error::Usage(format!("cannot write {}: {e}", file.display()))
 }
 
 impl Coupling {
@@ -378,62 +340,6 @@ impl Coupling {
             if c.props.use_ddt_voidfraction { "on" } else { "off" }
         );
         Ok(c)
-    }
-
-    /// The forces of the restart time on the restored particles (set for the next DEM
-    /// steps, as the run that wrote the time had set them) and their slip history.
-    fn restore_particle_state(&mut self, dir: &Path) -> Result<()> {
-        let saved = super::particle_state::read(dir)?;
-        self.forces.clear();
-        self.particle_fluid.clear();
-        for id in &self.particles.id {
-            let s = saved.get(id).ok_or_else(|| {
-                Error::input(
-                    &dir.join("uniform")
-                        .join(super::particle_state::FILE)
-                        .display()
-                        .to_string(),
-                    "id",
-                    format!("particle {id} of {RESTART_FILE} has no coupling state"),
-                    "restart from a time written completely by cfdemSolverVOF",
-                )
-            })?;
-            self.forces.push(s.force);
-            self.particle_fluid.push(FluidAtParticle {
-                u: s.uf,
-                eps: 1.0,
-                ..FluidAtParticle::default()
-            });
-            if let Some(slip) = s.slip {
-                self.slip_history.insert(*id, slip);
-            }
-        }
-        println!(
-            "LIGGGHTS restart: {} particles, their fluid forces of the restart time set for the next DEM steps",
-            self.particles.id.len()
-        );
-        self.dem.set_forces(&self.forces, &self.particle_fluid)
-    }
-
-    /// Write the coupled state of this write time into its directory `dir`: LIGGGHTS'
-    /// `write_restart` ([`RESTART_FILE`]) and the forces of the coupling
-    /// ([`super::particle_state`]), both atomically.
-    pub fn write_restart(&mut self, dir: &Path, time: &str) -> Result<()> {
-        self.dem.write_restart(&dir.join(RESTART_FILE))?;
-        let uniform = dir.join("uniform");
-        std::fs::create_dir_all(&uniform).map_err(|e| to_err(&uniform, e))?;
-        let saved = self
-            .forces
-            .iter()
-            .zip(&self.particle_fluid)
-            .zip(&self.particles.id)
-            .map(|((f, pf), id)| super::particle_state::Saved {
-                force: *f,
-                uf: pf.u,
-                slip: self.slip_history.get(id).copied(),
-            });
-        let text = super::particle_state::text(time, &self.particles.id, saved);
-        crate::restart::write_text_atomically(&uniform.join(super::particle_state::FILE), &text)
     }
 
     /// eps_f of the fluid at the start and at the end of the step.
@@ -734,139 +640,6 @@ impl Coupling {
             case.set_voidfraction(&self.eps_new)?;
         }
         Ok(())
-    }
-
-    /// Append this step's particles to postProcessing/particles/<start>/particleTrack.dat
-    /// (all up to 1000 particles, or the `particleTrack` subset: [`super::track`]).
-    pub fn write_track(&mut self, case: &Case, start_time: &str) -> Result<()> {
-        let rows = TrackRows {
-            id: &self.particles.id,
-            x: &self.particles.x,
-            v: &self.particles.v,
-            force: &self.total_force,
-            fluid: &self.particle_fluid,
-            self_velocity: &self.self_velocity,
-        };
-        let t = case.time()?.value;
-        self.track
-            .write(Path::new(&case.path()), start_time, t, &rows)
-    }
-}
-
-impl Coupling {
-    /// Write this step's particles (those inside the mesh) as
-    /// VTK/particles/particles_<timeIndex>.vtp and add them to the index VTK/particles.pvd
-    /// (see [`super::vtk`]); called at the write times. The first call of a run reads an
-    /// existing index and keeps its entries up to the start time.
-    pub fn write_vtk(&mut self, case: &Case) -> Result<()> {
-        let t = case.time()?;
-        if self.limited_total > 0 {
-            println!(
-                "fluidVelocityModel {}: {} particle steps with a limited correction so far",
-                self.props.fluid_velocity.name(),
-                self.limited_total
-            );
-        }
-        let vtk_dir = PathBuf::from(case.path()).join("VTK");
-        let dir = vtk_dir.join("particles");
-        std::fs::create_dir_all(&dir).map_err(|e| to_err(&dir, e))?;
-        let tol = 0.5 * t.delta_t;
-        if self.vtk_index.is_none() {
-            let path = vtk_dir.join("particles.pvd");
-            let mut index = PvdIndex::open(&path).unwrap_or_else(|e| {
-                println!("VTK: {e}; starting a new index");
-                PvdIndex::new(&path)
-            });
-            index.keep_until(self.start_time, tol);
-            self.vtk_index = Some(index);
-        }
-        let n = self.particle_fluid.len().min(self.particles.id.len());
-        let keep: Vec<usize> = (0..n)
-            .filter(|&i| self.located.get(i).is_some_and(|p| p.cell.is_some()))
-            .collect();
-        let p = &self.particles;
-        let id: Vec<i32> = keep.iter().map(|&i| p.id[i]).collect();
-        let x: Vec<[f64; 3]> = keep.iter().map(|&i| p.x[i]).collect();
-        let r: Vec<f64> = keep.iter().map(|&i| p.radius[i]).collect();
-        let v: Vec<[f64; 3]> = keep.iter().map(|&i| p.v[i]).collect();
-        let f: Vec<[f64; 3]> = keep.iter().map(|&i| self.total_force[i]).collect();
-        let eps: Vec<f64> = keep.iter().map(|&i| self.particle_fluid[i].eps).collect();
-        let frame = ParticleFrame {
-            id: &id,
-            position: &x,
-            radius: &r,
-            velocity: &v,
-            fluid_force: &f,
-            voidfraction: &eps,
-        };
-        let name = format!("particles_{}.vtp", t.time_index);
-        let file = dir.join(&name);
-        write_vtp(&file, &frame).map_err(|e| to_err(&file, e))?;
-        let index = self.vtk_index.as_mut().expect("index opened above");
-        index.insert(
-            t.value,
-            &case.time_name(),
-            &format!("particles/{name}"),
-            tol,
-        );
-        index.write().map_err(|e| to_err(index.path(), e))?;
-        Ok(())
-    }
-}
-
-/// Whether the mesh is 3D (no empty patch).
-pub fn is_3d(mesh: &Mesh) -> bool {
-    !mesh.patches.iter().any(|p| p.kind == "empty")
-}
-
-/// The void fraction models' view of the mesh: cells, faces and cyclic pairs.
-pub fn topology(mesh: &Mesh) -> MeshTopology {
-    let ni = mesh.n_internal_faces;
-    let internal = (0..ni).flat_map(|f| {
-        [mesh.owner[f], mesh.neighbour[f]]
-            .map(|c| (c as usize, mesh.face_centres[f], mesh.face_areas[f]))
-    });
-    let boundary = mesh.patches.iter().flat_map(|p| {
-        p.face_cells.iter().enumerate().map(|(i, &c)| {
-            let f = p.start + i;
-            (c as usize, mesh.face_centres[f], mesh.face_areas[f])
-        })
-    });
-    let boxes = void_fraction::cell_boxes(
-        mesh.cell_centres,
-        mesh.cell_volumes,
-        internal.chain(boundary),
-    );
-    MeshTopology::new(
-        mesh.cell_centres.to_vec(),
-        mesh.cell_volumes.to_vec(),
-        &mesh.owner[..ni],
-        mesh.neighbour,
-    )
-    .with_periodic(&periodic_faces(mesh))
-    .with_boxes(boxes)
-}
-
-/// The mesh's extent along `g` (the largest minus the smallest face-centre height, all ranks).
-pub fn extent_along(mesh: &crate::foam::Mesh, g: [f64; 3]) -> f64 {
-    let (lo, hi) = mesh
-        .face_centres
-        .iter()
-        .map(|x| x[0] * g[0] + x[1] * g[1] + x[2] * g[2])
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), h| {
-            (lo.min(h), hi.max(h))
-        });
-    // over all ranks' subdomains (collective in a parallel run)
-    use crate::foam::parallel::Op;
-    let (lo, hi) = (
-        mesh.comms.reduced(lo, Op::Min).unwrap_or(lo),
-        mesh.comms.reduced(hi, Op::Max).unwrap_or(hi),
-    );
-    let mag = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-    if mag > 0.0 && hi > lo {
-        (hi - lo) / mag
-    } else {
-        0.0
     }
 }
 
