@@ -2,6 +2,7 @@
 //! foam-lib/) solves momentum and pressure; the three-phase VOF is computed here in Rust;
 //! LIGGGHTS 3.8 (liggghts-bridge) moves the particles.
 
+pub mod atomic;
 #[allow(clippy::needless_range_loop)]
 pub mod coupling;
 #[allow(clippy::needless_range_loop)]

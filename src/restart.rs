@@ -10,7 +10,6 @@
 //! the latest complete time. Time directories written by other programs (no marker) are
 //! used as they are.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
@@ -42,23 +41,15 @@ pub fn end_write(dir: &Path) -> Result<()> {
     std::fs::remove_file(&marker).map_err(|e| io_error("remove", &marker, e))
 }
 
-/// Write `path` atomically: `write` fills a temporary file next to it, which is then
-/// renamed (a reader sees the old file or the whole new one, never a part).
+/// Write `path` atomically ([`crate::atomic::write_with`]): `write` fills a temporary file,
+/// which then replaces `path` (a reader sees the old file or the whole new one, never a part).
 pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    write(&tmp)?;
-    std::fs::rename(&tmp, path).map_err(|e| io_error("rename the temporary file to", path, e))
+    crate::atomic::write_with(path, write, io_error)
 }
 
 /// Write a text file atomically.
 pub fn write_text_atomically(path: &Path, text: &str) -> Result<()> {
-    write_atomically(path, |tmp| {
-        let mut f = std::fs::File::create(tmp).map_err(|e| io_error("create", tmp, e))?;
-        f.write_all(text.as_bytes())
-            .map_err(|e| io_error("write", tmp, e))
-    })
+    crate::atomic::write_text(path, text).map_err(|e| io_error("write", path, e))
 }
 
 /// Whether the time directory `dir` is incomplete: it holds the in-progress marker, or

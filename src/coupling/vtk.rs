@@ -66,20 +66,6 @@ impl ParticleFrame<'_> {
     }
 }
 
-/// Write `text` to `path` through a temporary file in the same folder and a rename.
-fn write_atomic(path: &Path, text: &str) -> io::Result<()> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "no file name"))?;
-    let mut tmp_name = name.to_os_string();
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = path.with_file_name(tmp_name);
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, path).inspect_err(|_| {
-        let _ = std::fs::remove_file(&tmp);
-    })
-}
-
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -169,7 +155,7 @@ pub fn vtp_string(frame: &ParticleFrame<'_>) -> io::Result<String> {
 
 /// Write a frame as an ascii `.vtp` file (through a temporary file and a rename).
 pub fn write_vtp(path: &Path, frame: &ParticleFrame<'_>) -> io::Result<()> {
-    write_atomic(path, &vtp_string(frame)?)
+    crate::atomic::write_text(path, &vtp_string(frame)?)
 }
 
 /// A minimal XML reader, enough for the files written here: elements with quoted
@@ -562,7 +548,7 @@ impl PvdIndex {
 
     /// Write the index (through a temporary file and a rename).
     pub fn write(&self) -> io::Result<()> {
-        write_atomic(&self.path, &self.to_xml())
+        crate::atomic::write_text(&self.path, &self.to_xml())
     }
 }
 

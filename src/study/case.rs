@@ -133,7 +133,7 @@ pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
             let text = std::fs::read_to_string(&p).map_err(|e| in_file(&e))?;
             let segs: Vec<&str> = path.iter().map(String::as_str).collect();
             let new = editor::set(&text, &segs, value).map_err(|e| in_file(&e))?;
-            write_atomic(&p, &new).map_err(|e| in_file(&e))
+            crate::atomic::write_text(&p, &new).map_err(|e| in_file(&e))
         }
         Target::Liggghts(name) => {
             let scripts = dem_scripts(case)?;
@@ -170,7 +170,8 @@ pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
                     };
                     new.replace_range(r.clone(), &v);
                 }
-                write_atomic(s, &new).map_err(|e| Error::file(&shown, e.to_string()))?;
+                crate::atomic::write_text(s, &new)
+                    .map_err(|e| Error::file(&shown, e.to_string()))?;
                 found.push(shown);
             }
             if found.is_empty() {
@@ -190,14 +191,6 @@ pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
             Ok(())
         }
     }
-}
-
-/// Writes `text` to `path` through a temporary file and a rename.
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("study-tmp");
-    std::fs::write(&tmp, text)
-        .and_then(|_| std::fs::rename(&tmp, path))
-        .map_err(|e| Error::Usage(format!("cannot write {}: {e}", path.display())))
 }
 
 /// Checks everything that can be checked on the template before a variant runs: each
@@ -390,7 +383,7 @@ pub fn clone_template(spec: &Spec, dst: &Path) -> Result<()> {
                 || name == "VTK"
                 || name.starts_with("processor")
                 || name.starts_with("log.")
-                || name.ends_with(".study-tmp");
+                || (name.starts_with('.') && name.ends_with(".tmp"));
         }
         skip_mesh && src == case.join("constant/polyMesh")
     })

@@ -163,7 +163,7 @@ fn report(spec: &spec::Spec, all: &[variants::Variant]) -> Result<()> {
     }
     let write = |name: &str, text: String| {
         let p = spec.output.join(name);
-        case::write_atomic(&p, &text)?;
+        crate::restart::write_text_atomically(&p, &text)?;
         Ok::<_, Error>(p)
     };
     std::fs::create_dir_all(&spec.output)

@@ -43,7 +43,7 @@ pub fn read_status(dir: &Path) -> Option<Status> {
 
 fn write_status(dir: &Path, s: &Status) -> Result<()> {
     let text = toml::to_string(s).map_err(|e| Error::Usage(e.to_string()))?;
-    case::write_atomic(&dir.join(STATUS_FILE), &text)
+    crate::restart::write_text_atomically(&dir.join(STATUS_FILE), &text)
 }
 
 /// The parameter values of `v` by name, as in the status file.
