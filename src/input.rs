@@ -54,6 +54,11 @@ impl Checked {
         } else {
             case.join(rel)
         };
+        // CFDEM-PFM's multiphase transportProperties: refused with interFoam's form, before
+        // OpenFOAM's reader trips over its `phases` list
+        if rel == "constant/transportProperties" {
+            crate::coupling::cfdem_transport::check(&path, rel)?;
+        }
         let Some(dict) = DictFile::read(&path)? else {
             return Ok(None);
         };
@@ -193,6 +198,7 @@ pub fn check_dictionaries(args: &[String]) -> Result<()> {
     if let Some(t) = Checked::read(&case, "constant/transportProperties", "dictionary")? {
         check_transport_properties(&t)?;
     }
+    crate::coupling::cfdem_piso::check(&case)?;
     if let Some(g) = Checked::read(&case, "constant/g", "uniformDimensionedVectorField")? {
         check_gravity(&g)?;
     }

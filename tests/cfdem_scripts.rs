@@ -3,7 +3,7 @@
 //! (`processors * * *`, couple_every different from couplingInterval in mpi mode, `run 1` at
 //! the end) gives the same particle track as the case's own script; an init script runs in DEM/ and what it
 //! writes there is read by the run script; `processors` grids and seeds that LIGGGHTS would
-//! stop on are refused before LIGGGHTS sees them.
+//! stop on are refused before LIGGGHTS sees them; CFDEM-PFM's seeds (1, 100001) run.
 
 mod common;
 
@@ -144,27 +144,78 @@ fn processors_grid_for_more_ranks_is_refused() {
 }
 
 #[test]
-fn bad_seeds_are_refused_with_a_prime() {
+fn seeds_liggghts_cannot_take_are_refused() {
     bad(
         |root| {
             rewrite(root, RUN, |t| {
-                t + "fix pts1 all particletemplate/sphere 12345 atom_type 1 density constant 1500 radius constant 0.00025\n"
+                t + "fix pts1 all particletemplate/sphere 0 atom_type 1 density constant 1500 radius constant 0.00025\n"
             })
         },
-        &["in.liggghts_run", "line 25", "seed 12345", "e.g. 12347"],
+        &[
+            "in.liggghts_run",
+            "line 25",
+            "seed 0",
+            "from 1 to 2147483647",
+            "e.g. 10007",
+        ],
     );
     // in the init script, which would otherwise run first
     bad(
         |root| {
             std::fs::write(
                 root.join("DEM/in.liggghts_init"),
-                "units si\nfix pdd1 all particledistribution/discrete 4 1 pts1 1.0\n",
+                "units si\nfix pdd1 all particledistribution/discrete 3000000000 1 pts1 1.0\n",
             )
             .unwrap();
             rewrite(root, "CFD/constant/couplingProperties", |t| {
                 t + "liggghtsInitScript \"../DEM/in.liggghts_init\";\n"
             });
         },
-        &["in.liggghts_init", "line 2", "seed 4", "e.g. 10007"],
+        &["in.liggghts_init", "line 2", "seed 3000000000"],
+    );
+}
+
+/// CFDEM-PFM's seeds (damBreak's and ErgunTestMPI's init scripts: 1 for the template and
+/// the distribution, 100001 for insert/pack), which stock LIGGGHTS 3.8 stops on, run: the
+/// init script inserts its 5 grains (LIGGGHTS runs with -seedtolerant and warns), and the log
+/// has one line per such seed.
+#[test]
+fn cfdem_pfm_seeds_run() {
+    let _serial = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = prepare_settling_until(tmp.path(), "0.002");
+    {
+        let root = tmp.path();
+        let run = std::fs::read_to_string(root.join(RUN)).unwrap();
+        let (head, _) = run.split_once("fix gravi").unwrap();
+        let init = format!(
+            "{head}\
+             fix pts1 all particletemplate/sphere 1 atom_type 1 density constant 1500 radius constant 0.00025\n\
+             fix pdd1 all particledistribution/discrete 1 1 pts1 1.0\n\
+             region ins block 0.001 0.009 0.001 0.009 0.01 0.03 units box\n\
+             fix ins all insert/pack seed 100001 distributiontemplate pdd1 insert_every once \
+             overlapcheck yes all_in yes particles_in_region 5 region ins\n\
+             fix integr all nve/sphere\n\
+             run 1\n\
+             write_data post/init.data\n"
+        );
+        std::fs::create_dir_all(root.join("DEM/post")).unwrap();
+        std::fs::write(root.join("DEM/in.liggghts_init"), init).unwrap();
+        rewrite(root, "CFD/constant/couplingProperties", |t| {
+            t + "liggghtsInitScript \"../DEM/in.liggghts_init\";\n"
+        });
+    }
+    let (log, _track) = run_coupled_track(&cfd);
+    let data = std::fs::read_to_string(tmp.path().join("DEM/post/init.data")).unwrap();
+    assert!(data.contains("\n5 atoms\n"), "{data}");
+    let seeds: Vec<&str> = log
+        .lines()
+        .filter(|l| l.contains("-seedtolerant"))
+        .collect();
+    assert_eq!(seeds.len(), 3, "{log}");
+    assert!(
+        seeds[2].contains("seed 100001 of `fix ins insert/pack`"),
+        "{}",
+        seeds[2]
     );
 }

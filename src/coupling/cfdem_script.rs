@@ -1,7 +1,10 @@
 //! LIGGGHTS scripts as CFDEMcoupling writes them (docs/cfdem.md, "LIGGGHTS scripts"): the
 //! checks made before LIGGGHTS sees a script, because LIGGGHTS ends the whole process on
 //! them: `processors` grids that need more ranks than LIGGGHTS runs on, and random seeds
-//! of the insertion templates that LIGGGHTS 3.8 refuses (not a prime above 10000). And the
+//! of the insertion templates that its Park-Miller generator cannot take (not in
+//! 1..=INT_MAX). Seeds that LIGGGHTS 3.8 would refuse only by its convention (not a prime
+//! above 10000, e.g. CFDEM-PFM's 1 and 100001) are accepted with a log line: LIGGGHTS runs
+//! with `-seedtolerant` ([`LIGGGHTS_ARGS`]), which turns that check into a warning. And the
 //! `run 1` that ends CFDEM's run scripts, which is left out here (the solver's `run 0`
 //! sets up the fixes; the DEM time stays the CFD time).
 
@@ -10,8 +13,19 @@ use std::path::Path;
 use super::dem_script::Command;
 use crate::error::{Error, Result};
 
-/// The smallest seed LIGGGHTS 3.8 accepts is above this (and must be prime).
+/// LIGGGHTS 3.8's convention (src/random.cpp, `Random::Random`): a seed of at least this,
+/// and prime. Without `-seedtolerant` it stops the run on any other seed.
 pub const MIN_SEED: u64 = 10000;
+
+/// The largest seed LIGGGHTS reads (`atoi`: a seed above INT_MAX stops it).
+pub const MAX_SEED: i64 = i32::MAX as i64;
+
+/// Command-line arguments given to every LIGGGHTS instance the solver opens:
+/// `-seedtolerant` makes LIGGGHTS 3.8 warn, not stop, on a seed that is not a prime of at
+/// least [`MIN_SEED`] and on equal seeds of an insertion and its templates (CFDEM-PFM's
+/// tutorials use 1 and 100001, written for LIGGGHTS-PFM). Park-Miller's generator takes any
+/// seed in 1..=INT_MAX.
+pub const LIGGGHTS_ARGS: &[&str] = &["-seedtolerant"];
 
 /// The commands with a random seed, and where the seed is: after the word `seed`, or the
 /// word at this index.
@@ -50,10 +64,13 @@ pub fn next_seed(n: u64) -> u64 {
 }
 
 /// Refuse what LIGGGHTS would end the process on: a `processors` grid needing more than
-/// `ranks` ranks (or a product that is not `ranks`), and a seed that is not a prime above
-/// [`MIN_SEED`]. `path` names the script in the errors.
-pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<()> {
+/// `ranks` ranks (or a product that is not `ranks`), and a seed its generator cannot take
+/// (below 1, or above INT_MAX once LIGGGHTS adds the rank to it). Returns one log line per
+/// seed that LIGGGHTS 3.8's convention (a prime of at least [`MIN_SEED`]) would refuse and
+/// `-seedtolerant` lets through. `path` names the script in the errors.
+pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<Vec<String>> {
     let file = path.display().to_string();
+    let mut notes = Vec::new();
     for c in commands {
         let w = |i: usize| c.words.get(i).map(String::as_str).unwrap_or("");
         let text = c.words.join(" ");
@@ -79,7 +96,11 @@ pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<()> {
                         c.line,
                         if any_free { format!("a multiple of {fixed}") } else { fixed.to_string() }
                     ),
-                    format!("write `processors * * *` (LIGGGHTS chooses the grid) or a grid of {ranks} ranks (its product {ranks}), or remove the line; or run with as many ranks as the grid has"),
+                    if any_free {
+                        format!("write `processors * * *` (LIGGGHTS chooses the grid) or a grid of {ranks} ranks (its product {ranks}), or remove the line; or run on a multiple of {fixed} ranks (`decomposePar` with numberOfSubdomains N, then `mpirun -np N cfdemSolverVOF -parallel`)")
+                    } else {
+                        format!("write `processors * * *` (LIGGGHTS chooses the grid) or a grid of {ranks} ranks (its product {ranks}), or remove the line; or run on {fixed} ranks as the grid asks (`decomposePar` with numberOfSubdomains {fixed}, then `mpirun -np {fixed} cfdemSolverVOF -parallel`)")
+                    },
                 ));
             }
         }
@@ -97,20 +118,31 @@ pub fn check(commands: &[Command], path: &Path, ranks: usize) -> Result<()> {
         let Ok(seed) = word.parse::<i64>() else {
             continue;
         };
-        if seed <= MIN_SEED as i64 || !is_prime(seed as u64) {
-            let fix = next_seed(seed.max(0) as u64);
+        // LIGGGHTS adds the rank to the seed of the insertion's generators (proc_shift)
+        let top = MAX_SEED - (ranks.max(1) as i64 - 1);
+        if seed < 1 || seed > top {
+            let fix = next_seed(seed.clamp(0, MIN_SEED as i64) as u64);
             return Err(Error::input(
                 &file,
                 &format!("fix {} seed", w(3)),
                 format!(
-                    "line {}: seed {seed} of `{text}`: LIGGGHTS 3.8 needs a prime number above {MIN_SEED} (it would stop the run)",
+                    "line {}: seed {seed} of `{text}`: LIGGGHTS' random generator needs a seed from 1 to {top} (it would stop the run)",
                     c.line
                 ),
                 format!("use a prime above {MIN_SEED}, e.g. {fix}; CFDEM's tutorials use 15485863, 32452843, 86028121"),
             ));
         }
+        if seed < MIN_SEED as i64 || !is_prime(seed as u64) {
+            notes.push(format!(
+                "LIGGGHTS: {file} line {}: seed {seed} of `fix {} {}`: accepted (LIGGGHTS 3.8 asks for a prime above {MIN_SEED}, e.g. {}; it runs here with -seedtolerant and prints a WARNING instead of stopping; the seed only picks the random insertion)",
+                c.line,
+                w(1),
+                w(3),
+                next_seed(seed as u64)
+            ));
+        }
     }
-    Ok(())
+    Ok(notes)
 }
 
 /// The `run N` that ends the script (CFDEM's run scripts end with `run 1`), if the last
@@ -145,7 +177,7 @@ mod tests {
 
     fn err(text: &str, ranks: usize) -> String {
         match check(&parse(text), Path::new("DEM/in.x"), ranks) {
-            Ok(()) => String::new(),
+            Ok(_) => String::new(),
             Err(e) => e.to_string(),
         }
     }
@@ -168,36 +200,58 @@ mod tests {
             "{e}"
         );
         assert!(e.contains("processors * * *"), "{e}");
+        assert!(e.contains("mpirun -np 4 cfdemSolverVOF -parallel"), "{e}");
         assert!(err("processors 3 * *", 2).contains("needs a multiple of 3 ranks"));
     }
 
     #[test]
-    fn seeds_are_primes_above_10000() {
+    fn seeds_from_1_to_int_max_are_taken() {
         let good = "variable s index 86028121\n\
                     fix pts1 all particletemplate/sphere 15485863 atom_type 1 density constant 2500 radius constant 0.001\n\
                     fix pdd1 all particledistribution/discrete 32452843 1 pts1 1.0\n\
                     fix ins all insert/pack seed ${s} distributiontemplate pdd1\n\
                     fix ins2 all insert/stream seed ${unknown} distributiontemplate pdd1\n";
-        assert_eq!(err(good, 1), "");
-        let e = err(
-            "fix pts1 all particletemplate/sphere 12345 atom_type 1\n",
-            1,
-        );
+        let notes = |text: &str, ranks: usize| {
+            check(&parse(text), Path::new("DEM/in.x"), ranks).expect("accepted")
+        };
+        assert!(notes(good, 1).is_empty());
+        // CFDEM-PFM's seeds (damBreak, ErgunTestMPI): accepted, one log line each
+        let pfm = "fix pts1 all particletemplate/sphere 1 atom_type 1 density constant 2500 radius constant 0.001\n\
+                   fix pdd1 all particledistribution/discrete 1 1 pts1 1.0\n\
+                   \n\
+                   fix ins all insert/pack seed 100001 distributiontemplate pdd1\n";
+        let n = notes(pfm, 1);
+        assert_eq!(n.len(), 3, "{n:?}");
         assert!(
-            e.contains("line 1") && e.contains("seed 12345") && e.contains("12347"),
+            n[0].contains("DEM/in.x line 1: seed 1 of `fix pts1 particletemplate/sphere`")
+                && n[0].contains("e.g. 10007")
+                && n[0].contains("-seedtolerant"),
+            "{}",
+            n[0]
+        );
+        assert!(n[2].contains("line 4: seed 100001") && n[2].contains("e.g. 100003"));
+        assert_eq!(
+            notes("fix ins all insert/pack seed 2147483647 a\n", 1).len(),
+            0
+        );
+        // what the generator cannot take
+        let e = err("fix pts1 all particletemplate/sphere 0 atom_type 1\n", 1);
+        assert!(
+            e.contains("line 1") && e.contains("seed 0") && e.contains("from 1 to 2147483647"),
             "{e}"
         );
+        assert!(e.contains("e.g. 10007"), "{e}");
         let e = err(
-            "\nfix ins all insert/stream seed 5000 distributiontemplate pdd1\n",
+            "\nfix ins all insert/stream seed -5 distributiontemplate pdd1\n",
             1,
         );
-        assert!(e.contains("line 2") && e.contains("e.g. 10007"), "{e}");
-        let e = err(
-            "fix pdd1 all particledistribution/discrete 10000 1 pts1 1.0\n",
-            1,
-        );
-        assert!(e.contains("seed 10000"), "{e}");
+        assert!(e.contains("line 2") && e.contains("seed -5"), "{e}");
+        // LIGGGHTS adds the rank (0 .. ranks-1) to the seed
+        let e = err("fix ins all insert/pack seed 2147483647 a\n", 2);
+        assert!(e.contains("from 1 to 2147483646"), "{e}");
+        assert!(err("fix ins all insert/pack seed 3000000000 a\n", 1).contains("seed 3000000000"));
         assert!(!is_prime(10001) && is_prime(10007) && next_seed(15485863) > 15485863);
+        assert!(!is_prime(100001) && is_prime(100003) && next_seed(100001) == 100003);
     }
 
     #[test]

@@ -8,6 +8,7 @@ use std::process::Command;
 
 use liggghts_bridge::Liggghts;
 
+use super::cfdem_script::LIGGGHTS_ARGS;
 use super::forces::{FluidAtParticle, ParticleForce};
 use crate::error::{Error, Result};
 
@@ -100,7 +101,8 @@ pub fn script_info(commands: &[super::dem_script::Command], path: &Path) -> Resu
 }
 
 /// The checks of [`super::cfdem_script::check`] (`processors`, seeds) on the script at
-/// `path`, before LIGGGHTS sees it, for LIGGGHTS on `ranks` ranks.
+/// `path`, before LIGGGHTS sees it, for LIGGGHTS on `ranks` ranks; the seeds accepted
+/// under `-seedtolerant` get their log line here.
 pub fn check_conventions(path: &Path, ranks: usize) -> Result<()> {
     let commands = super::dem_script::read(path).map_err(|e| {
         Error::input(
@@ -110,7 +112,10 @@ pub fn check_conventions(path: &Path, ranks: usize) -> Result<()> {
             "correct the script's path in constant/couplingProperties",
         )
     })?;
-    super::cfdem_script::check(&commands, path, ranks)
+    for note in super::cfdem_script::check(&commands, path, ranks)? {
+        println!("{note}");
+    }
+    Ok(())
 }
 
 /// The error of a run script that cannot be read.
@@ -357,7 +362,7 @@ fn unbuffered_stdout() {
 /// stdout; returns the exit code.
 pub fn run_child_body(script: &str, init: bool) -> i32 {
     unbuffered_stdout();
-    let args = ["-log", "none", "-echo", "screen"];
+    let args = [&["-log", "none", "-echo", "screen"], LIGGGHTS_ARGS].concat();
     match Liggghts::open(&args).and_then(|mut l| {
         if init {
             l.file(script)
@@ -559,7 +564,11 @@ impl Dem {
     /// ([`ScriptInfo::implicit_drag`]).
     pub fn open(script: &Path, screen: &Path, implicit_drag: bool) -> Result<Dem> {
         let screen_s = display(screen);
-        let args = ["-screen", &screen_s, "-log", "none"];
+        let args = [
+            &["-screen", screen_s.as_str(), "-log", "none"],
+            LIGGGHTS_ARGS,
+        ]
+        .concat();
         let parallel = crate::foam::parallel::par_run();
         let mut lmp = if parallel {
             Liggghts::open_parallel(&args)

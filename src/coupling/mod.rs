@@ -3,7 +3,9 @@
 
 pub mod auto;
 pub mod cfdem;
+pub mod cfdem_piso;
 pub mod cfdem_script;
+pub mod cfdem_transport;
 pub mod clipping;
 pub mod cycle;
 pub mod dem;

@@ -32,15 +32,19 @@ impl AlphaControls {
     pub fn read(case: &Case, alpha1: &str) -> Result<AlphaControls> {
         let key = |k: &str| format!("solvers/\"{alpha1}.*\"/{k}");
         let get = |k: &str| case.solver_dict_entry(alpha1, k).map_err(Error::from);
-        let n_alpha_corr: i64 = required(FV_SOLUTION, &key("nAlphaCorr"), get("nAlphaCorr")?, "2")?;
+        let mules_corr =
+            typed::<bool>(FV_SOLUTION, &key("MULESCorr"), get("MULESCorr")?)?.unwrap_or(false);
+        let given = typed::<i64>(FV_SOLUTION, &key("nAlphaCorr"), get("nAlphaCorr")?)?;
+        let (n_alpha_corr, note) = n_alpha_corr_or_default(given, mules_corr, &key("nAlphaCorr"))?;
+        if let Some(note) = note {
+            println!("{note}");
+        }
         let n_sub: i64 = required(
             FV_SOLUTION,
             &key("nAlphaSubCycles"),
             get("nAlphaSubCycles")?,
             "1",
         )?;
-        let mules_corr =
-            typed::<bool>(FV_SOLUTION, &key("MULESCorr"), get("MULESCorr")?)?.unwrap_or(false);
         let c_alpha: f64 = required(FV_SOLUTION, &key("cAlpha"), get("cAlpha")?, "1")?;
         // CMULES (MULESCorr yes) requires nLimiterIter, explicit MULES defaults it to 3
         let n_limiter_iter: i64 = if mules_corr {
@@ -126,6 +130,35 @@ impl AlphaControls {
     }
 }
 
+/// nAlphaCorr as given, or, when it is absent with explicit MULES (`MULESCorr no`, the
+/// default), 1 with a log line: CFDEM-PFM's cfdemSolverMultiphase (multiphaseMixture) reads
+/// no nAlphaCorr and solves the alphas once per sub-cycle with explicit MULES, which is
+/// interFoam's `nAlphaCorr 1` (interFoam v1912 itself requires the entry). With
+/// `MULESCorr yes` (CMULES) it stays required.
+pub fn n_alpha_corr_or_default(
+    given: Option<i64>,
+    mules_corr: bool,
+    key: &str,
+) -> Result<(i64, Option<String>)> {
+    match given {
+        Some(n) => Ok((n, None)),
+        None if !mules_corr => Ok((
+            1,
+            Some(format!(
+                "{FV_SOLUTION}: `{key}` absent: 1 (one explicit MULES solve per alpha sub-cycle, \
+                 as CFDEM-PFM's cfdemSolverMultiphase, which reads no nAlphaCorr; \
+                 interFoam v1912 requires the entry)"
+            )),
+        )),
+        None => Err(Error::input(
+            FV_SOLUTION,
+            key,
+            "required entry is missing (with `MULESCorr yes`)",
+            format!("add `nAlphaCorr 2;` to {FV_SOLUTION}, or remove `MULESCorr yes` for one explicit MULES solve per sub-cycle (nAlphaCorr 1, as CFDEM-PFM's cfdemSolverMultiphase)"),
+        )),
+    }
+}
+
 fn normalise(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
@@ -198,4 +231,36 @@ fn check_schemes(case: &Case, alpha1: &str) -> Result<Scheme> {
         ));
     }
     Ok(phirb_scheme)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::n_alpha_corr_or_default;
+
+    #[test]
+    fn n_alpha_corr_defaults_to_cfdem_multiphase() {
+        let k = "solvers/\"alpha.water.*\"/nAlphaCorr";
+        assert_eq!(
+            n_alpha_corr_or_default(Some(3), true, k).unwrap(),
+            (3, None)
+        );
+        assert_eq!(
+            n_alpha_corr_or_default(Some(2), false, k).unwrap(),
+            (2, None)
+        );
+        let (n, note) = n_alpha_corr_or_default(None, false, k).unwrap();
+        assert_eq!(n, 1);
+        let note = note.unwrap();
+        assert!(
+            note.contains(k) && note.contains("cfdemSolverMultiphase"),
+            "{note}"
+        );
+        let e = n_alpha_corr_or_default(None, true, k)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("system/fvSolution") && e.contains(k) && e.contains("MULESCorr yes"),
+            "{e}"
+        );
+    }
 }
