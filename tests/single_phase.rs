@@ -354,11 +354,37 @@ fn single_phase_with_alpha_field_is_refused() {
     );
 }
 
-/// CFDEM's kinematic pressure 0/p instead of p_rgh: the error names the change.
+/// A pressure in Pa named 0/p instead of p_rgh: the error names the change (no scaling).
+#[test]
+fn single_phase_with_p_in_pa_is_refused() {
+    bad(
+        |root| std::fs::rename(cfd(root, "0/p_rgh"), cfd(root, "0/p")).unwrap(),
+        &[
+            "0/p",
+            "0/p_rgh",
+            "kinematic pressure",
+            "rename 0/p to p_rgh",
+        ],
+    );
+}
+
+/// CFDEM's kinematic pressure 0/p (m2/s2) instead of p_rgh: the error gives the p_rgh file,
+/// the values times rho (1000).
 #[test]
 fn single_phase_with_kinematic_p_is_refused() {
     bad(
-        |root| std::fs::rename(cfd(root, "0/p_rgh"), cfd(root, "0/p")).unwrap(),
-        &["0/p_rgh", "kinematic pressure", "rename 0/p to p_rgh"],
+        |root| {
+            let text = std::fs::read_to_string(cfd(root, "0/p_rgh")).unwrap();
+            let kinematic = text.replace("[1 -1 -2 0 0 0 0]", "[0 2 -2 0 0 0 0]");
+            assert_ne!(text, kinematic, "settlingSmall's p_rgh dimensions");
+            std::fs::write(cfd(root, "0/p"), kinematic).unwrap();
+            std::fs::remove_file(cfd(root, "0/p_rgh")).unwrap();
+        },
+        &[
+            "`0/p`",
+            "cfdemSolverPiso's kinematic pressure",
+            "write 0/p_rgh (values times rho = 1000)",
+            "dimensions      [1 -1 -2 0 0 0 0];",
+        ],
     );
 }

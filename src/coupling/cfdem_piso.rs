@@ -191,7 +191,13 @@ pub fn check(case: &Path) -> Result<()> {
     };
     let mut issues = Vec::new();
     let has = |f: &str| case.join(&time).join(f).is_file();
-    if has("p") && !has("p_rgh") {
+    let pa = |rel: &str| {
+        read(rel)
+            .and_then(|(d, _)| d.tokens("dimensions"))
+            .map(|t| t.join(" "))
+            == Some("[ 1 -1 -2 0 0 0 0 ]".to_string())
+    };
+    if has("p") && !has("p_rgh") && !pa(&format!("{time}/p")) {
         let rho = read(&format!("{time}/rho"))
             .and_then(|(d, _)| d.items("internalField").and_then(uniform))
             .unwrap_or(1.0);
@@ -210,6 +216,17 @@ pub fn check(case: &Path) -> Result<()> {
             fix: format!(
                 "write {time}/p_rgh (values times rho = {}{notes}):\n{p_rgh}",
                 crate::dict::fmt_g(rho)
+            ),
+        });
+    }
+    if has("p") && !has("p_rgh") && pa(&format!("{time}/p")) {
+        issues.push(Issue {
+            key: format!("{time}/p"),
+            problem: format!(
+                "a pressure p in Pa without {time}/p_rgh: this solver's pressure field is {time}/p_rgh = p - rho g.h (cfdemSolverPiso's p is the kinematic pressure p/rho, without gravity)"
+            ),
+            fix: format!(
+                "rename {time}/p to p_rgh (and `object p_rgh;` in its header) if it holds p - rho g.h"
             ),
         });
     }

@@ -136,6 +136,7 @@ pub fn momentum_exchange(
 /// one coupling is one CFD step, so the fix names the couplingInterval that gives the same
 /// exchange per CFD step, when there is one, and the deltaT that keeps the couplingInterval.
 pub fn time_step_mismatch(delta_t: f64, interval: usize, dem_dt: f64) -> Option<Error> {
+    let g = crate::dict::fmt_g;
     let expect = interval as f64 * dem_dt;
     if expect > 0.0 && ((delta_t - expect) / expect).abs() <= 1e-9 {
         return None;
@@ -143,7 +144,10 @@ pub fn time_step_mismatch(delta_t: f64, interval: usize, dem_dt: f64) -> Option<
     let ratio = if dem_dt > 0.0 { delta_t / dem_dt } else { 0.0 };
     let whole = ratio.round();
     let interval_fix = if whole >= 1.0 && ((ratio - whole) / whole).abs() <= 1e-9 {
-        format!(", or `couplingInterval {whole};` in {FILE} (one coupling every CFD step of {delta_t} s)")
+        format!(
+            ", or `couplingInterval {whole};` in {FILE} (one coupling every CFD step of {} s)",
+            g(delta_t)
+        )
     } else {
         String::new()
     };
@@ -154,16 +158,20 @@ pub fn time_step_mismatch(delta_t: f64, interval: usize, dem_dt: f64) -> Option<
             steps.round()
         )
     } else {
-        "; not a whole number of CFD steps per coupling (CFDEMcoupling requires one)".to_string()
+        "; CFDEMcoupling, too, needs it to be a whole number of CFD steps".to_string()
     };
     Some(Error::input(
         "system/controlDict",
         "deltaT",
         format!(
-            "CFD deltaT {delta_t} s differs from couplingInterval {interval} x DEM timestep {dem_dt} s = {expect} s{sub}"
+            "CFD deltaT {} s differs from couplingInterval {interval} x DEM timestep {} s = {} s{sub}",
+            g(delta_t),
+            g(dem_dt),
+            g(expect)
         ),
         format!(
-            "set `deltaT {expect};`{interval_fix}, or change the timestep of the DEM script"
+            "set `deltaT {};`{interval_fix}, or change the timestep of the DEM script",
+            g(expect)
         ),
     ))
 }
@@ -685,7 +693,7 @@ mod tests {
         let e = time_step_mismatch(5e-4, 100, 1e-5).unwrap().to_string();
         for part in [
             "system/controlDict",
-            "deltaT 0.0005 s differs from couplingInterval 100 x DEM timestep 0.00001 s = 0.001 s",
+            "deltaT 0.0005 s differs from couplingInterval 100 x DEM timestep 1e-05 s = 0.001 s",
             "run 2 CFD steps per coupling",
             "`deltaT 0.001;`",
             "`couplingInterval 50;`",
@@ -698,7 +706,7 @@ mod tests {
             !e.contains("`couplingInterval") && e.contains("`deltaT 0.001;`"),
             "{e}"
         );
-        assert!(e.contains("not a whole number of CFD steps"), "{e}");
+        assert!(e.contains("a whole number of CFD steps"), "{e}");
     }
 
     #[test]
