@@ -54,11 +54,6 @@ impl Checked {
         } else {
             case.join(rel)
         };
-        // CFDEM-PFM's multiphase transportProperties: refused with interFoam's form, before
-        // OpenFOAM's reader trips over its `phases` list
-        if rel == "constant/transportProperties" {
-            crate::coupling::cfdem_transport::check(&path, rel)?;
-        }
         let Some(dict) = DictFile::read(&path)? else {
             return Ok(None);
         };
@@ -195,7 +190,11 @@ pub fn check_dictionaries(args: &[String]) -> Result<()> {
     if let Some(c) = Checked::read(&case, "system/controlDict", "dictionary")? {
         check_control_dict(&case, &c)?;
     }
-    if let Some(t) = Checked::read(&case, "constant/transportProperties", "dictionary")? {
+    // CFDEM-PFM's multiphase transportProperties: refused with interFoam's form, before
+    // OpenFOAM's reader trips over its `phases` list
+    let tp = "constant/transportProperties";
+    crate::coupling::cfdem_transport::check(&case.join(tp), tp)?;
+    if let Some(t) = Checked::read(&case, tp, "dictionary")? {
         check_transport_properties(&t)?;
     }
     crate::coupling::cfdem_piso::check(&case)?;

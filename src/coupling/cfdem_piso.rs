@@ -138,9 +138,15 @@ fn fv_solution_issues(d: &Dict, text: &str, issues: &mut Vec<Issue>) {
                       this solver's pressure is p_rgh, with interFoam's pcorr at the start"
                 .into(),
             fix: format!(
-                "name the pressure solvers `\"(p_rgh|pcorr)\" {}` and `\"(p_rgh|pcorr)Final\" {}` in place of `p` and `pFinal`",
+                "name the pressure solvers `\"(p_rgh|pcorr)\" {}` and `\"(p_rgh|pcorr)Final\" {}` in place of {}",
                 body(p),
-                body(p_final.or(p))
+                body(p_final.or(p)),
+                [p, p_final]
+                    .iter()
+                    .flatten()
+                    .map(|e| format!("`{}`", e.key))
+                    .collect::<Vec<_>>()
+                    .join(" and ")
             ),
         });
     }
@@ -333,6 +339,7 @@ mod tests {
             "`system/fvSolution: solvers/p_rgh`",
             "`\"(p_rgh|pcorr)\" { solver PCG; preconditioner DIC; tolerance 1e-06; relTol 0.1; }`",
             "`\"(p_rgh|pcorr)Final\" { solver PCG; preconditioner DIC; tolerance 1e-06; relTol 0; }`",
+            "in place of `p` and `pFinal`",
             "`\"(U|k)(Final)?\"`",
             "`PIMPLE { nOuterCorrectors 1; nCorrectors 4; nNonOrthogonalCorrectors 0; }`",
             "model type B",
