@@ -158,3 +158,45 @@ fn limiter_iterations_are_seen() {
     );
     assert!(mean.measured > 1e-6, "{mean}");
 }
+
+/// CFDEM-PFM's alpha controls (cfdemSolverMultiphase reads no nAlphaCorr): without
+/// `nAlphaCorr` and with explicit MULES the VOF is `nAlphaCorr 1`, to the last digit, with a
+/// log line; `nAlphaCorr 2` gives other fields (so the equality can fail).
+#[test]
+fn dam_break_without_n_alpha_corr_is_one_explicit_mules_solve() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = tmp.path().join("base");
+    upstream_dam_break(&base);
+    set_entry(&base.join("system/controlDict"), "endTime", "0.1");
+    set_entry(&base.join("system/controlDict"), "writePrecision", "17");
+    set_application(&base, "cfdemSolverVOF");
+    edit(
+        &base,
+        "system/fvSolution",
+        "MULESCorr       yes;",
+        "MULESCorr       no;",
+    );
+    let run = |name: &str, n_alpha_corr: &str| {
+        let dir = tmp.path().join(name);
+        copy_dir(&base, &dir);
+        edit(
+            &dir,
+            "system/fvSolution",
+            "nAlphaCorr      2;",
+            n_alpha_corr,
+        );
+        run_ok(&dir, solver().to_str().unwrap(), &[]);
+        let alpha = std::fs::read_to_string(dir.join("0.1/alpha.water")).unwrap();
+        let log = std::fs::read_to_string(dir.join("log.cfdemSolverVOF")).unwrap();
+        (alpha, log)
+    };
+    let (absent, log) = run("absent", "");
+    let (one, _) = run("one", "nAlphaCorr      1;");
+    let (two, _) = run("two", "nAlphaCorr      2;");
+    assert!(
+        log.contains("`solvers/\"alpha.water.*\"/nAlphaCorr` absent: 1"),
+        "{log}"
+    );
+    assert_eq!(absent, one, "no nAlphaCorr is nAlphaCorr 1");
+    assert_ne!(one, two, "nAlphaCorr 2 changes the fields");
+}
