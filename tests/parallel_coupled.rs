@@ -160,10 +160,39 @@ fn liquid_volumes(case: &Path) -> Vec<f64> {
 
 #[test]
 fn parallel_pouring_matches_serial() {
+    np2_matches_np1("centre", &[]);
+}
+
+/// The divided model (4 sample points per diameter, 32 samples: a grain of 4 mm in cells
+/// of 10 mm has samples in the cells across the plane x = 0.02 m when its centre is within
+/// 2 mm of it), with virtualMassForce (a slip history per particle, kept alike on every
+/// rank): the same bars as the centre model's.
+#[test]
+fn parallel_divided_matches_serial() {
+    np2_matches_np1("divided", &["virtualMassForce"]);
+}
+
+/// The porous sphere with a = 4 (a sphere of radius 8 mm: 2 to 4 cells of 10 mm, across the
+/// plane for a grain within 8 mm of it): the same bars.
+#[test]
+fn parallel_porous_sphere_matches_serial() {
+    np2_matches_np1("porousSphere", &[]);
+}
+
+/// pouringSmall prepared to 0.1 s with `model` and the `extra` force models, run on 1 and
+/// 2 ranks and compared with the bars of the module documentation.
+fn np2_matches_np1(model: &str, extra: &[&str]) {
     let _cores = require_mpirun();
     let tmp = tempfile::tempdir().unwrap();
     let serial = prepare(&tmp.path().join("serial"), "0.1");
     let par = prepare(&tmp.path().join("parallel"), "0.1");
+    for cfd in [&serial, &par] {
+        let file = cfd.join("constant/couplingProperties");
+        set_entry(&file, "voidFractionModel", model);
+        let forces = ["DiFeliceDrag", "gradPForce"].iter().chain(extra);
+        let forces: Vec<&str> = forces.copied().collect();
+        set_entry(&file, "forceModels", &format!("({})", forces.join(" ")));
+    }
     decompose_in_two(&par);
 
     let t = std::time::Instant::now();
@@ -179,7 +208,7 @@ fn parallel_pouring_matches_serial() {
         "{log}\n{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    println!("wall time: serial {t_serial:.1} s, 2 ranks {t_par:.1} s");
+    println!("{model}: wall time: serial {t_serial:.1} s, 2 ranks {t_par:.1} s");
     // the log from the master alone
     assert_eq!(
         log.matches("(Rust three-phase VOF)").count(),
@@ -314,18 +343,18 @@ fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
 
 #[test]
 fn parallel_refuses_a_mapping_across_subdomains() {
-    let divided = |_: &Path, cfd: &Path| {
+    let kernel = |_: &Path, cfd: &Path| {
         let file = cfd.join("constant/couplingProperties");
-        set_entry(&file, "voidFractionModel", "divided");
+        set_entry(&file, "voidFractionModel", "kernel");
     };
     refused(
         2,
-        divided,
+        kernel,
         &[
             "constant/couplingProperties",
             "voidFractionModel",
-            "`-parallel`: voidFractionModel divided",
-            "fix: select `voidFractionModel centre;`",
+            "`-parallel`: voidFractionModel kernel",
+            "fix: select `voidFractionModel divided;`",
         ],
     );
 }

@@ -29,19 +29,19 @@
 use std::path::PathBuf;
 
 use super::dem::ParticleData;
-use super::forces::{FluidAtParticle, ParticleForce};
+use super::forces::FluidAtParticle;
 use super::properties::{CouplingProperties, FILE};
-use super::void_fraction::Particle;
+use super::void_fraction::{MeshTopology, Particle, Ranks, SpreadMapper};
 use crate::error::{Error, Result};
 use crate::foam::parallel::{allgather, par_run, rank, sum_list, Op};
-use crate::foam::Case;
+use crate::foam::{Case, Mesh};
 
 /// Doubles per particle gathered: id, x, v, radius.
 const GATHERED: usize = 8;
 
-/// Doubles per particle summed: the force (drag, k, other) and the fluid state (u, eps,
-/// rho, mu, grad p, ddt slip).
-const SUMMED: usize = 19;
+/// Doubles per particle summed: the fluid state (u, eps, rho, mu, grad p, div tau, surface
+/// tension).
+const SUMMED: usize = 15;
 
 /// The case folder that holds the undecomposed case (constant/, the DEM script's relative
 /// path): the case itself, or in a parallel run the parent of this rank's `processor<N>`.
@@ -164,40 +164,100 @@ pub fn max_speed(case: &Case) -> Result<f64> {
     Ok(case.mesh().comms.reduced(local, Op::Max)?)
 }
 
-/// Sum the forces and fluid states of the particles over the ranks (each particle's are
-/// computed by the rank that owns it, zero on the others) and refresh the total forces.
-/// Nothing in a serial run. Collective.
-pub fn sum_forces(
-    forces: &mut [ParticleForce],
-    fluid: &mut [FluidAtParticle],
-    total: &mut [[f64; 3]],
-) -> Result<()> {
+/// Sum the fluid states at the particles over the ranks (each rank's part from its own
+/// cells, zero where a particle has none), the same bits on every rank, so that every rank
+/// computes every particle's forces alike. Nothing in a serial run. Collective.
+pub fn sum_fluid(fluid: &mut [FluidAtParticle]) -> Result<()> {
     if !par_run() {
         return Ok(());
     }
-    let mut v = Vec::with_capacity(SUMMED * forces.len());
-    for (f, u) in forces.iter().zip(fluid.iter()) {
-        v.extend_from_slice(&f.drag);
-        v.push(f.k);
-        v.extend_from_slice(&f.other);
+    let mut v = Vec::with_capacity(SUMMED * fluid.len());
+    for u in fluid.iter() {
         v.extend_from_slice(&u.u);
         v.extend_from_slice(&[u.eps, u.rho, u.mu]);
         v.extend_from_slice(&u.grad_p);
-        v.extend_from_slice(&u.ddt_slip);
+        v.extend_from_slice(&u.div_tau);
+        v.extend_from_slice(&u.surface_tension);
     }
     sum_list(&mut v)?;
-    for (i, ((f, u), t)) in forces.iter_mut().zip(fluid).zip(total).enumerate() {
+    for (i, u) in fluid.iter_mut().enumerate() {
         let r = &v[SUMMED * i..SUMMED * (i + 1)];
-        f.drag = [r[0], r[1], r[2]];
-        f.k = r[3];
-        f.other = [r[4], r[5], r[6]];
-        u.u = [r[7], r[8], r[9]];
-        (u.eps, u.rho, u.mu) = (r[10], r[11], r[12]);
-        u.grad_p = [r[13], r[14], r[15]];
-        u.ddt_slip = [r[16], r[17], r[18]];
-        *t = f.total();
+        u.u = [r[0], r[1], r[2]];
+        (u.eps, u.rho, u.mu) = (r[3], r[4], r[5]);
+        u.grad_p = [r[6], r[7], r[8]];
+        u.div_tau = [r[9], r[10], r[11]];
+        u.surface_tension = [r[12], r[13], r[14]];
     }
     Ok(())
+}
+
+/// OpenFOAM's ranks for the void fraction models' parallel mapping.
+struct FoamRanks;
+
+impl Ranks for FoamRanks {
+    fn rank(&self) -> usize {
+        usize::try_from(rank()).unwrap_or(0)
+    }
+    fn allgather(&self, local: &[f64]) -> Result<Vec<f64>> {
+        Ok(allgather(local)?)
+    }
+    fn sum(&self, values: &mut [f64]) -> Result<()> {
+        Ok(sum_list(values)?)
+    }
+}
+
+/// The mapping across subdomains of the models that spread a particle over cells (divided,
+/// porous sphere), in a parallel run with such a model: `None` in a serial run and for the
+/// centre model. Refuses a mesh whose cyclic patches are cut by the decomposition
+/// (processorCyclic) or that only some subdomains hold. Collective.
+pub fn spread_mapper(
+    props: &CouplingProperties,
+    mesh: &Mesh,
+    topo: &MeshTopology,
+) -> Result<Option<SpreadMapper>> {
+    if !par_run() || props.void_fraction.spread().is_none() {
+        return Ok(None);
+    }
+    let processor = mesh.patches.iter().filter(|p| p.processor.is_some());
+    let cut_cyclic = processor.clone().any(|p| p.kind != "processor");
+    let comms = mesh.comms;
+    let cut_cyclic = comms.reduced(f64::from(u8::from(cut_cyclic)), Op::Max)? > 0.0;
+    let n_t = topo.translations.len() as f64;
+    let uneven = comms.reduced(n_t, Op::Max)? != comms.reduced(n_t, Op::Min)?;
+    if cut_cyclic || uneven {
+        return Err(Error::input(
+            FILE,
+            "voidFractionModel",
+            format!(
+                "`-parallel`: voidFractionModel {} spreads a particle across the subdomains, \
+                 which is not done across a cyclic patch that the decomposition cuts or that \
+                 only some subdomains hold",
+                props.void_fraction.name()
+            ),
+            "decompose along a direction without cyclic patches (system/decomposeParDict), \
+             select `voidFractionModel centre;`, or run without -parallel",
+        ));
+    }
+    let boundary = processor
+        .flat_map(|p| p.face_cells.iter().map(|&c| c as usize))
+        .collect();
+    Ok(Some(SpreadMapper::new(topo, boundary)))
+}
+
+/// [`SpreadMapper::map`] on OpenFOAM's ranks. Collective.
+pub fn map_across(
+    mapper: &mut SpreadMapper,
+    props: &CouplingProperties,
+    topo: &MeshTopology,
+    locator: &dyn super::void_fraction::CellLocator,
+    particles: &[Particle],
+    found: &[bool],
+    out: &mut super::void_fraction::Mapping,
+) -> Result<()> {
+    let Some(spread) = props.void_fraction.spread() else {
+        return Ok(());
+    };
+    mapper.map(spread, topo, locator, &FoamRanks, particles, found, out)
 }
 
 /// In a parallel run, refuse the models that need a particle's mapping on several ranks or
@@ -215,14 +275,15 @@ pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
         ))
     };
     let vf = props.void_fraction.name();
-    if vf != "centre" {
+    if vf != "centre" && props.void_fraction.spread().is_none() {
         return refuse(
             "voidFractionModel",
             format!(
                 "voidFractionModel {vf} spreads a particle over cells of several subdomains, \
-                 which the parallel exchange does not do yet (only `centre` runs in parallel)"
+                 which the parallel exchange does not do for this model yet (centre, divided \
+                 and porousSphere run in parallel)"
             ),
-            "select `voidFractionModel centre;`, or run without -parallel (on the undecomposed case)",
+            "select `voidFractionModel divided;` (or porousSphere, centre), or run without -parallel (on the undecomposed case)",
         );
     }
     if props.smoothing.is_active() {
@@ -245,15 +306,6 @@ pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
                 props.fluid_velocity.name()
             ),
             "set `fluidVelocityModel cellAverage;`, or run without -parallel",
-        );
-    }
-    if props.forces.uses_slip_rate() {
-        return refuse(
-            "forceModels",
-            "a force model with the slip rate (virtualMassForce) keeps a history per particle \
-             on the rank that maps it"
-                .into(),
-            "remove virtualMassForce from forceModels, or run without -parallel",
         );
     }
     Ok(())

@@ -18,7 +18,7 @@ use super::properties::{CouplingProperties, LostParticles, MomCouple, FILE};
 use super::smoothing::{smoothen_exchange, smoothen_void_fraction, DiffusionMesh};
 use super::timers::{Phase, Spent, Stamp, Timers};
 use super::track::{ParticleTrack, TrackSelection};
-use super::void_fraction::{Mapping, MeshTopology, Particle};
+use super::void_fraction::{Mapping, MeshTopology, Particle, SpreadMapper};
 use super::vtk::PvdIndex;
 use crate::error::{Error, Result};
 use crate::foam::{Case, CouplingFields};
@@ -39,8 +39,12 @@ pub struct Coupling {
     /// The walking locate over the mesh.
     walk: MeshWalk,
     mapping: Mapping,
+    /// The mapping across subdomains (a parallel run with a model that spreads particles).
+    spread: Option<SpreadMapper>,
     particles: ParticleData,
     located: Vec<Particle>,
+    /// Per particle: some rank holds its centre (in a serial run: it is in the mesh).
+    found: Vec<bool>,
     last_cell: HashMap<i32, usize>,
     eps_mapped: Vec<f64>,
     eps_old: Vec<f64>,
@@ -208,6 +212,7 @@ impl Coupling {
             println!("{line}");
         }
         super::exchange::refuse_unsupported(&props)?;
+        let spread = super::exchange::spread_mapper(&props, case.mesh(), &topo)?;
         let report = super::preflight::assess(&scene, &mut props, &topo, &FoamLocator(case));
         print!("{}", report.text());
         if let Some(e) = report.refusal() {
@@ -271,8 +276,10 @@ impl Coupling {
             topo,
             walk,
             mapping: Mapping::new(),
+            spread,
             particles: ParticleData::default(),
             located: Vec::new(),
+            found: Vec::new(),
             last_cell: HashMap::new(),
             eps_mapped: vec![1.0; n],
             eps_old: vec![1.0; n],
@@ -316,7 +323,8 @@ impl Coupling {
                 "place the particles inside the fluid domain",
             ));
         }
-        c.map_porosity(case);
+        c.found = vec![true; c.located.len()];
+        c.map_porosity(case)?;
         super::clipping::check_first_mapping(case, &c.props, &c.mapping, &c.topo.volumes)?;
         c.eps_old.copy_from_slice(&c.eps_new);
         if restarted {
@@ -382,20 +390,34 @@ impl Coupling {
     }
 
     /// Porosity of the located particles into eps_mapped (and eps_new when the fluid sees
-    /// the particles).
-    fn map_porosity(&mut self, case: &Case) {
+    /// the particles). Collective.
+    fn map_porosity(&mut self, case: &Case) -> Result<()> {
         let foam = FoamLocator(case);
-        self.props.void_fraction.map(
-            &self.topo,
-            &WalkLocator::new(&self.walk, &foam),
-            &self.located,
-            &mut self.mapping,
-        );
+        let locator = WalkLocator::new(&self.walk, &foam);
+        if let Some(spread) = &mut self.spread {
+            super::exchange::map_across(
+                spread,
+                &self.props,
+                &self.topo,
+                &locator,
+                &self.located,
+                &self.found,
+                &mut self.mapping,
+            )?;
+        } else {
+            self.props
+                .void_fraction
+                .map(&self.topo, &locator, &self.located, &mut self.mapping);
+        }
         let clipped = self.mapping.void_fraction(
             &self.topo.volumes,
             self.props.alpha_min,
             &mut self.eps_mapped,
         );
+        let clipped =
+            case.mesh()
+                .comms
+                .reduced(clipped as f64, crate::foam::parallel::Op::Sum)? as usize;
         if clipped > 0 {
             println!(
                 "voidfraction: {clipped} cells clipped at alphaMin {}",
@@ -422,6 +444,7 @@ impl Coupling {
                 );
             }
         }
+        Ok(())
     }
 
     /// The coupling part of one CFD step, after the time was incremented.
@@ -474,8 +497,11 @@ impl Coupling {
                 "set `lostParticles remove;` to delete them and go on",
             ));
         }
+        self.found.clear();
+        self.found
+            .extend(self.particles.id.iter().map(|id| !lost.contains(id)));
         self.eps_old.copy_from_slice(&self.eps_new);
-        self.map_porosity(case);
+        self.map_porosity(case)?;
 
         // Fluid state (end of the previous step) at the particles, and the forces.
         let np = self.located.len();
@@ -500,9 +526,9 @@ impl Coupling {
         let dt = case.time()?.delta_t;
         self.self_velocity.clear();
         self.exchange_velocity.clear();
-        let model = &mut self.props.fluid_velocity;
-        for i in 0..np {
-            let w = &self.mapping.weights[i];
+        // This rank's part of the fluid state at each particle (all of it in a serial run),
+        // summed over the ranks, so that every rank computes every particle's forces.
+        for w in &self.mapping.weights[..np] {
             let mut f = FluidAtParticle::default();
             for &(c, wc) in w {
                 self.cell_forces.add_weighted(c, wc, &mut f);
@@ -514,9 +540,16 @@ impl Coupling {
                 f.rho += wc * rho[c];
                 f.mu += wc * self.mu[c];
             }
+            self.particle_fluid.push(f);
+        }
+        super::exchange::sum_fluid(&mut self.particle_fluid)?;
+        let model = &mut self.props.fluid_velocity;
+        for i in 0..np {
+            let w = &self.mapping.weights[i];
+            let mut f = self.particle_fluid[i];
             let v = self.particles.v[i];
             let mut u_s = [0.0; 3];
-            let force = if w.is_empty() {
+            let force = if !self.found[i] {
                 ParticleForce::default()
             } else {
                 // The disturbance model: u_s from the particle's history, then the drag at
@@ -555,7 +588,7 @@ impl Coupling {
             };
             self.total_force.push(force.total());
             self.forces.push(force);
-            self.particle_fluid.push(f);
+            self.particle_fluid[i] = f;
             self.self_velocity.push(u_s);
             // The fluid's implicit term Ksl (Us - U) is then -K (U + u_s - v): minus the drag.
             self.exchange_velocity
@@ -574,9 +607,6 @@ impl Coupling {
             }
             self.limited_total += limited;
         }
-        let (forces, fluid) = (&mut self.forces, &mut self.particle_fluid);
-        super::exchange::sum_forces(forces, fluid, &mut self.total_force)?;
-
         if let Some((i, f)) = self
             .total_force
             .iter()

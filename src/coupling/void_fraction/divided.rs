@@ -1,7 +1,9 @@
 //! Divided model: the particle volume split over the cells holding a lattice of sample
 //! points that fills the sphere.
 
-use super::{add_weight, locate_periodic, CellLocator, MeshTopology, Particle, VoidFractionModel};
+use super::{
+    add_weight, locate_periodic, CellLocator, MeshTopology, Particle, Spread, VoidFractionModel,
+};
 
 /// Sub-volume sampling (CFDEMcoupling's dividedVoidFraction, with a configurable lattice).
 ///
@@ -60,6 +62,13 @@ impl Divided {
 impl VoidFractionModel for Divided {
     fn name(&self) -> &'static str {
         "divided"
+    }
+
+    fn spread(&self) -> Option<Spread<'_>> {
+        Some(Spread::Samples {
+            samples: &self.samples,
+            max_cells: self.max_cells,
+        })
     }
 
     fn weigh(

@@ -40,17 +40,44 @@ impl FloodFill {
         cell: usize,
         max_cells: usize,
         weights: &mut Vec<(usize, f64)>,
-        mut weight: impl FnMut(usize, [f64; 3]) -> Option<f64>,
+        weight: impl FnMut(usize, [f64; 3]) -> Option<f64>,
     ) -> bool {
+        let (capped, total) = self.collect(topo, &[(cell, [0.0; 3])], max_cells, weights, weight);
+        if weights.is_empty() {
+            weights.push((cell, 1.0));
+        } else {
+            weights.iter_mut().for_each(|(_, w)| *w /= total);
+        }
+        capped
+    }
+
+    /// The raw weights of the cells reached from `seeds` (cells and the shifts of their
+    /// images), appended to `weights` (empty) in breadth-first order, and their sum: a seed
+    /// is always searched from, the other cells only if taken. Stops at `max_cells` cells and
+    /// returns whether it did.
+    pub(crate) fn collect(
+        &mut self,
+        topo: &MeshTopology,
+        seeds: &[(usize, [f64; 3])],
+        max_cells: usize,
+        weights: &mut Vec<(usize, f64)>,
+        mut weight: impl FnMut(usize, [f64; 3]) -> Option<f64>,
+    ) -> (bool, f64) {
         let pass = self.next_pass(topo.n_cells());
         let mut capped = false;
         let mut total = 0.0;
         self.queue.clear();
-        self.queue.push((cell, [0.0; 3]));
-        self.seen[cell] = pass;
+        for &(c, shift) in seeds {
+            if self.seen[c] != pass {
+                self.seen[c] = pass;
+                self.queue.push((c, shift));
+            }
+        }
+        let n_seeds = self.queue.len();
         let mut head = 0;
         while head < self.queue.len() {
             let (c, shift) = self.queue[head];
+            let seed = head < n_seeds;
             head += 1;
             let x = topo.centres[c];
             match weight(c, [0, 1, 2].map(|i| x[i] + shift[i])) {
@@ -62,7 +89,7 @@ impl FloodFill {
                     weights.push((c, w));
                     total += w;
                 }
-                None if c != cell => continue,
+                None if !seed => continue,
                 None => {}
             }
             for &nb in topo.neighbours(c) {
@@ -78,18 +105,13 @@ impl FloodFill {
                 }
             }
         }
-        if weights.is_empty() {
-            weights.push((cell, 1.0));
-        } else {
-            weights.iter_mut().for_each(|(_, w)| *w /= total);
-        }
-        capped
+        (capped, total)
     }
 }
 
 /// The shifts of a cell centre's periodic images: 0 and the distinct sums of up to three of
 /// `translations` (both directions of each cyclic pair are in the list).
-fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
+pub(crate) fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
     let scale: f64 = translations
         .iter()
         .map(|t| t.iter().map(|x| x * x).sum::<f64>())
@@ -133,6 +155,11 @@ impl ImageFill {
             fill: FloodFill::default(),
             images: (vec![[0.0; 3]], Vec::new()),
         }
+    }
+
+    /// The cell cap.
+    pub(crate) fn max_cells(&self) -> usize {
+        self.max_cells
     }
 
     /// [`FloodFill::fill`] from `cell` with `weight(c, shifts)`, the raw weight of cell `c`

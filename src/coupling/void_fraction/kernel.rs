@@ -4,7 +4,7 @@
 //! differentiable).
 
 use super::flood_fill::ImageFill;
-use super::{CellLocator, MeshTopology, Particle, VoidFractionModel};
+use super::{Around, CellLocator, CellWeight, MeshTopology, Particle, Spread, VoidFractionModel};
 
 /// The 1-D shape of the kernel, in units of the width w.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -111,6 +111,13 @@ impl VoidFractionModel for Kernel {
         "kernel"
     }
 
+    fn spread(&self) -> Option<Spread<'_>> {
+        Some(Spread::Cells {
+            rule: &self.shape,
+            max_cells: self.fill.max_cells(),
+        })
+    }
+
     fn weigh(
         &mut self,
         topo: &MeshTopology,
@@ -119,22 +126,43 @@ impl VoidFractionModel for Kernel {
         cell: usize,
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
-        let w = topo.volumes[cell].cbrt().max(particle.radius);
-        let p = particle.position;
         let shape = self.shape;
+        let at = Around {
+            p: particle.position,
+            r: particle.radius,
+            scale: shape.scale(particle.radius, topo.volumes[cell]),
+        };
         self.fill.fill(topo, cell, weights, |c, shifts| {
-            // every image, measured from the unshifted centre (the fill's image is one of them)
-            let x = topo.centres[c];
-            let k: f64 = shifts
-                .iter()
-                .map(|s| {
-                    (0..3)
-                        .map(|i| shape.at((x[i] + s[i] - p[i]) / w))
-                        .product::<f64>()
-                })
-                .sum();
-            (k > 0.0).then_some(topo.volumes[c] * k)
+            shape.weight(topo, &at, c, topo.centres[c], shifts)
         })
+    }
+}
+
+impl CellWeight for KernelShape {
+    /// The width w: the larger of the cell size V^(1/3) and the radius.
+    fn scale(&self, radius: f64, centre_volume: f64) -> f64 {
+        centre_volume.cbrt().max(radius)
+    }
+
+    fn weight(
+        &self,
+        topo: &MeshTopology,
+        at: &Around,
+        c: usize,
+        _x: [f64; 3],
+        shifts: &[[f64; 3]],
+    ) -> Option<f64> {
+        // every image, measured from the unshifted centre (the fill's image is one of them)
+        let (x, p, w) = (topo.centres[c], at.p, at.scale);
+        let k: f64 = shifts
+            .iter()
+            .map(|s| {
+                (0..3)
+                    .map(|i| self.at((x[i] + s[i] - p[i]) / w))
+                    .product::<f64>()
+            })
+            .sum();
+        (k > 0.0).then_some(topo.volumes[c] * k)
     }
 }
 

@@ -30,6 +30,7 @@ mod flood_fill;
 mod kernel;
 mod overlap;
 mod porous_sphere;
+mod spread;
 #[cfg(test)]
 mod test_mesh;
 
@@ -40,6 +41,7 @@ pub(crate) use flood_fill::FloodFill;
 pub use kernel::{Kernel, KernelShape};
 pub use overlap::Overlap;
 pub use porous_sphere::PorousSphere;
+pub use spread::{Ranks, Spread, SpreadMapper};
 
 use std::f64::consts::PI;
 
@@ -332,6 +334,37 @@ impl Mapping {
     }
 }
 
+/// A particle as a [`CellWeight`] sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Around {
+    /// Centre.
+    pub p: [f64; 3],
+    /// Radius.
+    pub r: f64,
+    /// The model's scale ([`CellWeight::scale`]).
+    pub scale: f64,
+}
+
+/// The rule of a model that weighs the cells around a particle one by one (porous sphere,
+/// kernel, overlap): used by its serial flood fill and by the mapping across subdomains
+/// ([`SpreadMapper`]) alike.
+pub trait CellWeight: std::fmt::Debug {
+    /// The particle's scale from its radius and the volume of the cell of its centre.
+    fn scale(&self, radius: f64, centre_volume: f64) -> f64;
+
+    /// The raw weight of cell `c` for the particle `at`, `None` outside the model's reach:
+    /// `x` is c's centre or its image next to the particle as the fill reached it, `shifts`
+    /// all periodic image shifts of the centres (zero first).
+    fn weight(
+        &self,
+        topo: &MeshTopology,
+        at: &Around,
+        c: usize,
+        x: [f64; 3],
+        shifts: &[[f64; 3]],
+    ) -> Option<f64>;
+}
+
 /// A porosity model: maps particle volumes onto cells.
 pub trait VoidFractionModel {
     /// The model's name, as [`new_model`] accepts it.
@@ -348,6 +381,13 @@ pub trait VoidFractionModel {
         cell: usize,
         weights: &mut Vec<(usize, f64)>,
     ) -> bool;
+
+    /// How the model spreads a particle over cells, for the mapping of a parallel run
+    /// ([`SpreadMapper`]); `None` for a model that a parallel run cannot map exactly across
+    /// subdomains yet (and for `centre`, which needs no spreading).
+    fn spread(&self) -> Option<Spread<'_>> {
+        None
+    }
 
     /// Maps all particles into `out` (reset first): weights per particle, solid volume per
     /// cell, skipped and capped counts.
@@ -483,7 +523,7 @@ pub fn new_model(
 
 /// Adds `w` to the weight of cell `c` in `weights`, appending it if absent; returns whether
 /// it was appended.
-fn add_weight(weights: &mut Vec<(usize, f64)>, c: usize, w: f64) -> bool {
+fn add_weight<K: PartialEq + Copy>(weights: &mut Vec<(K, f64)>, c: K, w: f64) -> bool {
     match weights.iter_mut().find(|(cell, _)| *cell == c) {
         Some((_, sum)) => {
             *sum += w;

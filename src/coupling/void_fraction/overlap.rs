@@ -3,7 +3,7 @@
 //! differentiable function of the positions and nothing is spread beyond the particle.
 
 use super::flood_fill::ImageFill;
-use super::{CellLocator, MeshTopology, Particle, VoidFractionModel};
+use super::{Around, CellLocator, CellWeight, MeshTopology, Particle, Spread, VoidFractionModel};
 
 /// The fraction of a sphere's volume (radius 1, centre 0) below the plane `x = u`: 0 below
 /// -1, 1 above 1, `(u + 1)^2 (2 - u) / 4` between (the integral of the marginal density
@@ -63,6 +63,13 @@ impl VoidFractionModel for Overlap {
         "overlap"
     }
 
+    fn spread(&self) -> Option<Spread<'_>> {
+        Some(Spread::Cells {
+            rule: &Boxes,
+            max_cells: self.fill.max_cells(),
+        })
+    }
+
     fn weigh(
         &mut self,
         topo: &MeshTopology,
@@ -71,28 +78,55 @@ impl VoidFractionModel for Overlap {
         cell: usize,
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
-        let Some(boxes) = topo.boxes.as_deref() else {
+        if topo.boxes.is_none() {
             // refused when the couplingProperties are read; a mesh without boxes (a unit
             // test's) keeps the particle in its cell
             weights.push((cell, 1.0));
             return false;
+        }
+        let at = Around {
+            p: particle.position,
+            r: particle.radius,
+            scale: Boxes.scale(particle.radius, topo.volumes[cell]),
         };
-        let (p, r) = (particle.position, particle.radius);
         self.fill.fill(topo, cell, weights, |c, shifts| {
-            let [lo, hi] = boxes[c];
-            let w: f64 = shifts
-                .iter()
-                .map(|s| {
-                    box_weight(
-                        [0, 1, 2].map(|a| lo[a] + s[a]),
-                        [0, 1, 2].map(|a| hi[a] + s[a]),
-                        p,
-                        r,
-                    )
-                })
-                .sum();
-            (w > 0.0).then_some(w)
+            Boxes.weight(topo, &at, c, topo.centres[c], shifts)
         })
+    }
+}
+
+/// The overlap model's rule: a cell's box weighs the sphere's part inside it (summed over
+/// its periodic images); nothing on a mesh without boxes.
+#[derive(Debug, Clone, Copy)]
+struct Boxes;
+
+impl CellWeight for Boxes {
+    /// The radius.
+    fn scale(&self, radius: f64, _centre_volume: f64) -> f64 {
+        radius
+    }
+
+    fn weight(
+        &self,
+        topo: &MeshTopology,
+        at: &Around,
+        c: usize,
+        _x: [f64; 3],
+        shifts: &[[f64; 3]],
+    ) -> Option<f64> {
+        let [lo, hi] = topo.boxes.as_deref()?[c];
+        let w: f64 = shifts
+            .iter()
+            .map(|s| {
+                box_weight(
+                    [0, 1, 2].map(|a| lo[a] + s[a]),
+                    [0, 1, 2].map(|a| hi[a] + s[a]),
+                    at.p,
+                    at.scale,
+                )
+            })
+            .sum();
+        (w > 0.0).then_some(w)
     }
 }
 

@@ -1,7 +1,9 @@
 //! Porous sphere model (CFDEMcoupling's bigParticle; model.md eqs 11-13): a particle's volume
 //! spread uniformly over the cells whose centres lie in a sphere of diameter a d_p.
 
-use super::{CellLocator, FloodFill, MeshTopology, Particle, VoidFractionModel};
+use super::{
+    Around, CellLocator, CellWeight, FloodFill, MeshTopology, Particle, Spread, VoidFractionModel,
+};
 
 /// The porous sphere: particle volume Vp spread over the cells whose centres lie inside the
 /// sphere of diameter d_ps = a d_p around the particle centre (eq 11), in proportion to
@@ -25,8 +27,8 @@ use super::{CellLocator, FloodFill, MeshTopology, Particle, VoidFractionModel};
 /// as capped.
 #[derive(Debug, Clone)]
 pub struct PorousSphere {
-    /// Sphere diameter in particle diameters.
-    a: f64,
+    /// The cells inside the sphere.
+    rule: Sphere,
     /// Cell cap per particle.
     max_cells: usize,
     /// The flood fill over the cells.
@@ -37,7 +39,7 @@ impl PorousSphere {
     /// The model with scale factor `a` (>= 1) and at most `max_cells` cells per particle.
     pub fn new(a: f64, max_cells: usize) -> Self {
         PorousSphere {
-            a,
+            rule: Sphere { a },
             max_cells: max_cells.max(1),
             fill: FloodFill::default(),
         }
@@ -49,6 +51,13 @@ impl VoidFractionModel for PorousSphere {
         "porousSphere"
     }
 
+    fn spread(&self) -> Option<Spread<'_>> {
+        Some(Spread::Cells {
+            rule: &self.rule,
+            max_cells: self.max_cells,
+        })
+    }
+
     fn weigh(
         &mut self,
         topo: &MeshTopology,
@@ -57,12 +66,43 @@ impl VoidFractionModel for PorousSphere {
         cell: usize,
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
-        let reach2 = (self.a * particle.radius).powi(2);
-        let p = particle.position;
+        let rule = self.rule;
+        let at = Around {
+            p: particle.position,
+            r: particle.radius,
+            scale: rule.scale(particle.radius, topo.volumes[cell]),
+        };
         self.fill.fill(topo, cell, self.max_cells, weights, |c, x| {
-            let inside = (0..3).map(|i| (x[i] - p[i]).powi(2)).sum::<f64>() <= reach2;
-            inside.then_some(topo.volumes[c])
+            rule.weight(topo, &at, c, x, &[])
         })
+    }
+}
+
+/// The porous sphere's rule: a cell whose centre is within a d_p / 2 of the particle's
+/// centre weighs its volume.
+#[derive(Debug, Clone, Copy)]
+struct Sphere {
+    /// Sphere diameter in particle diameters.
+    a: f64,
+}
+
+impl CellWeight for Sphere {
+    /// The square of the reach a r.
+    fn scale(&self, radius: f64, _centre_volume: f64) -> f64 {
+        (self.a * radius).powi(2)
+    }
+
+    fn weight(
+        &self,
+        topo: &MeshTopology,
+        at: &Around,
+        c: usize,
+        x: [f64; 3],
+        _shifts: &[[f64; 3]],
+    ) -> Option<f64> {
+        let p = at.p;
+        let inside = (0..3).map(|i| (x[i] - p[i]).powi(2)).sum::<f64>() <= at.scale;
+        inside.then_some(topo.volumes[c])
     }
 }
 
