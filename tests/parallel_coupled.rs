@@ -13,9 +13,17 @@
 //! are coupled (checked from the track: 18 crossings). Written at writePrecision 17,
 //! reconstructed by reconstructPar.
 //!
+//! The same case runs with each void fraction model (centre, divided, porousSphere with
+//! a = 4, kernel, overlap; divided with virtualMassForce): their grains of 4 mm in cells of
+//! 10 mm spread over the cells of both subdomains when they are near the plane.
+//!
 //! # Tolerances
-//! The exchange adds no round-off: a particle's force and fluid state are computed by the
-//! one rank that holds its centre, and the sum over the ranks adds zeros. What differs is
+//! The exchange adds next to no round-off. Centre: a particle's fluid state is summed by
+//! the one rank that holds its centre, the others add zeros. Divided: every rank applies
+//! the serial rule to the gathered sample cells, so the weights are the serial ones bit for
+//! bit. Porous sphere, kernel, overlap: a particle's raw weights are summed per rank and
+//! then over the ranks before the division, and a fluid state seen over cells of both
+//! ranks is summed in another order: last-bit differences. What differs is
 //! OpenFOAM's decomposed linear solvers (DIC per subdomain, the global sums in another
 //! order), which stop at another iterate within their tolerances. With the case's own
 //! tolerances (p_rgh 1e-7 and relTol 0.05 in the first correctors) the grains are 3.6e-9 m
@@ -28,7 +36,13 @@
 //!   missing from a cell) is off by 1e-5 m within a few steps;
 //! - voidfraction: volume-weighted mean |d| <= 1e-14 at every write time (the solid
 //!   volumes of a cell are summed in id order on 2 ranks and in LIGGGHTS' order on 1: a
-//!   last-bit difference in a few cells; measured mean 7e-19, max 1.1e-16);
+//!   last-bit difference in a few cells; measured mean 7e-19, max 1.1e-16; divided and
+//!   porous sphere the same, up to 1.0e-18). Kernel and overlap: <= 1e-13. Their eps_f is
+//!   a continuous function of the positions (slope about solid fraction / h = 0.6 / 0.01 m
+//!   near a grain), so it carries the trajectories' round-off (the grains' last bits, below
+//!   the track's 1e-11 m) where the piecewise-constant models do not: measured mean 8.6e-16
+//!   to 2.8e-15 up to 0.075 s, 2.4e-14 (kernel) and 3.5e-14 (overlap) at 0.1 s, where the
+//!   grains' round-off has grown (still below the track's print), max 4.1e-12;
 //! - alpha.water: mean |d| <= 1e-10. The VOF's flux correction (src/vof/flux_correction.rs)
 //!   stops its conjugate gradients at a mismatch of 1e-12 in alpha units, and the
 //!   decomposed iteration (sums in another order) stops at another iterate within it: up
@@ -160,7 +174,7 @@ fn liquid_volumes(case: &Path) -> Vec<f64> {
 
 #[test]
 fn parallel_pouring_matches_serial() {
-    np2_matches_np1("centre", &[]);
+    np2_matches_np1("centre", &[], 1e-14);
 }
 
 /// The divided model (4 sample points per diameter, 32 samples: a grain of 4 mm in cells
@@ -169,19 +183,35 @@ fn parallel_pouring_matches_serial() {
 /// rank): the same bars as the centre model's.
 #[test]
 fn parallel_divided_matches_serial() {
-    np2_matches_np1("divided", &["virtualMassForce"]);
+    np2_matches_np1("divided", &["virtualMassForce"], 1e-14);
 }
 
 /// The porous sphere with a = 4 (a sphere of radius 8 mm: 2 to 4 cells of 10 mm, across the
 /// plane for a grain within 8 mm of it): the same bars.
 #[test]
 fn parallel_porous_sphere_matches_serial() {
-    np2_matches_np1("porousSphere", &[]);
+    np2_matches_np1("porousSphere", &[], 1e-14);
+}
+
+/// The kernel model (the quadratic shape: 3 cells per direction, always across the plane
+/// for a grain in a cell next to it; its width from the volume of the grain's cell, agreed
+/// over the ranks): the same bars, but voidfraction's at 1e-13 (module documentation).
+#[test]
+fn parallel_kernel_matches_serial() {
+    np2_matches_np1("kernel", &[], 1e-13);
+}
+
+/// The overlap model (a grain's volume in the boxes it overlaps: across the plane for a
+/// grain within 2 mm of it): the same bars, but voidfraction's at 1e-13 (module
+/// documentation).
+#[test]
+fn parallel_overlap_matches_serial() {
+    np2_matches_np1("overlap", &[], 1e-13);
 }
 
 /// pouringSmall prepared to 0.1 s with `model` and the `extra` force models, run on 1 and
-/// 2 ranks and compared with the bars of the module documentation.
-fn np2_matches_np1(model: &str, extra: &[&str]) {
+/// 2 ranks and compared with the bars of the module documentation (`eps_bar`: voidfraction's).
+fn np2_matches_np1(model: &str, extra: &[&str], eps_bar: f64) {
     let _cores = require_mpirun();
     let tmp = tempfile::tempdir().unwrap();
     let serial = prepare(&tmp.path().join("serial"), "0.1");
@@ -276,7 +306,7 @@ fn np2_matches_np1(model: &str, extra: &[&str]) {
             "liquid volume {p} against serial {s}"
         );
     }
-    for (field, tol) in [("voidfraction", 1e-14), ("alpha.water", 1e-10)] {
+    for (field, tol) in [("voidfraction", eps_bar), ("alpha.water", 1e-10)] {
         let rows = mean_diff(&par, &serial, field);
         assert_eq!(rows.len(), 4, "write times 0.025, ..., 0.1");
         for (t, d) in rows {
@@ -324,6 +354,28 @@ fn in_dem_script(from: &'static str, to: &'static str) -> impl FnOnce(&Path, &Pa
 }
 
 #[test]
+fn parallel_refuses_the_undisturbed_fluid_velocity() {
+    let undisturbed = |_: &Path, cfd: &Path| {
+        edit(
+            cfd,
+            "constant/couplingProperties",
+            "momCoupleModel      implicit;",
+            "momCoupleModel      implicit;\nfluidVelocityModel undisturbed;",
+        );
+    };
+    refused(
+        2,
+        undisturbed,
+        &[
+            "constant/couplingProperties",
+            "fluidVelocityModel",
+            "`-parallel`: fluidVelocityModel undisturbed",
+            "fix: set `fluidVelocityModel cellAverage;`",
+        ],
+    );
+}
+
+#[test]
 fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
     let grid = in_dem_script(
         "units           si\n",
@@ -342,19 +394,24 @@ fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
 }
 
 #[test]
-fn parallel_refuses_a_mapping_across_subdomains() {
-    let kernel = |_: &Path, cfd: &Path| {
-        let file = cfd.join("constant/couplingProperties");
-        set_entry(&file, "voidFractionModel", "kernel");
+fn parallel_refuses_the_smoothing() {
+    let smoothing = |_: &Path, cfd: &Path| {
+        edit(
+            cfd,
+            "constant/couplingProperties",
+            "momCoupleModel      implicit;",
+            "momCoupleModel      implicit;\nsmoothingModel constDiffSmoothing;\n\
+             constDiffSmoothingProps { lowerLimit 0.1; upperLimit 1e10; smoothingLength 5e-3; }",
+        );
     };
     refused(
         2,
-        kernel,
+        smoothing,
         &[
             "constant/couplingProperties",
-            "voidFractionModel",
-            "`-parallel`: voidFractionModel kernel",
-            "fix: select `voidFractionModel divided;`",
+            "smoothingModel",
+            "`-parallel`: smoothingModel constDiffSmoothing",
+            "fix: set `smoothingModel off;`",
         ],
     );
 }

@@ -11,20 +11,28 @@
 //! 2. every rank locates them in its own subdomain; a particle found by several ranks (a
 //!    centre on a processor face) belongs to the lowest of them, a particle found by none
 //!    has left the mesh ([`settle_owners`]);
-//! 3. the rank that owns a particle maps it (centre model: its cell) and computes its fluid
-//!    state and forces, the others leave zeros; the forces and fluid states are summed over
-//!    the ranks ([`sum_forces`], listCombineGather/Scatter: the same bits everywhere), so
-//!    that each rank has every particle's full force for its cells' momentum exchange and
-//!    for the particles its DEM rank owns;
-//! 4. each DEM rank writes the forces of its own atoms (by id) into LIGGGHTS.
+//! 3. every rank maps every particle onto its own cells: the centre model only the particle
+//!    it owns; the models that spread a particle (divided, porous sphere, kernel, overlap)
+//!    with the few numbers that tie a particle's cells together agreed over the ranks
+//!    ([`spread_mapper`], src/coupling/void_fraction/spread.rs);
+//! 4. each rank computes its cells' part of the fluid state at every particle (u, eps, rho,
+//!    mu, grad p, ... weighted by its own weights) and the parts are summed over the ranks
+//!    ([`sum_fluid`], listCombineGather/Scatter: the same bits everywhere), so that every
+//!    rank computes every particle's forces alike — a force with a history per particle
+//!    (virtualMassForce's slip) keeps it alike on every rank — and spreads them over its own
+//!    cells (Ksl, Us) with its own weights;
+//! 5. each DEM rank writes the forces of its own atoms (by id) into LIGGGHTS.
 //!
 //! Cost per rank and coupling step: memory and traffic O(N_particles) (8 doubles a particle
-//! gathered, 19 summed, N flags gathered from each rank), and a locate of every particle in
-//! the subdomain (a particle of another subdomain costs this rank an octree search).
+//! gathered, 15 summed, N flags gathered from each rank; divided: one cell per sample point
+//! gathered from each rank; the cell models: 2 doubles a particle summed; all spreading
+//! models: 6 doubles a particle summed), and a locate of every particle in the subdomain (a
+//! particle of another subdomain costs this rank an octree search; divided: also its sample
+//! points, unless the particle's box misses the subdomain's; the cell models: a test of the
+//! cells next to the processor patches per particle).
 //!
-//! Only what can be done exactly this way runs in parallel ([`refuse_unsupported`]): the
-//! centre void fraction model (a particle is mapped by one rank), `smoothingModel off`,
-//! `fluidVelocityModel cellAverage`, and no force with a slip history.
+//! Only what can be done exactly this way runs in parallel ([`refuse_unsupported`]):
+//! `smoothingModel off` and `fluidVelocityModel cellAverage`.
 
 use std::path::PathBuf;
 
@@ -260,8 +268,9 @@ pub fn map_across(
     mapper.map(spread, topo, locator, &FoamRanks, particles, found, out)
 }
 
-/// In a parallel run, refuse the models that need a particle's mapping on several ranks or
-/// a per-particle history on one (see the module documentation).
+/// In a parallel run, refuse the models that the exchange cannot do exactly: the smoothing
+/// (a diffusion over the whole mesh) and the disturbance fluid velocity models (a kernel
+/// description and history per particle over the cells of several ranks).
 pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
     if !par_run() {
         return Ok(());
@@ -280,10 +289,9 @@ pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
             "voidFractionModel",
             format!(
                 "voidFractionModel {vf} spreads a particle over cells of several subdomains, \
-                 which the parallel exchange does not do for this model yet (centre, divided \
-                 and porousSphere run in parallel)"
+                 which the parallel exchange does not do for this model yet"
             ),
-            "select `voidFractionModel divided;` (or porousSphere, centre), or run without -parallel (on the undecomposed case)",
+            "select voidFractionModel centre, divided, porousSphere, kernel or overlap, or run without -parallel (on the undecomposed case)",
         );
     }
     if props.smoothing.is_active() {

@@ -1,28 +1,33 @@
 //! The mapping of the models that spread a particle over several cells (divided, porous
-//! sphere) in a parallel run, where those cells may lie in several subdomains
-//! (docs/parallel.md, "Coupled runs").
+//! sphere, kernel, overlap) in a parallel run, where those cells may lie in several
+//! subdomains (docs/parallel.md, "Coupled runs").
 //!
 //! Every rank holds every particle (the all-to-all exchange), so every rank maps every
 //! particle onto its own cells only, and the few numbers that tie a particle's cells
-//! together are agreed over the ranks:
+//! together are agreed over the ranks (first of all the particle's position, the volume of
+//! its cell and the rank holding it, from that rank):
 //!
-//! - **divided**: each rank locates every sample point in its subdomain; the cells found are
-//!   gathered from all ranks, and a sample found by several ranks (on a processor face)
-//!   belongs to the lowest, as a particle centre does. Every rank then runs the serial
-//!   rule over all samples in their order — the cell cap, the count of the samples inside,
-//!   the share 1 / inside — and keeps the weights of its own cells: the same weights, bit
-//!   for bit, as the serial run (where the samples fall into the same cells).
-//! - **porous sphere**: each rank fills the cells whose centres are inside the sphere from
-//!   the particle's cell (on the rank that holds the centre) and from its cells next to
-//!   the processor patches that are inside (any cell reached across a processor face in the
-//!   serial fill is one of them); the volumes of the cells taken are summed over the ranks
-//!   before each rank divides by that total, so the weights differ from the serial ones by
-//!   the order of that sum alone (round-off). The serial fill goes on only from cells
-//!   inside the sphere; the parallel one also takes a piece of the sphere that reaches a
-//!   processor patch without a path of inside cells to the particle's cell (a strongly
-//!   non-convex mesh), which a convex sphere on a valid mesh does not have. The cell cap is
-//!   the serial one when no particle reaches it; one that would is refused (the serial run
-//!   keeps the first cells in breadth-first order over the whole mesh, which no rank
+//! - **divided**: each rank locates every sample point in its subdomain (from the
+//!   particle's cell on the rank that holds it, as the serial run does; by the octree on
+//!   the others); the cells found are gathered from all ranks. A sample found by several
+//!   ranks (on a processor face) is taken as the serial locate takes it: in the particle's
+//!   cell if that holds it (the serial hint), else in the cell of the lowest rank (the
+//!   serial octree returns the lowest cell index that holds it, which is the lowest rank's
+//!   for decomposePar's simple and hierarchical methods on a mesh numbered along the
+//!   decomposed direction first, as blockMesh's). Every rank then runs the serial rule over
+//!   all samples in their order — the cell cap, the count of the samples inside, the share
+//!   1 / inside — and keeps the weights of its own cells: the serial weights, bit for bit.
+//! - **porous sphere, kernel, overlap** ([`CellWeight`]): each rank fills its cells from
+//!   the particle's cell (on the rank that holds it) and from its cells next to the
+//!   processor patches that the rule takes (any cell the serial fill reaches across a
+//!   processor face is one of them); the raw weights of the cells taken are summed over the
+//!   ranks before each rank divides by that total, so the weights differ from the serial
+//!   ones by the order of that sum alone (round-off). The serial fill goes on only from
+//!   cells taken; the parallel one also takes a piece of the support that reaches a
+//!   processor patch without a path of taken cells to the particle's cell (a strongly
+//!   non-convex mesh), which a convex support on a valid mesh does not have. The cell cap
+//!   is the serial one when no particle reaches it; one that would is refused (the serial
+//!   run keeps the first cells in breadth-first order over the whole mesh, which no rank
 //!   knows).
 
 use super::flood_fill::{image_shifts, FloodFill};
