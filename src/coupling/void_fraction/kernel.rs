@@ -127,13 +127,9 @@ impl VoidFractionModel for Kernel {
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
         let shape = self.shape;
-        let at = Around {
-            p: particle.position,
-            r: particle.radius,
-            scale: shape.scale(particle.radius, topo.volumes[cell]),
-        };
+        let at = Around::serial(topo, particle, &shape, cell);
         self.fill.fill(topo, cell, weights, |c, shifts| {
-            shape.weight(topo, &at, c, topo.centres[c], shifts)
+            shape.weight(&Around { shifts, ..at }, c, topo.centres[c])
         })
     }
 }
@@ -144,17 +140,11 @@ impl CellWeight for KernelShape {
         centre_volume.cbrt().max(radius)
     }
 
-    fn weight(
-        &self,
-        topo: &MeshTopology,
-        at: &Around,
-        c: usize,
-        _x: [f64; 3],
-        shifts: &[[f64; 3]],
-    ) -> Option<f64> {
+    fn weight(&self, at: &Around<'_>, c: usize, _x: [f64; 3]) -> Option<f64> {
         // every image, measured from the unshifted centre (the fill's image is one of them)
-        let (x, p, w) = (topo.centres[c], at.p, at.scale);
-        let k: f64 = shifts
+        let (x, p, w) = (at.topo.centres[c], at.p, at.scale);
+        let k: f64 = at
+            .shifts
             .iter()
             .map(|s| {
                 (0..3)
@@ -162,7 +152,7 @@ impl CellWeight for KernelShape {
                     .product::<f64>()
             })
             .sum();
-        (k > 0.0).then_some(topo.volumes[c] * k)
+        (k > 0.0).then_some(at.topo.volumes[c] * k)
     }
 }
 

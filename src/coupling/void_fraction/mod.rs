@@ -24,6 +24,7 @@
 //! particle on the periodic plane keeps all its volume.
 
 mod boxes;
+mod cell_weight;
 mod centre;
 mod divided;
 mod flood_fill;
@@ -35,6 +36,7 @@ mod spread;
 mod test_mesh;
 
 pub use boxes::cell_boxes;
+pub use cell_weight::{Around, CellWeight};
 pub use centre::Centre;
 pub use divided::Divided;
 pub(crate) use flood_fill::FloodFill;
@@ -332,37 +334,6 @@ impl Mapping {
         }
         clipped
     }
-}
-
-/// A particle as a [`CellWeight`] sees it.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Around {
-    /// Centre.
-    pub p: [f64; 3],
-    /// Radius.
-    pub r: f64,
-    /// The model's scale ([`CellWeight::scale`]).
-    pub scale: f64,
-}
-
-/// The rule of a model that weighs the cells around a particle one by one (porous sphere,
-/// kernel, overlap): used by its serial flood fill and by the mapping across subdomains
-/// ([`SpreadMapper`]) alike.
-pub trait CellWeight: std::fmt::Debug {
-    /// The particle's scale from its radius and the volume of the cell of its centre.
-    fn scale(&self, radius: f64, centre_volume: f64) -> f64;
-
-    /// The raw weight of cell `c` for the particle `at`, `None` outside the model's reach:
-    /// `x` is c's centre or its image next to the particle as the fill reached it, `shifts`
-    /// all periodic image shifts of the centres (zero first).
-    fn weight(
-        &self,
-        topo: &MeshTopology,
-        at: &Around,
-        c: usize,
-        x: [f64; 3],
-        shifts: &[[f64; 3]],
-    ) -> Option<f64>;
 }
 
 /// A porosity model: maps particle volumes onto cells.

@@ -84,13 +84,9 @@ impl VoidFractionModel for Overlap {
             weights.push((cell, 1.0));
             return false;
         }
-        let at = Around {
-            p: particle.position,
-            r: particle.radius,
-            scale: Boxes.scale(particle.radius, topo.volumes[cell]),
-        };
+        let at = Around::serial(topo, particle, &Boxes, cell);
         self.fill.fill(topo, cell, weights, |c, shifts| {
-            Boxes.weight(topo, &at, c, topo.centres[c], shifts)
+            Boxes.weight(&Around { shifts, ..at }, c, topo.centres[c])
         })
     }
 }
@@ -106,16 +102,10 @@ impl CellWeight for Boxes {
         radius
     }
 
-    fn weight(
-        &self,
-        topo: &MeshTopology,
-        at: &Around,
-        c: usize,
-        _x: [f64; 3],
-        shifts: &[[f64; 3]],
-    ) -> Option<f64> {
-        let [lo, hi] = topo.boxes.as_deref()?[c];
-        let w: f64 = shifts
+    fn weight(&self, at: &Around<'_>, c: usize, _x: [f64; 3]) -> Option<f64> {
+        let [lo, hi] = at.topo.boxes.as_deref()?[c];
+        let w: f64 = at
+            .shifts
             .iter()
             .map(|s| {
                 box_weight(

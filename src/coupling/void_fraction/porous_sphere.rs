@@ -67,13 +67,9 @@ impl VoidFractionModel for PorousSphere {
         weights: &mut Vec<(usize, f64)>,
     ) -> bool {
         let rule = self.rule;
-        let at = Around {
-            p: particle.position,
-            r: particle.radius,
-            scale: rule.scale(particle.radius, topo.volumes[cell]),
-        };
+        let at = Around::serial(topo, particle, &rule, cell);
         self.fill.fill(topo, cell, self.max_cells, weights, |c, x| {
-            rule.weight(topo, &at, c, x, &[])
+            rule.weight(&at, c, x)
         })
     }
 }
@@ -92,17 +88,10 @@ impl CellWeight for Sphere {
         (self.a * radius).powi(2)
     }
 
-    fn weight(
-        &self,
-        topo: &MeshTopology,
-        at: &Around,
-        c: usize,
-        x: [f64; 3],
-        _shifts: &[[f64; 3]],
-    ) -> Option<f64> {
+    fn weight(&self, at: &Around<'_>, c: usize, x: [f64; 3]) -> Option<f64> {
         let p = at.p;
         let inside = (0..3).map(|i| (x[i] - p[i]).powi(2)).sum::<f64>() <= at.scale;
-        inside.then_some(topo.volumes[c])
+        inside.then_some(at.topo.volumes[c])
     }
 }
 

@@ -254,11 +254,13 @@ impl SpreadMapper {
         for i in (0..n).filter(|&i| at.found[i]) {
             let r = at.particles[i].radius;
             let around = Around {
+                topo,
+                shifts,
                 p: at.positions[i],
                 r,
                 scale: rule.scale(r, at.centre_volumes[i]),
             };
-            let weight = |c: usize, x: [f64; 3]| rule.weight(topo, &around, c, x, shifts);
+            let weight = |c: usize, x: [f64; 3]| rule.weight(&around, c, x);
             seeds.clear();
             seeds.extend(at.particles[i].cell.map(|c| (c, [0.0; 3])));
             for &b in &self.boundary {
