@@ -24,22 +24,26 @@
 //! particle on the periodic plane keeps all its volume.
 
 mod boxes;
+mod cell_weight;
 mod centre;
 mod divided;
 mod flood_fill;
 mod kernel;
 mod overlap;
 mod porous_sphere;
+mod spread;
 #[cfg(test)]
 mod test_mesh;
 
 pub use boxes::cell_boxes;
+pub use cell_weight::{Around, CellWeight};
 pub use centre::Centre;
 pub use divided::Divided;
 pub(crate) use flood_fill::FloodFill;
 pub use kernel::{Kernel, KernelShape};
 pub use overlap::Overlap;
 pub use porous_sphere::PorousSphere;
+pub use spread::{Ranks, Spread, SpreadMapper};
 
 use std::f64::consts::PI;
 
@@ -349,6 +353,13 @@ pub trait VoidFractionModel {
         weights: &mut Vec<(usize, f64)>,
     ) -> bool;
 
+    /// How the model spreads a particle over cells, for the mapping of a parallel run
+    /// ([`SpreadMapper`]); `None` for a model that a parallel run cannot map exactly across
+    /// subdomains yet (and for `centre`, which needs no spreading).
+    fn spread(&self) -> Option<Spread<'_>> {
+        None
+    }
+
     /// Maps all particles into `out` (reset first): weights per particle, solid volume per
     /// cell, skipped and capped counts.
     fn map(
@@ -483,7 +494,7 @@ pub fn new_model(
 
 /// Adds `w` to the weight of cell `c` in `weights`, appending it if absent; returns whether
 /// it was appended.
-fn add_weight(weights: &mut Vec<(usize, f64)>, c: usize, w: f64) -> bool {
+fn add_weight<K: PartialEq + Copy>(weights: &mut Vec<(K, f64)>, c: K, w: f64) -> bool {
     match weights.iter_mut().find(|(cell, _)| *cell == c) {
         Some((_, sum)) => {
             *sum += w;
