@@ -9,8 +9,8 @@ use super::alpha_controls::AlphaControls;
 use super::flux_correction::{FluxCorrection, PatchKind};
 use super::interface::{delta_n, n_hatf};
 use super::interpolation::{
-    across, couples, coupling_faces, gauss_grad, interpolate, linear, pos0, CellField, Gradient,
-    Scheme,
+    across, couples, coupling_faces, gauss_grad, internal_faces, interpolate, linear, pos0,
+    CellField, Gradient, Scheme,
 };
 use super::mules::{Correction, Mules, PatchLimit};
 use super::mules_explicit::ExplicitSolve;
@@ -385,20 +385,20 @@ impl AlphaEqn {
         eps: Porosity<'_>,
     ) -> Result<()> {
         let rdt = 1.0 / dt;
-        let (nc, ni) = (mesh.n_cells, mesh.n_internal_faces);
+        let nc = mesh.n_cells;
         let v = mesh.cell_volumes;
-        let (own, nei) = (mesh.owner, mesh.neighbour);
 
         if self.controls.mules_corr {
             // Semi-implicit upwind predictor: ddt(eps, alpha) + div(phi, alpha) = 0
             let mut div_diag = std::mem::take(&mut self.source);
             div_diag.iter_mut().for_each(|x| *x = 0.0);
-            for f in 0..ni {
-                let w = pos0(self.phi[f]);
-                self.lower[f] = -w * self.phi[f];
-                self.upper[f] = self.lower[f] + self.phi[f];
-                div_diag[own[f] as usize] -= self.lower[f];
-                div_diag[nei[f] as usize] -= self.upper[f];
+            let coeffs = self.lower.iter_mut().zip(self.upper.iter_mut());
+            for (((l, u), &phi), (&o, &n)) in coeffs.zip(&self.phi).zip(internal_faces(mesh)) {
+                let w = pos0(phi);
+                *l = -w * phi;
+                *u = *l + phi;
+                div_diag[o as usize] -= *l;
+                div_diag[n as usize] -= *u;
             }
             for c in 0..nc {
                 self.diag[c] = rdt * eps.new[c] * v[c] + div_diag[c];
@@ -436,9 +436,9 @@ impl AlphaEqn {
             self.load_alpha(case)?;
             self.print_phase_fraction(mesh)?;
             // alphaPhi10 = the predictor's upwind flux (fvMatrix::flux)
-            for f in 0..ni {
-                self.alpha_phi10[f] = self.upper[f] * self.alpha[nei[f] as usize]
-                    - self.lower[f] * self.alpha[own[f] as usize];
+            let coeffs = self.upper.iter().zip(&self.lower).zip(internal_faces(mesh));
+            for (a, ((&u, &l), (&o, &n))) in self.alpha_phi10.iter_mut().zip(coeffs) {
+                *a = u * self.alpha[n as usize] - l * self.alpha[o as usize];
             }
             for p in &mesh.patches {
                 for (j, f) in p.faces().enumerate() {
@@ -471,8 +471,8 @@ impl AlphaEqn {
                 self.explicit_solve(case, mesh, rdt, alpha_old, eps)?;
                 continue;
             }
-            for f in 0..mesh.n_faces {
-                self.corr[f] = self.un[f] - self.alpha_phi10[f];
+            for ((c, &un), &a) in self.corr.iter_mut().zip(&self.un).zip(&self.alpha_phi10) {
+                *c = un - a;
             }
             if a_corr > 0 {
                 case.alpha1_store_copy()?;
@@ -493,21 +493,22 @@ impl AlphaEqn {
             println!("MULES: Correcting {}", self.alpha1_name);
             self.store_alpha(case)?;
             if a_corr == 0 {
-                for f in 0..mesh.n_faces {
-                    self.alpha_phi10[f] += self.corr[f];
+                for (a, &c) in self.alpha_phi10.iter_mut().zip(&self.corr) {
+                    *a += c;
                 }
             } else {
                 case.alpha1_blend_with_copy(0.5)?;
-                for f in 0..mesh.n_faces {
-                    self.alpha_phi10[f] += 0.5 * self.corr[f];
+                for (a, &c) in self.alpha_phi10.iter_mut().zip(&self.corr) {
+                    *a += 0.5 * c;
                 }
             }
             self.load_alpha(case)?;
         }
 
-        for f in 0..mesh.n_faces {
-            self.rho_phi[f] =
-                self.alpha_phi10[f] * (self.rho1 - self.rho2) + self.phi[f] * self.rho2;
+        let (rho1, rho2) = (self.rho1, self.rho2);
+        let fluxes = self.alpha_phi10.iter().zip(&self.phi);
+        for (r, (&a, &phi)) in self.rho_phi.iter_mut().zip(fluxes) {
+            *r = a * (rho1 - rho2) + phi * rho2;
         }
         self.print_phase_fraction(mesh)
     }
@@ -612,8 +613,8 @@ impl AlphaEqn {
             bvals: &self.alpha_b,
         };
         interpolate(mesh, Scheme::VanLeer, &self.phi, alpha, grad, &mut self.af);
-        for f in 0..mesh.n_faces {
-            self.un[f] = self.phi[f] * self.af[f];
+        for ((un, &phi), &af) in self.un.iter_mut().zip(&self.phi).zip(&self.af) {
+            *un = phi * af;
         }
         // -flux(-phir, alpha2) then flux(phirb, alpha1)
         let scheme = self.controls.phirb_scheme;
@@ -632,12 +633,13 @@ impl AlphaEqn {
             halo: &self.grad2_b,
         };
         interpolate(mesh, scheme, &self.minus_phir, alpha2, grad2, &mut self.a2f);
-        for f in 0..mesh.n_faces {
-            self.phirb[f] = -(self.minus_phir[f] * self.a2f[f]);
+        let faces = self.minus_phir.iter().zip(&self.a2f);
+        for (phirb, (&mphir, &a2f)) in self.phirb.iter_mut().zip(faces) {
+            *phirb = -(mphir * a2f);
         }
         interpolate(mesh, scheme, &self.phirb, alpha, grad, &mut self.af);
-        for f in 0..mesh.n_faces {
-            self.un[f] += self.phirb[f] * self.af[f];
+        for ((un, &phirb), &af) in self.un.iter_mut().zip(&self.phirb).zip(&self.af) {
+            *un += phirb * af;
         }
         // unused entries of empty patches stay zero
         Ok(())

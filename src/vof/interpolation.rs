@@ -75,6 +75,12 @@ pub fn across<T: Copy>(p: &Patch, i: usize, f: usize, cells: &[T], remote: &[T])
     }
 }
 
+/// The owner and neighbour cells of the internal faces, face by face.
+pub fn internal_faces(mesh: &Mesh) -> impl Iterator<Item = (&i32, &i32)> + '_ {
+    let ni = mesh.n_internal_faces;
+    mesh.owner[..ni].iter().zip(&mesh.neighbour[..ni])
+}
+
 /// The faces that couple two cells: the internal faces, then the faces of the coupled
 /// patches (face indices).
 pub fn coupling_faces(mesh: &Mesh) -> impl Iterator<Item = usize> + '_ {
@@ -114,9 +120,9 @@ fn patch_values(
 /// Linear interpolation to faces: w*(vP - vN) + vN; non-coupled boundary faces take the
 /// patch values, coupled faces w*vP + (1 - w)*vN.
 pub fn linear(mesh: &Mesh, cells: &[f64], bvals: &[f64], out: &mut [f64]) {
-    for f in 0..mesh.n_internal_faces {
-        let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-        out[f] = mesh.weights[f] * (cells[p] - cells[n]) + cells[n];
+    for ((o, (&p, &n)), &w) in out.iter_mut().zip(internal_faces(mesh)).zip(mesh.weights) {
+        let (p, n) = (p as usize, n as usize);
+        *o = w * (cells[p] - cells[n]) + cells[n];
     }
     patch_values(mesh, cells, bvals, |p, i, _| p.weights[i], out);
 }
@@ -125,11 +131,10 @@ pub fn linear(mesh: &Mesh, cells: &[f64], bvals: &[f64], out: &mut [f64]) {
 /// entries of the other patch faces are left as they are); `halo`: the values across the
 /// processor patches (face-indexed).
 pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], halo: &[[f64; 3]], out: &mut [[f64; 3]]) {
-    for f in 0..mesh.n_internal_faces {
-        let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-        let w = mesh.weights[f];
+    for ((o, (&p, &n)), &w) in out.iter_mut().zip(internal_faces(mesh)).zip(mesh.weights) {
+        let (cp, cn) = (&cells[p as usize], &cells[n as usize]);
         for k in 0..3 {
-            out[f][k] = w * (cells[p][k] - cells[n][k]) + cells[n][k];
+            o[k] = w * (cp[k] - cn[k]) + cn[k];
         }
     }
     for p in mesh.patches.iter().filter(|p| couples(p)) {
@@ -148,22 +153,25 @@ pub fn linear_vector(mesh: &Mesh, cells: &[[f64; 3]], halo: &[[f64; 3]], out: &m
 
 /// Gauss gradient from face values (all faces): sum(Sf*v_f)/V.
 pub fn gauss_grad(mesh: &Mesh, faces: &[f64], out: &mut [[f64; 3]]) {
-    out.iter_mut().for_each(|g| *g = [0.0; 3]);
-    for f in 0..mesh.n_internal_faces {
-        let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-        let sf = &mesh.face_areas[f];
-        let s = [sf[0] * faces[f], sf[1] * faces[f], sf[2] * faces[f]];
+    out.fill([0.0; 3]);
+    for (((&p, &n), sf), &v) in internal_faces(mesh).zip(mesh.face_areas).zip(faces) {
+        let s = [sf[0] * v, sf[1] * v, sf[2] * v];
+        let gp = &mut out[p as usize];
         for k in 0..3 {
-            out[p][k] += s[k];
-            out[n][k] -= s[k];
+            gp[k] += s[k];
+        }
+        let gn = &mut out[n as usize];
+        for k in 0..3 {
+            gn[k] -= s[k];
         }
     }
     for patch in &mesh.patches {
-        for (i, f) in patch.faces().enumerate() {
-            let c = patch.face_cells[i] as usize;
-            let sf = &mesh.face_areas[f];
+        let r = patch.faces();
+        let (sfs, vs) = (&mesh.face_areas[r.clone()], &faces[r]);
+        for ((&c, sf), &v) in patch.face_cells.iter().zip(sfs).zip(vs) {
+            let g = &mut out[c as usize];
             for k in 0..3 {
-                out[c][k] += sf[k] * faces[f];
+                g[k] += sf[k] * v;
             }
         }
     }
@@ -232,14 +240,15 @@ pub fn interpolate(
     match scheme {
         Scheme::Linear => linear(mesh, cells, bvals, out),
         Scheme::VanLeer => {
-            let c = mesh.cell_centres;
-            for f in 0..mesh.n_internal_faces {
-                let (p, n) = (mesh.owner[f] as usize, mesh.neighbour[f] as usize);
-                let d = [c[n][0] - c[p][0], c[n][1] - c[p][1], c[n][2] - c[p][2]];
-                let g = grad.cells;
-                let lim = van_leer_limiter(flux[f], cells[p], cells[n], &g[p], &g[n], &d);
-                let w = lim * mesh.weights[f] + (1.0 - lim) * pos0(flux[f]);
-                out[f] = w * (cells[p] - cells[n]) + cells[n];
+            let (c, g) = (mesh.cell_centres, grad.cells);
+            let faces = internal_faces(mesh).zip(mesh.weights).zip(flux);
+            for (o, (((&p, &n), &wf), &fl)) in out.iter_mut().zip(faces) {
+                let (p, n) = (p as usize, n as usize);
+                let (cp, cn) = (&c[p], &c[n]);
+                let d = [cn[0] - cp[0], cn[1] - cp[1], cn[2] - cp[2]];
+                let lim = van_leer_limiter(fl, cells[p], cells[n], &g[p], &g[n], &d);
+                let w = lim * wf + (1.0 - lim) * pos0(fl);
+                *o = w * (cells[p] - cells[n]) + cells[n];
             }
             // Coupled faces: the limiter of the two cells with the patch's delta vector
             let lambda = |p: &Patch, i: usize, f: usize| {

@@ -77,14 +77,19 @@ pub struct Correction<'a> {
 /// Net outflow of a face flux from each cell: owner +, neighbour -, boundary faces + (the
 /// accumulation of fvc::surfaceIntegrate before the division by the volume).
 pub(super) fn face_sum(mesh: &Mesh, flux: &[f64], out: &mut [f64]) {
-    out.iter_mut().for_each(|x| *x = 0.0);
-    for f in 0..mesh.n_internal_faces {
-        out[mesh.owner[f] as usize] += flux[f];
-        out[mesh.neighbour[f] as usize] -= flux[f];
+    out.fill(0.0);
+    let ni = mesh.n_internal_faces;
+    for ((&o, &n), &fl) in mesh.owner[..ni]
+        .iter()
+        .zip(&mesh.neighbour[..ni])
+        .zip(&flux[..ni])
+    {
+        out[o as usize] += fl;
+        out[n as usize] -= fl;
     }
     for patch in &mesh.patches {
-        for (i, f) in patch.faces().enumerate() {
-            out[patch.face_cells[i] as usize] += flux[f];
+        for (&cell, &fl) in patch.face_cells.iter().zip(&flux[patch.faces()]) {
+            out[cell as usize] += fl;
         }
     }
 }
@@ -154,28 +159,32 @@ impl Mules {
         phi_corr: &[f64],
         ctl: &LimiterControls,
     ) {
-        let (own, nei) = (mesh.owner, mesh.neighbour);
+        let ni = mesh.n_internal_faces;
+        let (own, nei) = (&mesh.owner[..ni], &mesh.neighbour[..ni]);
         let (psi_max, psi_min) = (1.0_f64, 0.0_f64);
 
-        self.lambda.iter_mut().for_each(|l| *l = 1.0);
-        self.psi_maxn.iter_mut().for_each(|x| *x = psi_min);
-        self.psi_minn.iter_mut().for_each(|x| *x = psi_max);
-        self.sum_phip.iter_mut().for_each(|x| *x = 0.0);
-        self.m_sum_phim.iter_mut().for_each(|x| *x = 0.0);
+        self.lambda.fill(1.0);
+        self.psi_maxn.fill(psi_min);
+        self.psi_minn.fill(psi_max);
+        self.sum_phip.fill(0.0);
+        self.m_sum_phim.fill(0.0);
 
-        for f in 0..mesh.n_internal_faces {
-            let (o, n) = (own[f] as usize, nei[f] as usize);
-            self.psi_maxn[o] = self.psi_maxn[o].max(psi[n]);
-            self.psi_minn[o] = self.psi_minn[o].min(psi[n]);
-            self.psi_maxn[n] = self.psi_maxn[n].max(psi[o]);
-            self.psi_minn[n] = self.psi_minn[n].min(psi[o]);
-            let pc = phi_corr[f];
+        // Local borrows: the loops then keep the arrays' addresses in registers.
+        let (maxn, minn) = (&mut self.psi_maxn[..], &mut self.psi_minn[..]);
+        let (sum_phip, m_sum_phim) = (&mut self.sum_phip[..], &mut self.m_sum_phim[..]);
+        for ((&o, &n), &pc) in own.iter().zip(nei).zip(&phi_corr[..ni]) {
+            let (o, n) = (o as usize, n as usize);
+            let (psi_o, psi_n) = (psi[o], psi[n]);
+            maxn[o] = maxn[o].max(psi_n);
+            minn[o] = minn[o].min(psi_n);
+            maxn[n] = maxn[n].max(psi_o);
+            minn[n] = minn[n].min(psi_o);
             if pc > 0.0 {
-                self.sum_phip[o] += pc;
-                self.m_sum_phim[n] += pc;
+                sum_phip[o] += pc;
+                m_sum_phim[n] += pc;
             } else {
-                self.m_sum_phim[o] -= pc;
-                self.sum_phip[n] -= pc;
+                m_sum_phim[o] -= pc;
+                sum_phip[n] -= pc;
             }
         }
         let bdelta = (ctl.boundary_extrema_coeff - ctl.extrema_coeff).max(0.0);
@@ -233,55 +242,64 @@ impl Mules {
         n_limiter_iter: usize,
         outlet_flux: Option<&[f64]>,
     ) -> Result<()> {
-        let (own, nei) = (mesh.owner, mesh.neighbour);
         let ni = mesh.n_internal_faces;
+        let (own, nei) = (&mesh.owner[..ni], &mesh.neighbour[..ni]);
+        let phi_corr_i = &phi_corr[..ni];
         for _ in 0..n_limiter_iter {
-            self.suml_phip.iter_mut().for_each(|x| *x = 0.0);
-            self.m_suml_phim.iter_mut().for_each(|x| *x = 0.0);
-            for f in 0..ni {
-                let (o, n) = (own[f] as usize, nei[f] as usize);
-                let lpc = self.lambda[f] * phi_corr[f];
+            // Local borrows: the loops then keep the arrays' addresses in registers.
+            let (suml_phip, m_suml_phim) = (&mut self.suml_phip[..], &mut self.m_suml_phim[..]);
+            let lambda = &mut self.lambda[..];
+            suml_phip.fill(0.0);
+            m_suml_phim.fill(0.0);
+            for (((&o, &n), &l), &pc) in own.iter().zip(nei).zip(&lambda[..ni]).zip(phi_corr_i) {
+                let (o, n) = (o as usize, n as usize);
+                let lpc = l * pc;
                 if lpc > 0.0 {
-                    self.suml_phip[o] += lpc;
-                    self.m_suml_phim[n] += lpc;
+                    suml_phip[o] += lpc;
+                    m_suml_phim[n] += lpc;
                 } else {
-                    self.m_suml_phim[o] -= lpc;
-                    self.suml_phip[n] -= lpc;
+                    m_suml_phim[o] -= lpc;
+                    suml_phip[n] -= lpc;
                 }
             }
             for patch in &mesh.patches {
-                for (i, f) in patch.faces().enumerate() {
-                    let cell = patch.face_cells[i] as usize;
-                    let lpc = self.lambda[f] * phi_corr[f];
+                let r = patch.faces();
+                for ((&cell, &l), &pc) in patch
+                    .face_cells
+                    .iter()
+                    .zip(&lambda[r.clone()])
+                    .zip(&phi_corr[r])
+                {
+                    let lpc = l * pc;
                     if lpc > 0.0 {
-                        self.suml_phip[cell] += lpc;
+                        suml_phip[cell as usize] += lpc;
                     } else {
-                        self.m_suml_phim[cell] -= lpc;
+                        m_suml_phim[cell as usize] -= lpc;
                     }
                 }
             }
-            for i in 0..mesh.n_cells {
-                self.suml_phip[i] = min1_max0(
-                    (self.suml_phip[i] + self.psi_maxn[i]) / (self.m_sum_phim[i] + ROOTVSMALL),
-                );
-                self.m_suml_phim[i] = min1_max0(
-                    (self.m_suml_phim[i] + self.psi_minn[i]) / (self.sum_phip[i] + ROOTVSMALL),
-                );
+            let sums = self.psi_maxn.iter().zip(&self.m_sum_phim);
+            for (sp, (&mx, &mphim)) in suml_phip.iter_mut().zip(sums) {
+                *sp = min1_max0((*sp + mx) / (mphim + ROOTVSMALL));
             }
-            let lambdam = &self.suml_phip;
-            let lambdap = &self.m_suml_phim;
-            for f in 0..ni {
-                let (o, n) = (own[f] as usize, nei[f] as usize);
-                let bound = if phi_corr[f] > 0.0 {
+            let sums = self.psi_minn.iter().zip(&self.sum_phip);
+            for (sm, (&mn, &phip)) in m_suml_phim.iter_mut().zip(sums) {
+                *sm = min1_max0((*sm + mn) / (phip + ROOTVSMALL));
+            }
+            let lambdam = &*suml_phip;
+            let lambdap = &*m_suml_phim;
+            for (((&o, &n), &pc), l) in own.iter().zip(nei).zip(phi_corr_i).zip(&mut lambda[..ni]) {
+                let (o, n) = (o as usize, n as usize);
+                let bound = if pc > 0.0 {
                     lambdap[o].min(lambdam[n])
                 } else {
                     lambdam[o].min(lambdap[n])
                 };
-                self.lambda[f] = self.lambda[f].min(bound);
+                *l = l.min(bound);
             }
             for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
                 if *limit == PatchLimit::Wedge {
-                    self.lambda[patch.faces()].iter_mut().for_each(|l| *l = 0.0);
+                    lambda[patch.faces()].fill(0.0);
                     continue;
                 }
                 // the limiter of the cell next to boundary face f (the i-th of the patch)
@@ -295,7 +313,7 @@ impl Mules {
                 };
                 if *limit == PatchLimit::Coupled {
                     for (i, f) in patch.faces().enumerate() {
-                        self.lambda[f] = self.lambda[f].min(bound(i, f));
+                        lambda[f] = lambda[f].min(bound(i, f));
                     }
                     continue;
                 }
@@ -303,7 +321,7 @@ impl Mules {
                 for (i, f) in patch.faces().enumerate() {
                     // Limit outlet faces only
                     if phi[f] + phi_corr[f] > SMALL * SMALL {
-                        self.lambda[f] = self.lambda[f].min(bound(i, f));
+                        lambda[f] = lambda[f].min(bound(i, f));
                     }
                 }
             }
