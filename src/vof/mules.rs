@@ -121,11 +121,31 @@ fn sync_cyclic_min(mesh: &Mesh, faces: &mut [f64]) {
     }
 }
 
+/// OpenFOAM's min of two scalars, `(a < b) ? a : b`: one `minsd`, where f64::min adds the
+/// NaN rule (no NaN reaches the limiter: OpenFOAM's floating-point trap stops the run first).
+#[inline]
+pub(super) fn fmin(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// OpenFOAM's max of two scalars, `(b < a) ? a : b` (see [`fmin`]).
+#[inline]
+pub(super) fn fmax(a: f64, b: f64) -> f64 {
+    if b < a {
+        a
+    } else {
+        b
+    }
+}
+
 /// OpenFOAM's max(min(x, 1), 0) (a NaN gives 1, where f64::clamp would keep it).
-#[allow(clippy::manual_clamp)]
 #[inline]
 fn min1_max0(x: f64) -> f64 {
-    x.min(1.0).max(0.0)
+    fmax(fmin(x, 1.0), 0.0)
 }
 
 impl Mules {
@@ -175,10 +195,10 @@ impl Mules {
         for ((&o, &n), &pc) in own.iter().zip(nei).zip(&phi_corr[..ni]) {
             let (o, n) = (o as usize, n as usize);
             let (psi_o, psi_n) = (psi[o], psi[n]);
-            maxn[o] = maxn[o].max(psi_n);
-            minn[o] = minn[o].min(psi_n);
-            maxn[n] = maxn[n].max(psi_o);
-            minn[n] = minn[n].min(psi_o);
+            maxn[o] = fmax(maxn[o], psi_n);
+            minn[o] = fmin(minn[o], psi_n);
+            maxn[n] = fmax(maxn[n], psi_o);
+            minn[n] = fmin(minn[n], psi_o);
             if pc > 0.0 {
                 sum_phip[o] += pc;
                 m_sum_phim[n] += pc;
@@ -215,15 +235,18 @@ impl Mules {
                 }
             }
         }
-        for (i, p) in psi.iter().enumerate() {
-            let mut mx = (self.psi_maxn[i] + ctl.extrema_coeff * (psi_max - psi_min)).min(psi_max);
-            let mut mn = (self.psi_minn[i] - ctl.extrema_coeff * (psi_max - psi_min)).max(psi_min);
-            if ctl.smooth_limiter > SMALL {
-                mx = (ctl.smooth_limiter * p + (1.0 - ctl.smooth_limiter) * mx).min(psi_max);
-                mn = (ctl.smooth_limiter * p + (1.0 - ctl.smooth_limiter) * mn).max(psi_min);
+        let extrema = ctl.extrema_coeff * (psi_max - psi_min);
+        let (smooth, smooth_limiter) = (ctl.smooth_limiter > SMALL, ctl.smooth_limiter);
+        let bounds = self.psi_maxn.iter_mut().zip(self.psi_minn.iter_mut());
+        for ((maxn, minn), &p) in bounds.zip(psi) {
+            let mut mx = fmin(*maxn + extrema, psi_max);
+            let mut mn = fmax(*minn - extrema, psi_min);
+            if smooth {
+                mx = fmin(smooth_limiter * p + (1.0 - smooth_limiter) * mx, psi_max);
+                mn = fmax(smooth_limiter * p + (1.0 - smooth_limiter) * mn, psi_min);
             }
-            self.psi_maxn[i] = mx;
-            self.psi_minn[i] = mn;
+            *maxn = mx;
+            *minn = mn;
         }
     }
 
@@ -291,11 +314,11 @@ impl Mules {
             for (((&o, &n), &pc), l) in own.iter().zip(nei).zip(phi_corr_i).zip(&mut lambda[..ni]) {
                 let (o, n) = (o as usize, n as usize);
                 let bound = if pc > 0.0 {
-                    lambdap[o].min(lambdam[n])
+                    fmin(lambdap[o], lambdam[n])
                 } else {
-                    lambdam[o].min(lambdap[n])
+                    fmin(lambdam[o], lambdap[n])
                 };
-                *l = l.min(bound);
+                *l = fmin(*l, bound);
             }
             for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
                 if *limit == PatchLimit::Wedge {
