@@ -179,7 +179,8 @@ fn main() {
         .define("WM_LABEL_SIZE", "32")
         .define("linux64", None)
         .define("NoRepository", None)
-        .opt_level(2)
+        // -O3 as OpenFOAM v1912 and interFoam are built (wmake/rules/linux64Gcc/c++Opt)
+        .opt_level(3)
         .cargo_metadata(false)
         .warnings(false);
     for inc in INCLUDES {
