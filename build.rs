@@ -1,6 +1,7 @@
 //! Builds the OpenFOAM shim (foam-lib/) with `cc` into a shared library linked with the
-//! OpenFOAM v1912 libraries (loaded by the solver at run time), and generates its Rust
-//! bindings with `bindgen` (dynamic loading, through libloading) from the shim's C header.
+//! OpenFOAM v1912 libraries (linked into the solver, see `link_solver`), and generates its
+//! Rust bindings with `bindgen` (dynamic loading, through libloading) from the shim's C
+//! header.
 //!
 //! Headers come from the Debian source package of the installed OpenFOAM, unpacked by
 //! `scripts/setup.sh` into `$CFDEM_VOF_CACHE` (default `~/.cache/cfdemSolverVOF`).
@@ -66,6 +67,9 @@ const SHIM_HEADERS: &[&str] = &["foam_shim.h", "foam_internal.H"];
 
 /// File name of the shared library holding the shim and its OpenFOAM links.
 const SHIM_LIB: &str = "libcfdem_foam_shim.so";
+
+/// Its name for the linker (`-l`).
+const SHIM_LIB_NAME: &str = "cfdem_foam_shim";
 
 fn fail(msg: &str) -> ! {
     eprintln!("\nerror: cannot build cfdemSolverVOF: {msg}\n  fix: {FIX}\n");
@@ -188,10 +192,9 @@ fn main() {
     }
     let objects = build.compile_intermediates();
 
-    // The shim is linked with OpenFOAM's libraries into a shared library that the solver
-    // loads at run time (libloading): OpenFOAM reads $WM_PROJECT_DIR/etc in its static
-    // initialisers, so it must not be loaded before the solver has set up the environment,
-    // and programs that do not open a case (foamCompare, most tests) do not load it at all.
+    // The shim is linked with OpenFOAM's libraries into a shared library. The solver
+    // links it (link_solver) and reaches its functions through libloading (the bindings
+    // below); programs that do not open a case (foamCompare, most tests) do not load it.
     let out = PathBuf::from(env::var("OUT_DIR").expect("OUT_DIR set by cargo"));
     let shim = out.join(SHIM_LIB);
     let mut link = build.get_compiler().to_command();
@@ -213,6 +216,7 @@ fn main() {
         fail("linking the OpenFOAM shim failed (see the linker messages above)");
     }
     println!("cargo:rustc-env=CFDEM_FOAM_SHIM={}", shim.display());
+    link_solver(&out);
     // libm before any dlopen of libliggghts.so.3 (see liggghts-bridge).
     println!("cargo:rustc-link-arg=-Wl,--no-as-needed");
     println!("cargo:rustc-link-arg=-lm");
@@ -242,6 +246,36 @@ fn main() {
         "cargo:rustc-env=CFDEM_LIGGGHTS_DEB={}",
         package_version("libliggghts-dev")
     );
+}
+
+/// The cfdemSolverVOF executable links the shim and OpenFOAM's libraries as interFoam does:
+/// loaded at start-up, ahead of libm, libgcc_s and libc in the executable's list. The
+/// dynamic linker then looks up OpenFOAM's symbols in OpenFOAM's libraries first, as for
+/// interFoam; through dlopen every look-up first went through the executable, libm,
+/// libgcc_s, libc and ld.so (the global scope), 20 M instructions more at start-up
+/// (docs/speed.md). The solver's dlopen of the shim (src/foam) then finds it loaded. The
+/// other programs (foamCompare, the tests) do not link it. preinit.c gives the solver
+/// WM_PROJECT_DIR before OpenFOAM's static initialisers read it.
+fn link_solver(out: &Path) {
+    println!("cargo:rerun-if-changed=foam-lib/preinit.c");
+    let preinit = cc::Build::new()
+        .file("foam-lib/preinit.c")
+        .cargo_metadata(false)
+        .compile_intermediates();
+    let bin = "cargo:rustc-link-arg-bin=cfdemSolverVOF";
+    for o in &preinit {
+        println!("{bin}={}", o.display());
+    }
+    println!("{bin}=-Wl,--no-as-needed");
+    println!("{bin}=-L{}", out.display());
+    println!("{bin}=-l{}", SHIM_LIB_NAME);
+    println!("{bin}=-L{FOAM_LIB_DIR}");
+    for lib in LIBS {
+        println!("{bin}=-l{lib}");
+    }
+    println!("{bin}=-lstdc++");
+    // a copy of the shim next to the solver first, as src/foam looks for it
+    println!("{bin}=-Wl,-rpath,$ORIGIN:{}:{FOAM_LIB_DIR}", out.display());
 }
 
 /// FNV-1a hash (hex) of the shim's sources (foam-lib/).

@@ -51,7 +51,10 @@ pub type Result<T> = std::result::Result<T, FoamError>;
 static SHIM: OnceLock<std::result::Result<ffi::FoamShim, String>> = OnceLock::new();
 
 /// Load the shim library on first use. OpenFOAM's libraries read `$WM_PROJECT_DIR/etc`
-/// while they load, so the variable is set to Debian's location first if it is unset.
+/// while they load, so the variable is set to Debian's location first if it is unset. The
+/// cfdemSolverVOF executable links the shim (build.rs, `link_solver`: the dynamic linker
+/// then binds OpenFOAM's symbols as for interFoam) and sets the variable before OpenFOAM's
+/// initialisers run (foam-lib/preinit.c); there the dlopen below finds the shim loaded.
 pub fn load() -> Result<()> {
     let r = SHIM.get_or_init(|| {
         if std::env::var_os("WM_PROJECT_DIR").is_none() {

@@ -337,9 +337,10 @@ impl AlphaEqn {
             self.alpha_start.copy_from_slice(&self.alpha_old);
             for k in 0..n_sub {
                 let (f0, f1) = (k as f64 / n_sub as f64, (k + 1) as f64 / n_sub as f64);
-                for i in 0..mesh.n_cells {
-                    self.eps_sub_old[i] = eps.old[i] + f0 * (eps.new[i] - eps.old[i]);
-                    self.eps_sub_new[i] = eps.old[i] + f1 * (eps.new[i] - eps.old[i]);
+                let subs = self.eps_sub_old.iter_mut().zip(self.eps_sub_new.iter_mut());
+                for ((so, sn), (&old, &new)) in subs.zip(eps.old.iter().zip(eps.new)) {
+                    *so = old + f0 * (new - old);
+                    *sn = old + f1 * (new - old);
                 }
                 let start = std::mem::take(&mut self.alpha_start);
                 let (eo, en) = (

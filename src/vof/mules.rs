@@ -363,11 +363,12 @@ impl Mules {
         let v = mesh.cell_volumes;
 
         self.local_extrema(mesh, c.psi, c.psi_b, c.patch_limits, c.phi_corr, ctl);
-        for (i, psi) in c.psi.iter().enumerate() {
-            let rho_rdt = c.rho[i] * rdt;
-            let rho_psi_rdt = c.rho[i] * psi * rdt;
-            self.psi_maxn[i] = v[i] * (rho_rdt * self.psi_maxn[i] - rho_psi_rdt);
-            self.psi_minn[i] = v[i] * (-(rho_rdt * self.psi_minn[i]) + rho_psi_rdt);
+        let bounds = self.psi_maxn.iter_mut().zip(self.psi_minn.iter_mut());
+        for ((maxn, minn), ((psi, rho), v)) in bounds.zip(c.psi.iter().zip(c.rho).zip(v)) {
+            let rho_rdt = rho * rdt;
+            let rho_psi_rdt = rho * psi * rdt;
+            *maxn = v * (rho_rdt * *maxn - rho_psi_rdt);
+            *minn = v * (-(rho_rdt * *minn) + rho_psi_rdt);
         }
         self.limit_lambda(
             mesh,
@@ -386,9 +387,10 @@ impl Mules {
 
         // correct: psi = (rho*psi*rDeltaT - surfaceIntegrate(phiCorr))/(rho*rDeltaT)
         face_sum(mesh, c.phi_corr, &mut self.psi_if);
-        for (i, psi) in c.psi.iter_mut().enumerate() {
-            let psi_if = self.psi_if[i] / v[i];
-            *psi = (c.rho[i] * *psi * rdt - psi_if) / (c.rho[i] * rdt);
+        for (psi, ((psi_if, v), rho)) in c.psi.iter_mut().zip(self.psi_if.iter().zip(v).zip(c.rho))
+        {
+            let psi_if = psi_if / v;
+            *psi = (rho * *psi * rdt - psi_if) / (rho * rdt);
         }
         Ok(())
     }

@@ -6,7 +6,7 @@
 //! Operation order follows MULESTemplates.C (with Sp = Su = 0, psiMax = 1, psiMin = 0 as
 //! interFoam calls it) so that with eps_f = 1 the result is interFoam's to round-off.
 
-use super::interpolation::{across, couples, pos0};
+use super::interpolation::{across, couples, internal_faces, pos0};
 use super::mules::{face_sum, fv_face_ranges, LimiterControls, Mules, PatchLimit};
 use crate::foam::{Mesh, Result};
 
@@ -43,13 +43,13 @@ impl Mules {
         self.resize(mesh.n_cells, mesh.n_faces);
         let rdt = c.r_delta_t;
         let v = mesh.cell_volumes;
-        let (own, nei) = (mesh.owner, mesh.neighbour);
 
         // limit: phiBD = upwind flux of psi (the non-coupled boundary faces take phiPsi),
         // phiCorr = phiPsi - phiBD
-        for f in 0..mesh.n_internal_faces {
-            let (p, n) = (c.psi[own[f] as usize], c.psi[nei[f] as usize]);
-            self.phi_bd[f] = c.phi[f] * (pos0(c.phi[f]) * (p - n) + n);
+        let faces = internal_faces(mesh).zip(c.phi);
+        for (bd, ((&o, &n), &phi)) in self.phi_bd.iter_mut().zip(faces) {
+            let (p, n) = (c.psi[o as usize], c.psi[n as usize]);
+            *bd = phi * (pos0(phi) * (p - n) + n);
         }
         for patch in &mesh.patches {
             let r = patch.faces();
@@ -74,13 +74,19 @@ impl Mules {
         // limiter
         self.local_extrema(mesh, c.psi, c.psi_b, c.patch_limits, phi_corr, ctl);
         face_sum(mesh, &self.phi_bd, &mut self.sum_phi_bd);
-        for (i, psi0) in c.psi0.iter().enumerate() {
-            let rho_rdt = c.rho[i] * rdt;
-            let rho0_psi0_rdt = (c.rho_old[i] * rdt) * psi0;
-            self.psi_maxn[i] =
-                v[i] * (rho_rdt * self.psi_maxn[i] - rho0_psi0_rdt) + self.sum_phi_bd[i];
-            self.psi_minn[i] =
-                v[i] * (-(rho_rdt * self.psi_minn[i]) + rho0_psi0_rdt) - self.sum_phi_bd[i];
+        let bounds = self.psi_maxn.iter_mut().zip(self.psi_minn.iter_mut());
+        let cells = c
+            .psi0
+            .iter()
+            .zip(c.rho)
+            .zip(c.rho_old)
+            .zip(v)
+            .zip(&self.sum_phi_bd);
+        for ((maxn, minn), ((((psi0, rho), rho_old), v), sum_bd)) in bounds.zip(cells) {
+            let rho_rdt = rho * rdt;
+            let rho0_psi0_rdt = (rho_old * rdt) * psi0;
+            *maxn = v * (rho_rdt * *maxn - rho0_psi0_rdt) + sum_bd;
+            *minn = v * (-(rho_rdt * *minn) + rho0_psi0_rdt) - sum_bd;
         }
         self.limit_lambda(mesh, phi_corr, c.patch_limits, ctl.n_limiter_iter, None)?;
 
@@ -94,9 +100,16 @@ impl Mules {
 
         // explicitSolve: psi = (rho0*psi0*rDeltaT - surfaceIntegrate(phiPsi))/(rho*rDeltaT)
         face_sum(mesh, phi_corr, &mut self.psi_if);
-        for (i, psi) in c.psi.iter_mut().enumerate() {
-            let psi_if = self.psi_if[i] / v[i];
-            *psi = (c.rho_old[i] * c.psi0[i] * rdt - psi_if) / (c.rho[i] * rdt);
+        let cells = self
+            .psi_if
+            .iter()
+            .zip(v)
+            .zip(c.rho_old)
+            .zip(c.psi0)
+            .zip(c.rho);
+        for (psi, ((((psi_if, v), rho_old), psi0), rho)) in c.psi.iter_mut().zip(cells) {
+            let psi_if = psi_if / v;
+            *psi = (rho_old * psi0 * rdt - psi_if) / (rho * rdt);
         }
         Ok(())
     }
