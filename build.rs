@@ -249,13 +249,12 @@ fn main() {
 }
 
 /// The cfdemSolverVOF executable links the shim and OpenFOAM's libraries as interFoam does:
-/// loaded at start-up, ahead of libm, libgcc_s and libc in the executable's list. The
-/// dynamic linker then looks up OpenFOAM's symbols in OpenFOAM's libraries first, as for
-/// interFoam; through dlopen every look-up first went through the executable, libm,
-/// libgcc_s, libc and ld.so (the global scope), 20 M instructions more at start-up
-/// (docs/speed.md). The solver's dlopen of the shim (src/foam) then finds it loaded. The
-/// other programs (foamCompare, the tests) do not link it. preinit.c gives the solver
-/// WM_PROJECT_DIR before OpenFOAM's static initialisers read it.
+/// loaded at start-up, in the global scope of the dynamic linker. Through dlopen their
+/// symbol look-ups took 9 M instructions more (damBreak, docs/speed.md). The solver's
+/// dlopen of the shim (src/foam) then finds it loaded. The other programs (foamCompare,
+/// the tests) do not link it. preinit.c gives the solver WM_PROJECT_DIR before OpenFOAM's
+/// static initialisers read it. (rustc puts libm, libgcc_s and libc ahead of these link
+/// arguments, where interFoam has them last: the look-ups pass them first, 11 M more.)
 fn link_solver(out: &Path) {
     println!("cargo:rerun-if-changed=foam-lib/preinit.c");
     let preinit = cc::Build::new()

@@ -3,6 +3,7 @@
 # 1 s), damBreakFine (to 0.4 s) and damBreakWithObstacle (static mesh, to 0.5 s), run
 # alternately in one session (interFoam, ours, interFoam, ours, ...).
 # Usage: benchmarks/speed.sh [repeats (default 3)] [cases (default all three)]
+# OBSTACLE_END=t runs damBreakWithObstacle to t s instead.
 # CFDEM_SOLVER=path runs that build in place of this one. Prints each pair, the totals and
 # the ratios ours/interFoam, with the smallest and largest ratio of the pairs (the spread).
 set -euo pipefail
@@ -12,7 +13,7 @@ cases="${2:-damBreak damBreakFine damBreakWithObstacle}"
 . benchmarks/common.sh
 
 end_of() {
-    case "$1" in damBreak) echo 1 ;; damBreakFine) echo 0.4 ;; *) echo 0.5 ;; esac
+    case "$1" in damBreak) echo 1 ;; damBreakFine) echo 0.4 ;; *) echo "${OBSTACLE_END:-0.5}" ;; esac
 }
 
 run_once() { # case solver -> "wall user" (a failed run is timed too)
