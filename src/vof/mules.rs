@@ -77,14 +77,19 @@ pub struct Correction<'a> {
 /// Net outflow of a face flux from each cell: owner +, neighbour -, boundary faces + (the
 /// accumulation of fvc::surfaceIntegrate before the division by the volume).
 pub(super) fn face_sum(mesh: &Mesh, flux: &[f64], out: &mut [f64]) {
-    out.iter_mut().for_each(|x| *x = 0.0);
-    for f in 0..mesh.n_internal_faces {
-        out[mesh.owner[f] as usize] += flux[f];
-        out[mesh.neighbour[f] as usize] -= flux[f];
+    out.fill(0.0);
+    let ni = mesh.n_internal_faces;
+    for ((&o, &n), &fl) in mesh.owner[..ni]
+        .iter()
+        .zip(&mesh.neighbour[..ni])
+        .zip(&flux[..ni])
+    {
+        out[o as usize] += fl;
+        out[n as usize] -= fl;
     }
     for patch in &mesh.patches {
-        for (i, f) in patch.faces().enumerate() {
-            out[patch.face_cells[i] as usize] += flux[f];
+        for (&cell, &fl) in patch.face_cells.iter().zip(&flux[patch.faces()]) {
+            out[cell as usize] += fl;
         }
     }
 }
@@ -116,11 +121,31 @@ fn sync_cyclic_min(mesh: &Mesh, faces: &mut [f64]) {
     }
 }
 
+/// OpenFOAM's min of two scalars, `(a < b) ? a : b`: one `minsd`, where f64::min adds the
+/// NaN rule (no NaN reaches the limiter: OpenFOAM's floating-point trap stops the run first).
+#[inline]
+pub(super) fn fmin(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// OpenFOAM's max of two scalars, `(b < a) ? a : b` (see [`fmin`]).
+#[inline]
+pub(super) fn fmax(a: f64, b: f64) -> f64 {
+    if b < a {
+        a
+    } else {
+        b
+    }
+}
+
 /// OpenFOAM's max(min(x, 1), 0) (a NaN gives 1, where f64::clamp would keep it).
-#[allow(clippy::manual_clamp)]
 #[inline]
 fn min1_max0(x: f64) -> f64 {
-    x.min(1.0).max(0.0)
+    fmax(fmin(x, 1.0), 0.0)
 }
 
 impl Mules {
@@ -154,28 +179,32 @@ impl Mules {
         phi_corr: &[f64],
         ctl: &LimiterControls,
     ) {
-        let (own, nei) = (mesh.owner, mesh.neighbour);
+        let ni = mesh.n_internal_faces;
+        let (own, nei) = (&mesh.owner[..ni], &mesh.neighbour[..ni]);
         let (psi_max, psi_min) = (1.0_f64, 0.0_f64);
 
-        self.lambda.iter_mut().for_each(|l| *l = 1.0);
-        self.psi_maxn.iter_mut().for_each(|x| *x = psi_min);
-        self.psi_minn.iter_mut().for_each(|x| *x = psi_max);
-        self.sum_phip.iter_mut().for_each(|x| *x = 0.0);
-        self.m_sum_phim.iter_mut().for_each(|x| *x = 0.0);
+        self.lambda.fill(1.0);
+        self.psi_maxn.fill(psi_min);
+        self.psi_minn.fill(psi_max);
+        self.sum_phip.fill(0.0);
+        self.m_sum_phim.fill(0.0);
 
-        for f in 0..mesh.n_internal_faces {
-            let (o, n) = (own[f] as usize, nei[f] as usize);
-            self.psi_maxn[o] = self.psi_maxn[o].max(psi[n]);
-            self.psi_minn[o] = self.psi_minn[o].min(psi[n]);
-            self.psi_maxn[n] = self.psi_maxn[n].max(psi[o]);
-            self.psi_minn[n] = self.psi_minn[n].min(psi[o]);
-            let pc = phi_corr[f];
+        // Local borrows: the loops then keep the arrays' addresses in registers.
+        let (maxn, minn) = (&mut self.psi_maxn[..], &mut self.psi_minn[..]);
+        let (sum_phip, m_sum_phim) = (&mut self.sum_phip[..], &mut self.m_sum_phim[..]);
+        for ((&o, &n), &pc) in own.iter().zip(nei).zip(&phi_corr[..ni]) {
+            let (o, n) = (o as usize, n as usize);
+            let (psi_o, psi_n) = (psi[o], psi[n]);
+            maxn[o] = fmax(maxn[o], psi_n);
+            minn[o] = fmin(minn[o], psi_n);
+            maxn[n] = fmax(maxn[n], psi_o);
+            minn[n] = fmin(minn[n], psi_o);
             if pc > 0.0 {
-                self.sum_phip[o] += pc;
-                self.m_sum_phim[n] += pc;
+                sum_phip[o] += pc;
+                m_sum_phim[n] += pc;
             } else {
-                self.m_sum_phim[o] -= pc;
-                self.sum_phip[n] -= pc;
+                m_sum_phim[o] -= pc;
+                sum_phip[n] -= pc;
             }
         }
         let bdelta = (ctl.boundary_extrema_coeff - ctl.extrema_coeff).max(0.0);
@@ -206,15 +235,18 @@ impl Mules {
                 }
             }
         }
-        for (i, p) in psi.iter().enumerate() {
-            let mut mx = (self.psi_maxn[i] + ctl.extrema_coeff * (psi_max - psi_min)).min(psi_max);
-            let mut mn = (self.psi_minn[i] - ctl.extrema_coeff * (psi_max - psi_min)).max(psi_min);
-            if ctl.smooth_limiter > SMALL {
-                mx = (ctl.smooth_limiter * p + (1.0 - ctl.smooth_limiter) * mx).min(psi_max);
-                mn = (ctl.smooth_limiter * p + (1.0 - ctl.smooth_limiter) * mn).max(psi_min);
+        let extrema = ctl.extrema_coeff * (psi_max - psi_min);
+        let (smooth, smooth_limiter) = (ctl.smooth_limiter > SMALL, ctl.smooth_limiter);
+        let bounds = self.psi_maxn.iter_mut().zip(self.psi_minn.iter_mut());
+        for ((maxn, minn), &p) in bounds.zip(psi) {
+            let mut mx = fmin(*maxn + extrema, psi_max);
+            let mut mn = fmax(*minn - extrema, psi_min);
+            if smooth {
+                mx = fmin(smooth_limiter * p + (1.0 - smooth_limiter) * mx, psi_max);
+                mn = fmax(smooth_limiter * p + (1.0 - smooth_limiter) * mn, psi_min);
             }
-            self.psi_maxn[i] = mx;
-            self.psi_minn[i] = mn;
+            *maxn = mx;
+            *minn = mn;
         }
     }
 
@@ -233,55 +265,64 @@ impl Mules {
         n_limiter_iter: usize,
         outlet_flux: Option<&[f64]>,
     ) -> Result<()> {
-        let (own, nei) = (mesh.owner, mesh.neighbour);
         let ni = mesh.n_internal_faces;
+        let (own, nei) = (&mesh.owner[..ni], &mesh.neighbour[..ni]);
+        let phi_corr_i = &phi_corr[..ni];
         for _ in 0..n_limiter_iter {
-            self.suml_phip.iter_mut().for_each(|x| *x = 0.0);
-            self.m_suml_phim.iter_mut().for_each(|x| *x = 0.0);
-            for f in 0..ni {
-                let (o, n) = (own[f] as usize, nei[f] as usize);
-                let lpc = self.lambda[f] * phi_corr[f];
+            // Local borrows: the loops then keep the arrays' addresses in registers.
+            let (suml_phip, m_suml_phim) = (&mut self.suml_phip[..], &mut self.m_suml_phim[..]);
+            let lambda = &mut self.lambda[..];
+            suml_phip.fill(0.0);
+            m_suml_phim.fill(0.0);
+            for (((&o, &n), &l), &pc) in own.iter().zip(nei).zip(&lambda[..ni]).zip(phi_corr_i) {
+                let (o, n) = (o as usize, n as usize);
+                let lpc = l * pc;
                 if lpc > 0.0 {
-                    self.suml_phip[o] += lpc;
-                    self.m_suml_phim[n] += lpc;
+                    suml_phip[o] += lpc;
+                    m_suml_phim[n] += lpc;
                 } else {
-                    self.m_suml_phim[o] -= lpc;
-                    self.suml_phip[n] -= lpc;
+                    m_suml_phim[o] -= lpc;
+                    suml_phip[n] -= lpc;
                 }
             }
             for patch in &mesh.patches {
-                for (i, f) in patch.faces().enumerate() {
-                    let cell = patch.face_cells[i] as usize;
-                    let lpc = self.lambda[f] * phi_corr[f];
+                let r = patch.faces();
+                for ((&cell, &l), &pc) in patch
+                    .face_cells
+                    .iter()
+                    .zip(&lambda[r.clone()])
+                    .zip(&phi_corr[r])
+                {
+                    let lpc = l * pc;
                     if lpc > 0.0 {
-                        self.suml_phip[cell] += lpc;
+                        suml_phip[cell as usize] += lpc;
                     } else {
-                        self.m_suml_phim[cell] -= lpc;
+                        m_suml_phim[cell as usize] -= lpc;
                     }
                 }
             }
-            for i in 0..mesh.n_cells {
-                self.suml_phip[i] = min1_max0(
-                    (self.suml_phip[i] + self.psi_maxn[i]) / (self.m_sum_phim[i] + ROOTVSMALL),
-                );
-                self.m_suml_phim[i] = min1_max0(
-                    (self.m_suml_phim[i] + self.psi_minn[i]) / (self.sum_phip[i] + ROOTVSMALL),
-                );
+            let sums = self.psi_maxn.iter().zip(&self.m_sum_phim);
+            for (sp, (&mx, &mphim)) in suml_phip.iter_mut().zip(sums) {
+                *sp = min1_max0((*sp + mx) / (mphim + ROOTVSMALL));
             }
-            let lambdam = &self.suml_phip;
-            let lambdap = &self.m_suml_phim;
-            for f in 0..ni {
-                let (o, n) = (own[f] as usize, nei[f] as usize);
-                let bound = if phi_corr[f] > 0.0 {
-                    lambdap[o].min(lambdam[n])
+            let sums = self.psi_minn.iter().zip(&self.sum_phip);
+            for (sm, (&mn, &phip)) in m_suml_phim.iter_mut().zip(sums) {
+                *sm = min1_max0((*sm + mn) / (phip + ROOTVSMALL));
+            }
+            let lambdam = &*suml_phip;
+            let lambdap = &*m_suml_phim;
+            for (((&o, &n), &pc), l) in own.iter().zip(nei).zip(phi_corr_i).zip(&mut lambda[..ni]) {
+                let (o, n) = (o as usize, n as usize);
+                let bound = if pc > 0.0 {
+                    fmin(lambdap[o], lambdam[n])
                 } else {
-                    lambdam[o].min(lambdap[n])
+                    fmin(lambdam[o], lambdap[n])
                 };
-                self.lambda[f] = self.lambda[f].min(bound);
+                *l = fmin(*l, bound);
             }
             for (patch, limit) in mesh.patches.iter().zip(patch_limits) {
                 if *limit == PatchLimit::Wedge {
-                    self.lambda[patch.faces()].iter_mut().for_each(|l| *l = 0.0);
+                    lambda[patch.faces()].fill(0.0);
                     continue;
                 }
                 // the limiter of the cell next to boundary face f (the i-th of the patch)
@@ -295,7 +336,7 @@ impl Mules {
                 };
                 if *limit == PatchLimit::Coupled {
                     for (i, f) in patch.faces().enumerate() {
-                        self.lambda[f] = self.lambda[f].min(bound(i, f));
+                        lambda[f] = lambda[f].min(bound(i, f));
                     }
                     continue;
                 }
@@ -303,7 +344,7 @@ impl Mules {
                 for (i, f) in patch.faces().enumerate() {
                     // Limit outlet faces only
                     if phi[f] + phi_corr[f] > SMALL * SMALL {
-                        self.lambda[f] = self.lambda[f].min(bound(i, f));
+                        lambda[f] = lambda[f].min(bound(i, f));
                     }
                 }
             }
@@ -322,11 +363,12 @@ impl Mules {
         let v = mesh.cell_volumes;
 
         self.local_extrema(mesh, c.psi, c.psi_b, c.patch_limits, c.phi_corr, ctl);
-        for (i, psi) in c.psi.iter().enumerate() {
-            let rho_rdt = c.rho[i] * rdt;
-            let rho_psi_rdt = c.rho[i] * psi * rdt;
-            self.psi_maxn[i] = v[i] * (rho_rdt * self.psi_maxn[i] - rho_psi_rdt);
-            self.psi_minn[i] = v[i] * (-(rho_rdt * self.psi_minn[i]) + rho_psi_rdt);
+        let bounds = self.psi_maxn.iter_mut().zip(self.psi_minn.iter_mut());
+        for ((maxn, minn), ((psi, rho), v)) in bounds.zip(c.psi.iter().zip(c.rho).zip(v)) {
+            let rho_rdt = rho * rdt;
+            let rho_psi_rdt = rho * psi * rdt;
+            *maxn = v * (rho_rdt * *maxn - rho_psi_rdt);
+            *minn = v * (-(rho_rdt * *minn) + rho_psi_rdt);
         }
         self.limit_lambda(
             mesh,
@@ -345,9 +387,10 @@ impl Mules {
 
         // correct: psi = (rho*psi*rDeltaT - surfaceIntegrate(phiCorr))/(rho*rDeltaT)
         face_sum(mesh, c.phi_corr, &mut self.psi_if);
-        for (i, psi) in c.psi.iter_mut().enumerate() {
-            let psi_if = self.psi_if[i] / v[i];
-            *psi = (c.rho[i] * *psi * rdt - psi_if) / (c.rho[i] * rdt);
+        for (psi, ((psi_if, v), rho)) in c.psi.iter_mut().zip(self.psi_if.iter().zip(v).zip(c.rho))
+        {
+            let psi_if = psi_if / v;
+            *psi = (rho * *psi * rdt - psi_if) / (rho * rdt);
         }
         Ok(())
     }
