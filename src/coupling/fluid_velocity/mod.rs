@@ -59,18 +59,37 @@ pub const PAIRWISE_CELLS: usize = 64;
 /// displaced smooth blob), and beyond its last distance (8 cells) that row scaled as the
 /// steady 1 / rho of both parts of the Stokeslet.
 fn pair_amplitudes(rho: f64) -> ([f64; 13], [f64; 13]) {
+    let (lo, hi, f, scale) = interval(rho);
+    (
+        std::array::from_fn(|k| scale * (lo.2[k] + f * (hi.2[k] - lo.2[k]))),
+        std::array::from_fn(|k| scale * (lo.4[k] + f * (hi.4[k] - lo.4[k]))),
+    )
+}
+
+/// Mode `k` of [`pair_amplitudes`] (the same arithmetic).
+fn pair_amplitudes_mode(rho: f64, k: usize) -> (f64, f64) {
+    let (lo, hi, f, scale) = interval(rho);
+    (
+        scale * (lo.2[k] + f * (hi.2[k] - lo.2[k])),
+        scale * (lo.4[k] + f * (hi.4[k] - lo.4[k])),
+    )
+}
+
+/// The table rows around `rho`, the fraction between them (in rho^2) and a scale: within the
+/// table the value is `lo + f (hi - lo)`, beyond it the last row times `last / rho`.
+fn interval(rho: f64) -> (lattice::Row, lattice::Row, f64, f64) {
     let rows = &lattice::RESPONSE;
     let last = rows[rows.len() - 1];
     if rho >= last.0 {
-        let f = last.0 / rho;
-        return (last.2.map(|a| a * f), last.4.map(|b| b * f));
+        return (last, last, 0.0, last.0 / rho);
     }
     let i = rows.partition_point(|r| r.0 <= rho).max(1);
     let (lo, hi) = (rows[i - 1], rows[i]);
-    let f = (rho * rho - lo.0 * lo.0) / (hi.0 * hi.0 - lo.0 * lo.0);
     (
-        std::array::from_fn(|k| lo.2[k] + f * (hi.2[k] - lo.2[k])),
-        std::array::from_fn(|k| lo.4[k] + f * (hi.4[k] - lo.4[k])),
+        lo,
+        hi,
+        (rho * rho - lo.0 * lo.0) / (hi.0 * hi.0 - lo.0 * lo.0),
+        1.0,
     )
 }
 
@@ -91,18 +110,7 @@ pub fn apply(t: &Tensor, q: [f64; 3]) -> [f64; 3] {
 fn add_pair(out: &mut [Tensor; 13], w: f64, d: [f64; 3], h: f64) {
     let r = norm(d);
     let (a, b) = pair_amplitudes(r / h);
-    // Branch-free (the optimiser may evaluate both arms of a branch, and OpenFOAM traps a
-    // division by zero): at d = 0, e = 0.
-    let floor = 1e-12 * h;
-    let e = d.map(|c| c / r.max(floor));
-    let ee = [
-        e[0] * e[0],
-        e[1] * e[1],
-        e[2] * e[2],
-        e[0] * e[1],
-        e[0] * e[2],
-        e[1] * e[2],
-    ];
+    let ee = outer(unit(d, r, h));
     for k in 0..13 {
         let (wa, wb) = (w * a[k], w * b[k]);
         let t = &mut out[k];
@@ -113,6 +121,39 @@ fn add_pair(out: &mut [Tensor; 13], w: f64, d: [f64; 3], h: f64) {
         t[1] += wa;
         t[2] += wa;
     }
+}
+
+/// Mode `k` of [`add_pair`]: adds `w (a_k delta + b_k e e)` to `t`.
+fn add_pair_mode(t: &mut Tensor, k: usize, w: f64, d: [f64; 3], h: f64) {
+    let r = norm(d);
+    let (a, b) = pair_amplitudes_mode(r / h, k);
+    let e = unit(d, r, h);
+    let (wa, wb) = (w * a, w * b);
+    for (i, eei) in outer(e).iter().enumerate() {
+        t[i] += wb * eei;
+    }
+    t[0] += wa;
+    t[1] += wa;
+    t[2] += wa;
+}
+
+/// The unit vector of `d` (length `r`), 0 at `d = 0`. Branch-free (the optimiser may
+/// evaluate both arms of a branch, and OpenFOAM traps a division by zero).
+fn unit(d: [f64; 3], r: f64, h: f64) -> [f64; 3] {
+    let floor = 1e-12 * h;
+    d.map(|c| c / r.max(floor))
+}
+
+/// `e e` as `[xx, yy, zz, xy, xz, yz]`.
+fn outer(e: [f64; 3]) -> [f64; 6] {
+    [
+        e[0] * e[0],
+        e[1] * e[1],
+        e[2] * e[2],
+        e[0] * e[1],
+        e[0] * e[2],
+        e[1] * e[2],
+    ]
 }
 
 /// The steady self-response of one cell, `kappa = 0.168487`: a steady force F raises its
@@ -178,6 +219,22 @@ impl Kernel {
         }
         for (d, w) in &self.pairs {
             add_pair(&mut out, *w, [0, 1, 2].map(|i| d[i] + shift[i]), h);
+        }
+        out
+    }
+
+    /// [`Kernel::amplitudes`] with a shift of its own for each mode: mode k's tensor at
+    /// `shifts[k]` (the same arithmetic, mode by mode).
+    pub fn amplitudes_per_mode(&self, shifts: &[[f64; 3]; 13]) -> [Tensor; 13] {
+        let h = self.length2.sqrt();
+        let mut out = [[0.0; 6]; 13];
+        for (k, (t, shift)) in out.iter_mut().zip(shifts).enumerate() {
+            if self.pairs.is_empty() {
+                add_pair_mode(t, k, 1.0, *shift, h);
+            }
+            for (d, w) in &self.pairs {
+                add_pair_mode(t, k, *w, [0, 1, 2].map(|i| d[i] + shift[i]), h);
+            }
         }
         out
     }

@@ -31,12 +31,22 @@ const MAX_RATIO: f64 = 3.0;
 
 /// The impulses a particle fed into the fluid around one place, as mode states: `q_k`
 /// integrates the drag with `exp(-t / tau_k)` (velocity units, without the kernel's
-/// amplitudes), `x` is where they were fed in, carried along by the undisturbed flow.
+/// amplitudes). `x` is where the packet was opened; `x_k` is mode k's centre, the mean of the
+/// kernel centres the impulses were fed at, each weighted as it is in `q_k` (`m_k`, its
+/// magnitude, decays with the mode): a fast mode sits where the latest impulses went, a slow
+/// one near the middle of the packet's path. All carried along by the undisturbed flow.
 #[derive(Debug, Clone, Copy)]
 struct Packet {
     x: [f64; 3],
     q: [[f64; 3]; 13],
+    x_k: [[f64; 3]; 13],
+    m_k: [f64; 13],
 }
+
+/// Packets nearer than this many kernel sizes are seen through each mode's own centre; the
+/// farther ones through their slowest mode's centre (at 4 cells the half cell a packet spans
+/// changes the response by less than its spread of modes' centres matters to the sum).
+const NEAR: f64 = 4.0;
 
 /// Most packets kept per particle: the oldest beyond them is dropped (at 32 kernel
 /// half-widths of travel a packet's response at the particle is the far field of the table's
@@ -64,8 +74,15 @@ impl FluidVelocityModel for Undisturbed {
             return [0.0; 3];
         };
         let mut u = [0.0; 3];
+        let near2 = NEAR * NEAR * k.length2;
         for p in packets {
-            let a = k.amplitudes(std::array::from_fn(|d| k.centre[d] - p.x[d]));
+            let shift = |x: &[f64; 3]| -> [f64; 3] { std::array::from_fn(|d| k.centre[d] - x[d]) };
+            let far = shift(&p.x_k[12]);
+            let a = if far.iter().map(|c| c * c).sum::<f64>() > near2 {
+                k.amplitudes(far)
+            } else {
+                k.amplitudes_per_mode(&p.x_k.map(|x| shift(&x)))
+            };
             for (q, a) in p.q.iter().zip(&a) {
                 let v = apply(a, *q);
                 for d in 0..3 {
@@ -92,8 +109,13 @@ impl FluidVelocityModel for Undisturbed {
             for (q, e) in p.q.iter_mut().zip(&decay) {
                 q.iter_mut().for_each(|c| *c *= e);
             }
-            for d in 0..3 {
-                p.x[d] += u_und[d] * dt;
+            for (m, e) in p.m_k.iter_mut().zip(&decay) {
+                *m *= e;
+            }
+            for x in std::iter::once(&mut p.x).chain(p.x_k.iter_mut()) {
+                for d in 0..3 {
+                    x[d] += u_und[d] * dt;
+                }
             }
         }
         // A new place once the kernel has moved half a cell from the last packet.
@@ -108,14 +130,25 @@ impl FluidVelocityModel for Undisturbed {
             packets.push(Packet {
                 x: k.centre,
                 q: [[0.0; 3]; 13],
+                x_k: [k.centre; 13],
+                m_k: [0.0; 13],
             });
         }
         let p = packets.last_mut().expect("a packet was pushed above");
-        for ((q, e), beta) in p.q.iter_mut().zip(&decay).zip(&BETA) {
+        let magnitude = norm(drag);
+        for (i, (e, beta)) in decay.iter().zip(&BETA).enumerate() {
             let gain = beta * k.length2 / nu * (1.0 - e) / (s.rho * k.volume);
             for d in 0..3 {
-                q[d] += gain * drag[d];
+                p.q[i][d] += gain * drag[d];
             }
+            // mode i's centre moves towards this impulse by its share of the mode's weight
+            let w = gain * magnitude;
+            let total = p.m_k[i] + w;
+            let share = w / total.max(f64::MIN_POSITIVE);
+            for d in 0..3 {
+                p.x_k[i][d] += share * (k.centre[d] - p.x_k[i][d]);
+            }
+            p.m_k[i] = total;
         }
     }
 
@@ -224,6 +257,36 @@ mod tests {
         k.centre[2] -= 0.1;
         let away = m.disturbance(&s, &k)[2];
         assert!(here > 0.0 && away < 0.05 * here, "{here} {away}");
+    }
+
+    /// A packet's modes sit where their own impulses went: a particle that moves at a
+    /// constant speed and force within one packet (steps of 10 fastest-mode times) leaves its fastest mode's centre at its
+    /// last kernel centre and its slowest at the middle of the path (uniform weights), where
+    /// a packet kept at its opening place was a quarter of a cell behind on average.
+    #[test]
+    fn modes_sit_at_their_impulses_centres() {
+        let mut k = one_cell(0.01);
+        let mut m = Undisturbed::default();
+        let s = sample([0.0; 3], [0.0, 0.0, -1.0]);
+        let tau = k.length2 / 1e-6;
+        let start = k.centre[2];
+        let steps = 40;
+        let step = 0.4 * 0.01 / steps as f64; // 0.4 cells in all: one packet
+        for _ in 0..steps {
+            k.centre[2] -= step;
+            m.record(&s, &k, [0.0; 3], [0.0, 0.0, 1e-6], 0.1 * tau);
+        }
+        let p = &m.history[&s.id];
+        assert_eq!(p.len(), 1);
+        let (fast, slow) = (p[0].x_k[0][2], p[0].x_k[12][2]);
+        assert!(
+            (fast - k.centre[2]).abs() < 0.02 * 0.4 * 0.01,
+            "{fast} vs {}",
+            k.centre[2]
+        );
+        let middle = start - 0.5 * (steps + 1) as f64 * step;
+        assert!((slow - middle).abs() < 1e-3 * step, "{slow} vs {middle}");
+        assert_eq!(p[0].x[2], start - step);
     }
 
     /// The correction is at most MAX_RATIO times the cell slip.
