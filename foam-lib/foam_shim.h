@@ -204,7 +204,7 @@ const double* foam_rho(const FoamCase* c);
  * into caller buffers of n_cells and 3*n_cells values. */
 int foam_fluid_properties(FoamCase* c, double* mu, double* grad_p);
 /* Force densities of the fluid at the cells, for the force models viscForce and
- * surfaceTensionForce (src/coupling/forces/): into caller buffers of 3*n_cells values, each
+ * surfaceTensionForce (crates/models/src/forces/): into caller buffers of 3*n_cells values, each
  * skipped when null. div_tau: the divergence of the viscous stress, laplacian(mu, U) +
  * div(mu dev(grad(U)^T)) with the mixture's laminar mu (CFDEMcoupling's divTauField with
  * the sign of the stress), by Gauss' theorem with linear face values. surface_tension:

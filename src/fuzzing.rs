@@ -32,7 +32,7 @@ fn text(data: &[u8]) -> String {
     String::from_utf8_lossy(data).into_owned()
 }
 
-/// A field file (src/post/foamfile/, on the lexer of src/foam_text): the header and `internalField`, and a top-level
+/// A field file (crates/post/src/foamfile/, on the lexer of crates/text/src/foam_text): the header and `internalField`, and a top-level
 /// entry read as a scalar or vector.
 pub fn foamfile(data: &[u8]) {
     let t = text(data);
@@ -44,10 +44,10 @@ pub fn foamfile(data: &[u8]) {
     let _ = foamfile::parse_entry(&t, path, "dimensions");
 }
 
-/// The dictionary reader (src/foam_text: the tree, `#include`, `$macro`, `#eval`), every
+/// The dictionary reader (crates/text/src/foam_text: the tree, `#include`, `$macro`, `#eval`), every
 /// accessor on every key, and the particle track reader of the post-processing
-/// (src/post/settling/track.rs) on the same text. Before the one reader of OpenFOAM text,
-/// this target was `settling_dict` (the dictionary reader of src/post/settling.rs).
+/// (crates/post/src/settling/track.rs) on the same text. Before the one reader of OpenFOAM text,
+/// this target was `settling_dict` (the dictionary reader of the former src/post/settling.rs).
 pub fn foam_dict(data: &[u8]) {
     let t = text(data);
     let path = Path::new("constant/couplingProperties");
@@ -74,7 +74,7 @@ fn visit(d: &crate::foam_text::Dict) {
     }
 }
 
-/// The key-path editor of the studies (src/foam_text/editor.rs). The first line is the key path
+/// The key-path editor of the studies (crates/text/src/foam_text/editor.rs). The first line is the key path
 /// (`a/b/0`), the rest the dictionary. A value of the kind found is set, and the edited text
 /// must still have the entry at that path.
 pub fn keypath(data: &[u8]) {
@@ -101,7 +101,7 @@ pub fn keypath(data: &[u8]) {
     }
 }
 
-/// The typed entry readers (src/dict.rs).
+/// The typed entry readers (crates/text/src/dict.rs).
 pub fn dict(data: &[u8]) {
     let t = text(data);
     let _ = (
@@ -122,8 +122,8 @@ pub fn dict(data: &[u8]) {
 
 /// The LIGGGHTS script reader (src/coupling/dem_script.rs), the text checks of the solver
 /// (src/coupling/dem.rs) and the preflight check (src/coupling/preflight.rs) on its
-/// commands, and the post-processing's script reader (src/post/settling.rs,
-/// src/post/pouring.rs).
+/// commands, and the post-processing's script reader (crates/post/src/settling/,
+/// crates/post/src/pouring/).
 pub fn dem_script(data: &[u8]) {
     let t = text(data);
     let commands = dem_script::parse(&t);
@@ -139,7 +139,7 @@ pub fn dem_script(data: &[u8]) {
     let _ = pouring::parse_insertion(&t);
 }
 
-/// The study spec (src/study/spec.rs), read as if it were a spec of tutorials/studies/, so
+/// The study spec (crates/study/src/spec.rs), read as if it were a spec of tutorials/studies/, so
 /// that the templates of the tutorial specs exist and the checks after the TOML run.
 pub fn study_spec(data: &[u8]) {
     let t = text(data);
@@ -156,7 +156,7 @@ pub fn study_spec(data: &[u8]) {
 /// What cfdemSolverVOF reads itself for system/surfaceElevation (src/probes/): a probe's
 /// `point` (the dictionary around it is read by OpenFOAM), the `value` of constant/g, the
 /// surface height of a column (heights and liquid fractions, the numbers of the input in
-/// two halves), and the probe's output series (src/post/pouring.rs).
+/// two halves), and the probe's output series (crates/post/src/pouring/).
 pub fn surface_elevation(data: &[u8]) {
     let t = text(data);
     let _ = surface_elevation::parse_vector(&t);

@@ -47,10 +47,8 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&Path) -> Result<()>) ->
     crate::atomic::write_with(path, write, io_error)
 }
 
-/// Write a text file atomically.
-pub fn write_text_atomically(path: &Path, text: &str) -> Result<()> {
-    crate::atomic::write_text(path, text).map_err(|e| io_error("write", path, e))
-}
+/// Write a text file atomically (in cfdem-text, which the studies share).
+pub use crate::atomic::write_text_atomically;
 
 /// Whether the time directory `dir` is incomplete: it holds the in-progress marker, or
 /// nothing at all (killed between its creation and the marker).

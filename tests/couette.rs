@@ -127,7 +127,7 @@ fn couette_profile_is_linear_sr2_5() {
 /// it), the particle comes back at the other end, and the solid volume sum((1 - eps_f) V) of
 /// every write time is that of all 201 particles (at 0.15 s the particle straddles x = 0).
 /// How the volume is shared across the plane is checked by the unit test
-/// `periodic_plane_is_invisible_to_every_model` (src/coupling/void_fraction).
+/// `periodic_plane_is_invisible_to_every_model` (crates/models/src/void_fraction).
 #[test]
 fn coupled_particles_cross_the_periodic_plane() {
     let tmp = tempfile::tempdir().unwrap();

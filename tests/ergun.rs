@@ -20,7 +20,7 @@
 //! in every bed cell between the taps (eps_f 1 - pi/6 to 1e-9), and the pressure drop must be
 //! Ergun's within the same 3 %. (Any model that is a partition of unity passes the eps_f part
 //! on this periodic lattice, divided too; the overlap weights themselves are checked by hand
-//! in the unit tests of src/coupling/void_fraction/overlap.rs.) Measured at 0.1 s: -0.015 %
+//! in the unit tests of crates/models/src/void_fraction/overlap.rs.) Measured at 0.1 s: -0.015 %
 //! from Ergun (the aligned lattice with divided: -0.000 %).
 
 mod common;

@@ -191,11 +191,7 @@ fn level_rises_by_the_inserted_volume() {
         png.display().to_string(),
     ];
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let out = run_in(
-        tmp.path(),
-        Path::new(env!("CARGO_BIN_EXE_foamCompare")),
-        &args,
-    );
+    let out = run_in(tmp.path(), &foam_compare(), &args);
     let stdout = String::from_utf8_lossy(&out.stdout);
     println!("{stdout}");
     assert!(

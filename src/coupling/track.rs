@@ -23,13 +23,8 @@ use super::properties::FILE;
 use crate::error::{Error, Issue, Result};
 use crate::foam::Case;
 
-/// The columns of the particle track (postProcessing/particles/<start>/particleTrack.dat):
-/// Uf is the fluid velocity the drag law saw, Us the self-induced disturbance added to the
-/// cell velocity (fluidVelocityModel; 0 for cellAverage).
-pub const TRACK_COLUMNS: &[&str] = &[
-    "time", "id", "x", "y", "z", "vx", "vy", "vz", "Fx", "Fy", "Fz", "eps", "Ufx", "Ufy", "Ufz",
-    "Usx", "Usy", "Usz",
-];
+/// The columns of the particle track (in cfdem-text: the studies read them).
+pub use cfdem_text::particle_track::TRACK_COLUMNS;
 
 /// Largest particle count for which the track of all particles is written (without a
 /// `particleTrack` dictionary).

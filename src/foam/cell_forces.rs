@@ -26,3 +26,19 @@ impl Case {
         check(unsafe { sh().foam_cell_force_densities(self.ptr(), t, s) })
     }
 }
+
+impl crate::coupling::forces::CellFieldSource for Case {
+    type Error = super::FoamError;
+
+    fn n_cells(&self) -> usize {
+        self.mesh().n_cells
+    }
+
+    fn cell_force_densities(
+        &mut self,
+        div_tau: Option<&mut [[f64; 3]]>,
+        surface_tension: Option<&mut [[f64; 3]]>,
+    ) -> Result<()> {
+        Case::cell_force_densities(self, div_tau, surface_tension)
+    }
+}

@@ -36,13 +36,9 @@ use std::ptr::NonNull;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
 
-/// An OpenFOAM error (FatalError/FatalIOError caught in the shim), or a misuse of the shim.
-#[derive(Debug, Clone, thiserror::Error)]
-#[error("{message}")]
-pub struct FoamError {
-    /// OpenFOAM's message, with the file and line where OpenFOAM names them.
-    pub message: String,
-}
+/// An OpenFOAM error (FatalError/FatalIOError caught in the shim), or a misuse of the shim
+/// (defined in cfdem-text, beside the error type that wraps it).
+pub use crate::error::FoamError;
 
 /// Result of a shim call.
 pub type Result<T> = std::result::Result<T, FoamError>;

@@ -13,6 +13,19 @@ pub fn solver() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_cfdemSolverVOF"))
 }
 
+/// foamCompare, a binary of the crate cfdem-post: built beside the solver by
+/// `cargo build --release --bins` at the top (./run-tests does), not by `cargo test` of this
+/// crate.
+pub fn foam_compare() -> PathBuf {
+    let p = solver().with_file_name("foamCompare");
+    assert!(
+        p.is_file(),
+        "{} is missing: build it first with `cargo build --release --bins`",
+        p.display()
+    );
+    p
+}
+
 /// A folder of this repository.
 pub fn repo(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(rel)

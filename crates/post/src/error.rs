@@ -72,12 +72,14 @@ pub enum Error {
 /// Result type of the post-processing tools.
 pub type Result<T> = std::result::Result<T, Error>;
 
-/// The errors of the crate's readers (src/foam_text): a syntax error keeps its file and line.
-impl From<crate::error::Error> for Error {
-    fn from(e: crate::error::Error) -> Self {
+/// The errors of the crate's readers (crates/text/src/foam_text): a syntax error keeps its file and line.
+impl From<cfdem_text::error::Error> for Error {
+    fn from(e: cfdem_text::error::Error) -> Self {
         match e {
-            crate::error::Error::Syntax { path, line: 0, msg } => Error::Missing { path, msg },
-            crate::error::Error::Syntax { path, line, msg } => Error::Parse { path, line, msg },
+            cfdem_text::error::Error::Syntax { path, line: 0, msg } => Error::Missing { path, msg },
+            cfdem_text::error::Error::Syntax { path, line, msg } => {
+                Error::Parse { path, line, msg }
+            }
             e => Error::Invalid(e.to_string()),
         }
     }

@@ -19,7 +19,7 @@ pub const FONT_CANDIDATES: &[&str] = &[
 ];
 
 /// Name the font is registered under.
-pub(crate) const FAMILY: &str = "sans-serif";
+pub const FAMILY: &str = "sans-serif";
 
 /// Loads a TrueType font for the plot text: `path`, else the environment variable
 /// `FOAMCOMPARE_FONT`, else the first of [`FONT_CANDIDATES`] that exists.
@@ -124,7 +124,7 @@ struct Panel<'a> {
     points: Option<(String, Vec<(f64, f64)>)>,
 }
 
-pub(crate) fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
+pub fn plot_err(path: &Path, e: impl std::fmt::Display) -> Error {
     Error::Plot {
         path: path.to_path_buf(),
         msg: e.to_string(),
@@ -292,7 +292,7 @@ fn draw_panel(
 }
 
 /// A drawing error as text.
-pub(crate) fn erase(e: impl std::fmt::Display) -> Error {
+pub fn erase(e: impl std::fmt::Display) -> Error {
     Error::Draw(e.to_string())
 }
 

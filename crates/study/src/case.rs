@@ -3,8 +3,8 @@
 
 use super::spec::{MetricKind, Spec};
 use super::variants::Variant;
-use crate::error::{Error, Result};
-use crate::foam_text::editor::{self, NewValue};
+use cfdem_text::error::{Error, Result};
+use cfdem_text::foam_text::editor::{self, NewValue};
 use std::path::{Path, PathBuf};
 
 /// Where a parameter's value goes.
@@ -31,7 +31,7 @@ const SOLVER_OUTPUTS: &[(&str, &str)] = &[
 ];
 
 /// The columns of the particle track.
-pub use crate::coupling::track::TRACK_COLUMNS;
+pub use cfdem_text::particle_track::TRACK_COLUMNS;
 
 /// Resolves `target` (a key path under `case` or `liggghts:NAME`).
 pub fn resolve(case: &Path, target: &str) -> Result<Target> {
@@ -64,7 +64,7 @@ fn dem_scripts(case: &Path) -> Result<Vec<PathBuf>> {
         )
     })?;
     // as OpenFOAM reads it (macros, includes); text it cannot read names no script here
-    let Ok(d) = crate::foam_text::parse(&text, &props) else {
+    let Ok(d) = cfdem_text::foam_text::parse(&text, &props) else {
         return Ok(Vec::new());
     };
     Ok(["liggghtsScript", "liggghtsInitScript"]
@@ -133,7 +133,7 @@ pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
             let text = std::fs::read_to_string(&p).map_err(|e| in_file(&e))?;
             let segs: Vec<&str> = path.iter().map(String::as_str).collect();
             let new = editor::set(&text, &segs, value).map_err(|e| in_file(&e))?;
-            crate::atomic::write_text(&p, &new).map_err(|e| in_file(&e))
+            cfdem_text::atomic::write_text(&p, &new).map_err(|e| in_file(&e))
         }
         Target::Liggghts(name) => {
             let scripts = dem_scripts(case)?;
@@ -170,7 +170,7 @@ pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
                     };
                     new.replace_range(r.clone(), &v);
                 }
-                crate::atomic::write_text(s, &new)
+                cfdem_text::atomic::write_text(s, &new)
                     .map_err(|e| Error::file(&shown, e.to_string()))?;
                 found.push(shown);
             }

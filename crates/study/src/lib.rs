@@ -18,7 +18,7 @@ pub mod spec;
 pub mod summary;
 pub mod variants;
 
-use crate::error::{Error, Result};
+use cfdem_text::error::{Error, Result};
 use std::path::PathBuf;
 
 /// What `cfdemSolverVOF study` is asked to do (the binary parses its command line into it).
@@ -163,7 +163,7 @@ fn report(spec: &spec::Spec, all: &[variants::Variant]) -> Result<()> {
     }
     let write = |name: &str, text: String| {
         let p = spec.output.join(name);
-        crate::restart::write_text_atomically(&p, &text)?;
+        cfdem_text::atomic::write_text_atomically(&p, &text)?;
         Ok::<_, Error>(p)
     };
     std::fs::create_dir_all(&spec.output)

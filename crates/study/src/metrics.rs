@@ -5,7 +5,7 @@
 use super::runner::{self, Status};
 use super::spec::{Derived, DerivedOp, Group, Metric, MetricKind, Reduce, Spec};
 use super::variants::Variant;
-use crate::error::{Error, Result};
+use cfdem_text::error::{Error, Result};
 use std::path::{Path, PathBuf};
 
 /// One value of the CSV: a variant's metric (at `x` for profiles).
@@ -66,7 +66,7 @@ pub fn glob(case: &Path, pattern: &str) -> Vec<PathBuf> {
         .collect()
 }
 
-pub use crate::post::table::Table;
+pub use cfdem_post::table::Table;
 
 /// Reads a whitespace-separated table ([`Table::read`]).
 pub fn read_table(path: &Path) -> Result<Table> {
@@ -134,7 +134,7 @@ pub fn collect(
 /// A quantity of the particles at each write time (VTK/particles.pvd), combined over the
 /// particles by `group` (default mean).
 fn particles(m: &Metric, case: &Path) -> Result<Vec<(Option<f64>, f64)>> {
-    use crate::coupling::vtk;
+    use cfdem_text::vtk;
     let index = case.join("VTK/particles.pvd");
     let pvd =
         vtk::PvdIndex::open(&index).map_err(|e| usage(format!("{}: {e}", index.display())))?;

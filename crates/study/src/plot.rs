@@ -6,8 +6,8 @@
 use super::metrics::Row;
 use super::spec::{value_label, Plot, Spec};
 use super::variants::Variant;
-use crate::post::plot::{draw_line, erase, key, legend_box, load_font, plot_err, Pen, FAMILY};
-use crate::post::{Error, Result};
+use cfdem_post::plot::{draw_line, erase, key, legend_box, load_font, plot_err, Pen, FAMILY};
+use cfdem_post::{Error, Result};
 use plotters::prelude::*;
 
 const PALETTE: [RGBColor; 10] = [

@@ -5,7 +5,7 @@
 use super::case::{self, Target};
 use super::spec::Spec;
 use super::variants::Variant;
-use crate::error::{Error, Result};
+use cfdem_text::error::{Error, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -43,7 +43,7 @@ pub fn read_status(dir: &Path) -> Option<Status> {
 
 fn write_status(dir: &Path, s: &Status) -> Result<()> {
     let text = toml::to_string(s).map_err(|e| Error::Usage(e.to_string()))?;
-    crate::restart::write_text_atomically(&dir.join(STATUS_FILE), &text)
+    cfdem_text::atomic::write_text_atomically(&dir.join(STATUS_FILE), &text)
 }
 
 /// The parameter values of `v` by name, as in the status file.

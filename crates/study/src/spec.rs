@@ -1,8 +1,8 @@
 //! The study specification (`SPEC.toml`): the template case, the parameters and where they
 //! go, the metrics to collect and the plots to draw. See docs/studies.md for the format.
 
-use crate::error::{Error, Result};
-use crate::foam_text::editor::NewValue;
+use cfdem_text::error::{Error, Result};
+use cfdem_text::foam_text::editor::NewValue;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 

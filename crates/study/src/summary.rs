@@ -152,7 +152,7 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                 Some((v, e, c)) => format!(
                     "- {head}|{}| <= {}: variant {} ({}), {} = {}{}\n",
                     r.error,
-                    crate::foam_text::editor::fmt_number(b),
+                    cfdem_text::foam_text::editor::fmt_number(b),
                     v.name,
                     describe(v, &r.by),
                     r.error,
@@ -167,7 +167,7 @@ fn recommend(spec: &Spec, r: &Recommend, variants: &[Variant], rows: &[Row]) -> 
                 None => format!(
                     "- {head}|{}| <= {}: no variant reaches it\n",
                     r.error,
-                    crate::foam_text::editor::fmt_number(b)
+                    cfdem_text::foam_text::editor::fmt_number(b)
                 ),
             });
         }

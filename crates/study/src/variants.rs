@@ -1,8 +1,8 @@
 //! The variants of a study: parameter lists combined by Cartesian product of zip groups.
 
 use super::spec::{Combine, Spec};
-use crate::error::{Error, Result};
-use crate::foam_text::editor::NewValue;
+use cfdem_text::error::{Error, Result};
+use cfdem_text::foam_text::editor::NewValue;
 
 /// One variant: its number, folder name and one value per parameter (spec order).
 #[derive(Debug, Clone, PartialEq)]

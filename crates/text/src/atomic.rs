@@ -1,4 +1,4 @@
-//! The one atomic file write of the crate: the new content goes into a temporary file in the
+//! The one atomic file write of the workspace: the new content goes into a temporary file in the
 //! target's folder (`tempfile`), which is then persisted (renamed) over the target, so a
 //! reader, or a run killed half-way, sees the old file or the whole new one, never a part.
 //! A failed write leaves the target as it was and removes the temporary file.
@@ -7,6 +7,8 @@ use std::fs::Permissions;
 use std::io;
 use std::os::unix::fs::PermissionsExt;
 use std::path::Path;
+
+use crate::error::Error;
 
 /// Write `path` atomically: `write` fills the temporary file (by its path, so that an engine
 /// such as LIGGGHTS can write it), then it replaces `path`. `io_err(what, path, e)` turns an
@@ -36,6 +38,13 @@ pub fn write_with<E>(
 /// Write the text `text` to `path` atomically.
 pub fn write_text(path: &Path, text: &str) -> io::Result<()> {
     write_with(path, |tmp| std::fs::write(tmp, text), |_, _, e| e)
+}
+
+/// Write the text `text` to `path` atomically; a failure is an [`Error::Usage`] naming the
+/// file.
+pub fn write_text_atomically(path: &Path, text: &str) -> Result<(), Error> {
+    write_text(path, text)
+        .map_err(|e| Error::Usage(format!("cannot write {}: {e}", path.display())))
 }
 
 #[cfg(test)]

@@ -1,7 +1,13 @@
 //! Errors of the solver: OpenFOAM's own, and input errors that name the file, the key and
 //! the fix.
 
-use crate::foam::FoamError;
+/// An OpenFOAM error (FatalError/FatalIOError caught in the shim), or a misuse of the shim.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{message}")]
+pub struct FoamError {
+    /// OpenFOAM's message, with the file and line where OpenFOAM names them.
+    pub message: String,
+}
 
 /// Everything that stops a run.
 #[derive(Debug, thiserror::Error)]
@@ -41,7 +47,7 @@ pub enum Error {
     /// The command line cannot be used.
     #[error("{0}")]
     Usage(String),
-    /// OpenFOAM text that our reader (src/foam_text) cannot read: the file, the line and
+    /// OpenFOAM text that our reader (crates/text/src/foam_text) cannot read: the file, the line and
     /// what is wrong there.
     #[error("{}", syntax_message(.path, *.line, .msg))]
     Syntax {

@@ -5,7 +5,22 @@
 //! when a selected model asks for them.
 
 use super::FluidAtParticle;
-use crate::foam::{Case, Result};
+
+/// The fluid solver's side of [`CellForceDensities::fill`] (implemented by the solver's
+/// `foam::Case`, over the OpenFOAM shim).
+pub trait CellFieldSource {
+    /// The error of the fluid solver.
+    type Error;
+    /// The number of cells.
+    fn n_cells(&self) -> usize;
+    /// Into the buffers given (n_cells values each): `div tau` and the surface-tension force
+    /// density at the cells; a buffer not given is not computed.
+    fn cell_force_densities(
+        &mut self,
+        div_tau: Option<&mut [[f64; 3]]>,
+        surface_tension: Option<&mut [[f64; 3]]>,
+    ) -> Result<(), Self::Error>;
+}
 
 /// Which cell fields the selected models need.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -41,12 +56,16 @@ pub struct CellForceDensities {
 
 impl CellForceDensities {
     /// Fetch the fields `need` asks for from the fluid solver's current state.
-    pub fn fill(&mut self, case: &mut Case, need: CellFields) -> Result<()> {
+    pub fn fill<S: CellFieldSource>(
+        &mut self,
+        case: &mut S,
+        need: CellFields,
+    ) -> Result<(), S::Error> {
         self.need = need;
         if !need.any() {
             return Ok(());
         }
-        let n = case.mesh().n_cells;
+        let n = case.n_cells();
         for (wanted, v) in [
             (need.div_tau, &mut self.div_tau),
             (need.surface_tension, &mut self.surface_tension),

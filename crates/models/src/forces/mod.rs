@@ -45,7 +45,7 @@ mod visc;
 
 pub use archimedes::Archimedes;
 pub use beetstra::BeetstraDrag;
-pub use cell_fields::{CellFields, CellForceDensities};
+pub use cell_fields::{CellFieldSource, CellFields, CellForceDensities};
 pub use di_felice::DiFeliceDrag;
 pub use gidaspow::GidaspowDrag;
 pub use grad_p::GradPForce;

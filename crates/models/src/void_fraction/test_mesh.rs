@@ -218,7 +218,7 @@ impl CellLocator for BoxMesh {
     }
 }
 
-pub use crate::coupling::rng::Rng;
+pub use crate::rng::Rng;
 
 #[test]
 fn box_mesh_locates_and_orders_faces() {

@@ -23,10 +23,10 @@
 //! 2 on a command-line usage error, 3 when a check failed.
 #![allow(non_snake_case)]
 
-use cfdem_vof::post::check::{Check, TolSpec};
-use cfdem_vof::post::front::Axis;
-use cfdem_vof::post::report::Pair;
-use cfdem_vof::post::{disturbance, ergun, fields, front, pouring, settling, Result};
+use cfdem_post::check::{Check, TolSpec};
+use cfdem_post::front::Axis;
+use cfdem_post::report::Pair;
+use cfdem_post::{disturbance, ergun, fields, front, pouring, settling, Result};
 use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -14,7 +14,7 @@
 //!   are nearest the given heights), `p_a - p_b`, against the gradient of a law at the mean
 //!   eps_f of the span between them (trapezoid over the layer centres) times the distance.
 //!   Laws: Ergun (1952), `-dp/dz = 150 mu (1 - eps)^2 U_s / (eps^3 d^2) + 1.75 rho (1 - eps)
-//!   U_s^2 / (eps^3 d)`, and any drag model of `src/coupling/forces` through the fixed-bed
+//!   U_s^2 / (eps^3 d)`, and any drag model of `crates/models/src/forces` through the fixed-bed
 //!   balance `-dp/dz = n K u / eps` with `n = (1 - eps) / Vp` and `u = U_s / eps` (the
 //!   fluid's `-eps grad p` balances the drag `Ksl u`).
 //! - Fluidisation: the pressure drop across the whole bed (taps under and over it) against
@@ -31,7 +31,7 @@ use super::case::{Case, CellGeometry, TimeDir};
 use super::error::{Error, Result};
 use super::foamfile;
 use super::plot::{self, draw_line, key, legend_box, panel_xy, Area, Pen, COLOURS};
-use crate::coupling::forces::{FluidAtParticle, ForceModel};
+use cfdem_models::forces::{FluidAtParticle, ForceModel};
 use plotters::prelude::*;
 use std::f64::consts::PI;
 use std::path::Path;
@@ -132,11 +132,11 @@ pub fn law_gradient(law: &dyn ForceModel, eps: f64, us: f64, d: f64, l: Liquid) 
         mu: l.mu,
         ..FluidAtParticle::default()
     };
-    let p = crate::coupling::forces::ParticleState {
+    let p = cfdem_models::forces::ParticleState {
         v: [0.0; 3],
         diameter: d,
     };
-    let mut f = crate::coupling::forces::ParticleForce::default();
+    let mut f = cfdem_models::forces::ParticleForce::default();
     law.add(&fluid, &p, &mut f);
     (1.0 - eps) / p.volume() * f.drag[2] / eps
 }
@@ -678,7 +678,7 @@ fn draw_dp(area: &Area, caption: &str, curves: &[Curve], marks: &[(f64, String)]
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::coupling::forces::{new_model, ForceProps};
+    use cfdem_models::forces::{new_model, ForceProps};
 
     const WATER: Liquid = Liquid {
         rho: 1000.0,

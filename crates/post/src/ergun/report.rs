@@ -2,10 +2,10 @@
 //! the bed and the write times, compares the pressure drop with the laws, prints the INFO lines
 //! and writes the CSV and the plot; returns the checks.
 
-use crate::post::check::Check;
-use crate::post::error::{Error, Result};
-use crate::post::report::{out, positive, Pair};
-use crate::post::{ergun, plot, settling};
+use crate::check::Check;
+use crate::error::{Error, Result};
+use crate::report::{out, positive, Pair};
+use crate::{ergun, plot, settling};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -64,14 +64,14 @@ struct BedSetup {
     /// The drag law's display name.
     label: String,
     /// The run's drag law.
-    law: Box<dyn crate::coupling::forces::ForceModel>,
+    law: Box<dyn cfdem_models::forces::ForceModel>,
     /// Di Felice's (model A).
-    di_felice: Box<dyn crate::coupling::forces::ForceModel>,
+    di_felice: Box<dyn cfdem_models::forces::ForceModel>,
 }
 
 /// The [`BedSetup`] of the case `dir`.
 fn bed_setup(dir: &Path) -> Result<BedSetup> {
-    use crate::coupling::forces::{new_model, ForceProps};
+    use cfdem_models::forces::{new_model, ForceProps};
     let cs = settling::read_case(dir)?;
     let liquid = ergun::Liquid {
         rho: cs.phases[0].rho,

@@ -11,7 +11,7 @@
 //! internalField   nonuniform List<scalar> 2268{0};
 //! ```
 //!
-//! The tokens are those of [`crate::foam_text::lexer`] (comments, strings and `#{ ... #}`
+//! The tokens are those of [`cfdem_text::foam_text::lexer`] (comments, strings and `#{ ... #}`
 //! verbatim blocks skipped).
 //! The `boundaryField` is not read. Any other top-level entry can be read as a scalar or a
 //! vector with [`read_entry`] (used for the `value` of `constant/g`).
@@ -27,7 +27,7 @@ mod parser;
 #[cfg(test)]
 mod tests;
 
-use crate::foam_text::access::NumberOrVector;
+use cfdem_text::foam_text::access::NumberOrVector;
 use parser::Parser;
 
 /// A single scalar or vector value.
@@ -186,9 +186,9 @@ pub fn parse_field(text: &str, path: &Path) -> Result<FoamField> {
 }
 
 /// A uniform `internalField` given by macros or `#eval`, read from the expanded file
-/// ([`crate::foam_text::parse`]); `None` if it is not one.
+/// ([`cfdem_text::foam_text::parse`]); `None` if it is not one.
 fn expanded_internal(text: &str, path: &Path) -> Option<InternalField> {
-    let d = crate::foam_text::parse(text, path).ok()?;
+    let d = cfdem_text::foam_text::parse(text, path).ok()?;
     let t = d.tokens("internalField")?;
     let num = |w: &String| w.parse::<f64>().ok().filter(|x| x.is_finite());
     let value = match t.as_slice() {
@@ -208,11 +208,11 @@ pub fn read_entry(path: &Path, key: &str) -> Result<Option<Value>> {
 }
 
 /// Parses the top-level entry `key` of the text of an OpenFOAM file (see [`read_entry`]),
-/// read as OpenFOAM reads it ([`crate::foam_text::parse`]: `#include`, `$macro`, `#eval`);
+/// read as OpenFOAM reads it ([`cfdem_text::foam_text::parse`]: `#include`, `$macro`, `#eval`);
 /// `path` names the file in errors and anchors relative `#include`s.
 pub fn parse_entry(text: &str, path: &Path, key: &str) -> Result<Option<Value>> {
     Parser::new(text, path).header()?;
-    let d = crate::foam_text::parse(text, path)?;
+    let d = cfdem_text::foam_text::parse(text, path)?;
     let line = d.entry(key).map_or(0, |e| e.line);
     match d.number_or_vector(key) {
         _ if d.get(key).is_none() => Ok(None),

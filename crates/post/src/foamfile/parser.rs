@@ -1,8 +1,8 @@
-//! The parser of the field reader on the tokens of [`crate::foam_text::lexer`]: the header
+//! The parser of the field reader on the tokens of [`cfdem_text::foam_text::lexer`]: the header
 //! and the internalField, read token by token (no tree is built for a field's values).
 
 use super::*;
-use crate::foam_text::lexer::{Lexer, Tok};
+use cfdem_text::foam_text::lexer::{Lexer, Tok};
 
 /// Recursive-descent reader of the few constructs needed.
 pub(super) struct Parser<'a> {

@@ -3,11 +3,11 @@
 //! plot; returns the checks.
 
 use super::{Axis, DamBreakLines, FrontSample, Scaling};
-use crate::post::case::Case;
-use crate::post::check::{Check, TolSpec};
-use crate::post::error::{Error, Result};
-use crate::post::report::{folder_name, out, positive};
-use crate::post::{front, plot};
+use crate::case::Case;
+use crate::check::{Check, TolSpec};
+use crate::error::{Error, Result};
+use crate::report::{folder_name, out, positive};
+use crate::{front, plot};
 use std::io::Write;
 use std::path::PathBuf;
 
@@ -181,14 +181,13 @@ pub fn run(a: &Options, wr: &mut dyn Write) -> Result<Vec<Check>> {
                 "--check-front/--check-height compare with --ref: give a reference case".into(),
             ));
         };
-        let m = crate::post::case::match_times(
+        let m = crate::case::match_times(
             &samples.iter().map(|s| s.time.clone()).collect::<Vec<_>>(),
             &rs.iter().map(|s| s.time.clone()).collect::<Vec<_>>(),
         );
         let missing: Vec<f64> = m.only_a.iter().chain(&m.only_b).map(|t| t.value).collect();
-        let find = |v: &[FrontSample], t: &crate::post::case::TimeDir| {
-            v.iter().find(|s| s.time == *t).cloned()
-        };
+        let find =
+            |v: &[FrontSample], t: &crate::case::TimeDir| v.iter().find(|s| s.time == *t).cloned();
         let pairs: Vec<(f64, FrontSample, FrontSample)> = m
             .common
             .iter()

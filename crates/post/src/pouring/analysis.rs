@@ -2,7 +2,7 @@
 //! waves after pouring (see the module documentation of [`super`]).
 
 use super::series::{Sample, Series};
-use crate::post::error::{Error, Result};
+use crate::error::{Error, Result};
 
 /// The nominal insertion: `rate` grains per second from `start`, `total` in all.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,8 +1,8 @@
 //! The insertion settings of the case's LIGGGHTS script.
 
-use crate::foam_text::read as read_dict;
-use crate::post::error::{Error, Result};
-use crate::post::settling::script_commands;
+use crate::error::{Error, Result};
+use crate::settling::script_commands;
+use cfdem_text::foam_text::read as read_dict;
 use std::path::{Path, PathBuf};
 
 /// What a LIGGGHTS script says about its particle insertion.

@@ -4,7 +4,7 @@
 //!
 //! Input: the series of the surface elevation probe of cfdemSolverVOF
 //! (`postProcessing/surfaceElevation/<startTime>/surfaceElevation.dat`, see
-//! [`crate::probes::surface_elevation`]): a `# Time <probe names...> liquidVolume
+//! cfdemSolverVOF's `probes::surface_elevation`): a `# Time <probe names...> liquidVolume
 //! solidVolume nParticles alphaMin alphaMax` header (the last two optional), then one line
 //! per CFD step. Columns are taken by their header names (see [`read_series`]).
 //!

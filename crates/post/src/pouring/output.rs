@@ -2,11 +2,9 @@
 
 use super::analysis::{Analysis, Point};
 use super::series::Series;
-use crate::dict::fmt_g;
-use crate::post::error::{Error, Result};
-use crate::post::plot::{
-    self, draw_line, key, legend_box, panel, thin, Area, Pen, COLOURS, FAMILY,
-};
+use crate::error::{Error, Result};
+use crate::plot::{self, draw_line, key, legend_box, panel, thin, Area, Pen, COLOURS, FAMILY};
+use cfdem_text::dict::fmt_g;
 use plotters::prelude::*;
 use std::path::Path;
 

@@ -2,11 +2,11 @@
 //! insertion, analyses them, prints the INFO lines and writes the CSV and the plot; returns the
 //! checks.
 
-use crate::dict;
-use crate::post::check::Check;
-use crate::post::error::{Error, Result};
-use crate::post::report::{folder_name, non_negative, out, positive};
-use crate::post::{plot, pouring};
+use crate::check::Check;
+use crate::error::{Error, Result};
+use crate::report::{folder_name, non_negative, out, positive};
+use crate::{plot, pouring};
+use cfdem_text::dict;
 use std::io::Write;
 use std::path::PathBuf;
 

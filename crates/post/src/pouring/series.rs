@@ -1,8 +1,8 @@
 //! The series of the surface elevation probe (`surfaceElevation.dat`), columns taken by
 //! their header names.
 
-use crate::post::error::{Error, Result};
-use crate::post::table::{self, Line};
+use crate::error::{Error, Result};
+use crate::table::{self, Line};
 use std::path::{Path, PathBuf};
 
 /// One line of the series.

@@ -1,5 +1,5 @@
 use super::*;
-use crate::post::plot;
+use crate::plot;
 use std::path::Path;
 
 const VP: f64 = std::f64::consts::PI / 6.0 * 0.005 * 0.005 * 0.005;

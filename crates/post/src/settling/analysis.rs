@@ -3,9 +3,9 @@
 
 use super::inputs::Phase;
 use super::track::{Track, TrackSample};
-use crate::coupling::forces::settling::{settling_history, terminal_velocity, SettlingCase};
-use crate::coupling::forces::{new_model, ForceModel, ForceProps};
-use crate::post::error::{Error, Result};
+use crate::error::{Error, Result};
+use cfdem_models::forces::settling::{settling_history, terminal_velocity, SettlingCase};
+use cfdem_models::forces::{new_model, ForceModel, ForceProps};
 
 /// The settings of one analysis.
 #[derive(Debug, Clone)]

@@ -1,10 +1,10 @@
 //! The inputs of a settling validation besides the track: the case's `constant/` files
 //! ([`read_case`]) and the particle of the LIGGGHTS script ([`read_dem_script`]).
 
-use crate::coupling::forces::{DiFeliceModel, ForceProps};
-use crate::foam_text::read as read_dict;
-use crate::post::error::{Error, Result};
-use crate::post::foamfile::{self, Value};
+use crate::error::{Error, Result};
+use crate::foamfile::{self, Value};
+use cfdem_models::forces::{DiFeliceModel, ForceProps};
+use cfdem_text::foam_text::read as read_dict;
 use std::path::{Path, PathBuf};
 
 /// One phase of `constant/transportProperties`.

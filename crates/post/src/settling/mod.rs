@@ -1,7 +1,7 @@
 //! Single-particle settling (model.md, "Single particle sedimentation", Table I): measures
 //! the terminal velocity of the particle of a coupled run from the particle track that
 //! cfdemSolverVOF writes, and compares it with the reference solutions of the drag law of the
-//! run ([`crate::coupling::forces::settling`]).
+//! run ([`cfdem_models::forces::settling`]).
 //!
 //! Inputs, all read from the case:
 //! - the track `postProcessing/particles/<startTime>/particleTrack.dat`: a `#` header line

@@ -2,10 +2,8 @@
 
 use super::analysis::{interpolate, Analysis};
 use super::track::Track;
-use crate::post::error::{Error, Result};
-use crate::post::plot::{
-    self, draw_line, key, legend_box, panel, thin, Area, Pen, COLOURS, FAMILY,
-};
+use crate::error::{Error, Result};
+use crate::plot::{self, draw_line, key, legend_box, panel, thin, Area, Pen, COLOURS, FAMILY};
 use plotters::prelude::*;
 use std::path::Path;
 

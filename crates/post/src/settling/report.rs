@@ -1,11 +1,11 @@
 //! The report of `foamCompare settling`: checks the settings, reads the case and the track,
 //! analyses it, prints the INFO lines and writes the CSV and the plot; returns the checks.
 
-use crate::dict;
-use crate::post::check::Check;
-use crate::post::error::{Error, Result};
-use crate::post::report::{folder_name, out, positive, rel_check};
-use crate::post::{plot, settling};
+use crate::check::Check;
+use crate::error::{Error, Result};
+use crate::report::{folder_name, out, positive, rel_check};
+use crate::{plot, settling};
+use cfdem_text::dict;
 use std::io::Write;
 use std::path::PathBuf;
 

@@ -1,8 +1,8 @@
 use super::*;
-use crate::coupling::forces::settling::{settling_history, terminal_velocity, SettlingCase};
-use crate::coupling::forces::DiFeliceDrag;
-use crate::coupling::forces::ForceProps;
-use crate::post::plot;
+use crate::plot;
+use cfdem_models::forces::settling::{settling_history, terminal_velocity, SettlingCase};
+use cfdem_models::forces::DiFeliceDrag;
+use cfdem_models::forces::ForceProps;
 use std::path::Path;
 
 fn phase(name: &str, rho: f64, mu: f64) -> Phase {

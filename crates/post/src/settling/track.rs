@@ -1,9 +1,9 @@
 //! The particle track written by cfdemSolverVOF (`particleTrack.dat`): one particle's
 //! samples, columns taken by their header names.
 
-use crate::post::error::parse_error;
-use crate::post::error::{Error, Result};
-use crate::post::table::{self, Line};
+use crate::error::parse_error;
+use crate::error::{Error, Result};
+use crate::table::{self, Line};
 use std::path::{Path, PathBuf};
 
 /// One line of the track.

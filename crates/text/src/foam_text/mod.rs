@@ -8,7 +8,7 @@
 //! - [`access`]: typed look-up in the expanded tree, with regular-expression keys;
 //! - [`editor`]: setting one value by key path in the text, keeping the rest as written.
 //!
-//! The field reader (src/post/foamfile/) reads `internalField` token by token with
+//! The field reader (crates/post/src/foamfile/) reads `internalField` token by token with
 //! [`lexer`] (a field can hold millions of values, which no tree is built for).
 //!
 //! Errors name the file and the line ([`crate::error::Error::Syntax`]).

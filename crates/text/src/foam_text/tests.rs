@@ -1,5 +1,5 @@
 //! The reader of OpenFOAM text: the dictionaries of the post-processing (ported from the
-//! reader of src/post/settling), macros, includes, #eval, regular-expression keys and the
+//! reader of the former src/post/settling), macros, includes, #eval, regular-expression keys and the
 //! file and line of errors.
 
 use super::*;
