@@ -73,14 +73,6 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-fn unescape(s: &str) -> String {
-    s.replace("&lt;", "<")
-        .replace("&gt;", ">")
-        .replace("&quot;", "\"")
-        .replace("&apos;", "'")
-        .replace("&amp;", "&")
-}
-
 /// One DataArray of values (text already formatted), a few tuples a line.
 fn data_array(out: &mut String, ty: &str, name: &str, ncomp: usize, values: &[String]) {
     let comps = if ncomp > 1 {
@@ -158,9 +150,12 @@ pub fn write_vtp(path: &Path, frame: &ParticleFrame<'_>) -> io::Result<()> {
     crate::atomic::write_text(path, &vtp_string(frame)?)
 }
 
-/// A minimal XML reader, enough for the files written here: elements with quoted
-/// attributes, text, the `<?xml ?>` declaration and comments; mismatched tags are errors.
+/// The XML reader of the files written here (quick-xml underneath): elements with their
+/// attributes, text, the `<?xml ?>` declaration and comments; mismatched or unclosed tags,
+/// bad attributes and text outside the root element are errors.
 pub mod xml {
+    use quick_xml::events::{BytesStart, Event};
+    use quick_xml::Reader;
     use std::collections::HashMap;
     use std::io;
 
@@ -198,94 +193,59 @@ pub mod xml {
         io::Error::new(io::ErrorKind::InvalidData, msg.into())
     }
 
-    fn parse_tag(body: &str) -> io::Result<(String, HashMap<String, String>)> {
-        let body = body.trim();
-        let name_end = body.find(|c: char| c.is_whitespace()).unwrap_or(body.len());
-        let name = &body[..name_end];
-        if name.is_empty()
-            || !name
-                .chars()
-                .all(|c| c.is_alphanumeric() || "_-.:".contains(c))
-        {
-            return Err(bad(format!("bad tag name `{name}`")));
-        }
+    /// The element of a start (or empty) tag, its attributes unescaped; a duplicate or
+    /// unquoted attribute is an error.
+    fn element(tag: &BytesStart<'_>) -> io::Result<Element> {
+        let name = String::from_utf8_lossy(tag.name().as_ref()).into_owned();
         let mut attrs = HashMap::new();
-        let mut rest = body[name_end..].trim_start();
-        while !rest.is_empty() {
-            let eq = rest
-                .find('=')
-                .ok_or_else(|| bad(format!("attribute without value in <{name}>")))?;
-            let key = rest[..eq].trim();
-            if key.is_empty() || key.contains(char::is_whitespace) {
-                return Err(bad(format!("bad attribute `{key}` in <{name}>")));
-            }
-            let after = rest[eq + 1..].trim_start();
-            let quote = after
-                .chars()
-                .next()
-                .filter(|q| *q == '"' || *q == '\'')
-                .ok_or_else(|| bad(format!("unquoted attribute `{key}` in <{name}>")))?;
-            let close = after[1..]
-                .find(quote)
-                .ok_or_else(|| bad(format!("unterminated attribute `{key}` in <{name}>")))?;
-            let value = super::unescape(&after[1..1 + close]);
-            if attrs.insert(key.to_string(), value).is_some() {
-                return Err(bad(format!("duplicate attribute `{key}` in <{name}>")));
-            }
-            rest = after[close + 2..].trim_start();
+        for a in tag.attributes() {
+            let a = a.map_err(|e| bad(format!("bad attribute in <{name}>: {e}")))?;
+            let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+            let value = a
+                .unescape_value()
+                .map_err(|e| bad(format!("attribute `{key}` in <{name}>: {e}")))?
+                .into_owned();
+            attrs.insert(key, value);
         }
-        Ok((name.to_string(), attrs))
+        Ok(Element {
+            name,
+            attrs,
+            ..Default::default()
+        })
     }
 
     /// Parse a document into its root element.
     pub fn parse(text: &str) -> io::Result<Element> {
+        let mut reader = Reader::from_str(text);
         let mut stack: Vec<Element> = vec![Element::default()];
-        let mut rest = text;
-        while !rest.is_empty() {
-            match rest.find('<') {
-                None => {
-                    append_text(stack.last_mut().expect("stack"), rest)?;
-                    break;
-                }
-                Some(i) => {
-                    append_text(stack.last_mut().expect("stack"), &rest[..i])?;
-                    rest = &rest[i..];
-                }
-            }
-            if let Some(r) = rest.strip_prefix("<?") {
-                let end = r.find("?>").ok_or_else(|| bad("unterminated <?"))?;
-                rest = &r[end + 2..];
-            } else if let Some(r) = rest.strip_prefix("<!--") {
-                let end = r.find("-->").ok_or_else(|| bad("unterminated comment"))?;
-                rest = &r[end + 3..];
-            } else if let Some(r) = rest.strip_prefix("</") {
-                let end = r.find('>').ok_or_else(|| bad("unterminated end tag"))?;
-                let name = r[..end].trim();
-                let el = stack.pop().expect("stack");
-                if stack.is_empty() || el.name != name {
-                    return Err(bad(format!("</{name}> closes <{}>", el.name)));
-                }
-                stack.last_mut().expect("stack").children.push(el);
-                rest = &r[end + 1..];
-            } else {
-                let r = &rest[1..];
-                let end = r.find('>').ok_or_else(|| bad("unterminated tag"))?;
-                let (body, empty) = match r[..end].strip_suffix('/') {
-                    Some(b) => (b, true),
-                    None => (&r[..end], false),
-                };
-                let (name, attrs) = parse_tag(body)?;
-                let el = Element {
-                    name,
-                    attrs,
-                    ..Default::default()
-                };
-                if empty {
+        loop {
+            let event = reader
+                .read_event()
+                .map_err(|e| bad(format!("XML at byte {}: {e}", reader.error_position())))?;
+            match event {
+                Event::Start(tag) => stack.push(element(&tag)?),
+                Event::Empty(tag) => {
+                    let el = element(&tag)?;
                     stack.last_mut().expect("stack").children.push(el);
-                } else {
-                    stack.push(el);
                 }
-                rest = &r[end + 1..];
+                Event::End(tag) => {
+                    let el = stack.pop().expect("stack");
+                    if stack.is_empty() {
+                        let name = String::from_utf8_lossy(tag.name().as_ref()).into_owned();
+                        return Err(bad(format!("</{name}> closes no element")));
+                    }
+                    stack.last_mut().expect("stack").children.push(el);
+                }
+                Event::Text(t) => {
+                    let t = t.unescape().map_err(|e| bad(format!("XML text: {e}")))?;
+                    append_text(stack.last_mut().expect("stack"), &t)?;
+                }
+                Event::CData(t) => {
+                    let t = String::from_utf8_lossy(&t).into_owned();
+                    append_text(stack.last_mut().expect("stack"), &t)?;
+                }
+                Event::Comment(_) | Event::Decl(_) | Event::PI(_) | Event::DocType(_) => {}
+                Event::Eof => break,
             }
         }
         if stack.len() != 1 {
@@ -315,7 +275,7 @@ pub mod xml {
         if !el.text.is_empty() {
             el.text.push(' ');
         }
-        el.text.push_str(&super::unescape(t));
+        el.text.push_str(t);
         Ok(())
     }
 }
