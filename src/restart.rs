@@ -32,13 +32,46 @@ pub fn begin_write(dir: &Path) -> Result<()> {
         &marker,
         "written by cfdemSolverVOF; removed when the time is complete\n",
     )
-    .map_err(|e| io_error("write", &marker, e))
+    .map_err(|e| io_error("write", &marker, e))?;
+    // on disk before any field is: a machine that goes down mid-write leaves the marker
+    sync_path(&marker)?;
+    sync_path(dir)?;
+    if let Some(parent) = dir.parent().filter(|p| !p.as_os_str().is_empty()) {
+        sync_path(parent)?;
+    }
+    Ok(())
+}
+
+/// `fsync` of a file or a folder.
+fn sync_path(path: &Path) -> Result<()> {
+    std::fs::File::open(path)
+        .and_then(|f| f.sync_all())
+        .map_err(|e| io_error("sync", path, e))
+}
+
+/// `fsync` of every file and folder under `dir`, `dir` itself last.
+fn sync_tree(dir: &Path) -> Result<()> {
+    let entries = std::fs::read_dir(dir).map_err(|e| io_error("read", dir, e))?;
+    for entry in entries {
+        let path = entry.map_err(|e| io_error("read", dir, e))?.path();
+        if path.is_dir() {
+            sync_tree(&path)?;
+        } else {
+            sync_path(&path)?;
+        }
+    }
+    sync_path(dir)
 }
 
 /// Close the write window of `dir`: every file of the time is complete.
+/// The time's files are synced to disk first (OpenFOAM's own writes are not), so that the
+/// marker's removal is never on disk before the fields are: the machine going down (not
+/// only the process being killed) leaves a time that is complete or marked.
 pub fn end_write(dir: &Path) -> Result<()> {
     let marker = dir.join(WRITING_MARKER);
-    std::fs::remove_file(&marker).map_err(|e| io_error("remove", &marker, e))
+    sync_tree(dir)?;
+    std::fs::remove_file(&marker).map_err(|e| io_error("remove", &marker, e))?;
+    sync_path(dir)
 }
 
 /// Write `path` atomically ([`crate::atomic::write_with`]): `write` fills a temporary file,

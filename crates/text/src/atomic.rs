@@ -1,7 +1,8 @@
 //! The one atomic file write of the workspace: the new content goes into a temporary file in the
 //! target's folder (`tempfile`), which is then persisted (renamed) over the target, so a
 //! reader, or a run killed half-way, sees the old file or the whole new one, never a part.
-//! A failed write leaves the target as it was and removes the temporary file.
+//! A failed write leaves the target as it was and removes the temporary file. The file and
+//! then its folder are synced (`fsync`), so this also holds when the machine goes down.
 
 use std::fs::Permissions;
 use std::io;
@@ -30,8 +31,16 @@ pub fn write_with<E>(
         .tempfile_in(dir)
         .map_err(|e| io_err("create a temporary file in", dir, e))?;
     write(tmp.path())?;
+    // the content on disk before the rename, the rename on disk before returning: after a
+    // crash of the machine the target is the old file or the whole new one
+    std::fs::File::open(tmp.path())
+        .and_then(|f| f.sync_all())
+        .map_err(|e| io_err("sync the temporary file in", dir, e))?;
     tmp.persist(path)
         .map_err(|e| io_err("rename the temporary file to", path, e.error))?;
+    std::fs::File::open(dir)
+        .and_then(|f| f.sync_all())
+        .map_err(|e| io_err("sync the folder", dir, e))?;
     Ok(())
 }
 
