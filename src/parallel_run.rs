@@ -8,9 +8,6 @@ use crate::error::{Error, Result};
 use crate::foam::parallel::{launcher_rank, parallel_requested, rank, silence_stdout};
 use crate::input;
 
-/// The fix of the features that are serial for now.
-const SERIAL_FIX: &str = "run without -parallel (on the undecomposed case)";
-
 /// Before anything is printed: in a parallel run only the master (rank 0 of the launcher)
 /// writes the log; the other ranks' standard output goes to /dev/null.
 pub fn quiet_other_ranks(args: &[String]) {
@@ -26,23 +23,14 @@ pub fn quiet_other_ranks_now() {
     }
 }
 
-/// Refuse, before OpenFOAM opens the case, what a parallel run cannot do yet (the surface
-/// elevation probes; for coupled runs see `coupling::exchange`) and a case that is not
-/// decomposed. Nothing to check in a serial run.
+/// Refuse, before OpenFOAM opens the case, a case that is not decomposed or decomposed for
+/// another number of ranks (what a coupled run cannot do in parallel yet: see
+/// `coupling::exchange`). Nothing to check in a serial run.
 pub fn check_serial_only(args: &[String]) -> Result<()> {
     if !parallel_requested(args) || input::info_only(args) {
         return Ok(());
     }
     let case = input::case_dir(args);
-    let serial_only = [(
-        crate::probes::surface_elevation::FILE,
-        "the surface elevation probes are serial for now",
-    )];
-    for (rel, problem) in serial_only {
-        if case.join(rel).is_file() {
-            return Err(Error::input(rel, "-parallel", problem, SERIAL_FIX));
-        }
-    }
     if case.is_dir() && !case.join("processor0").is_dir() {
         return Err(Error::input(
             "processor0",

@@ -39,7 +39,11 @@ fn graded_box() -> DiffusionMesh {
             }
         }
     }
-    DiffusionMesh { volumes, faces }
+    DiffusionMesh {
+        volumes,
+        faces,
+        processor: None,
+    }
 }
 
 /// A reproducible pseudo-random sequence in [0, 1).

@@ -32,7 +32,7 @@
 //! cells next to the processor patches per particle).
 //!
 //! Only what can be done exactly this way runs in parallel ([`refuse_unsupported`]):
-//! `smoothingModel off` and `fluidVelocityModel cellAverage`.
+//! `fluidVelocityModel cellAverage` (and either smoothingModel).
 
 use std::path::PathBuf;
 
@@ -268,9 +268,10 @@ pub fn map_across(
     mapper.map(spread, topo, locator, &FoamRanks, particles, found, out)
 }
 
-/// In a parallel run, refuse the models that the exchange cannot do exactly: the smoothing
-/// (a diffusion over the whole mesh) and the disturbance fluid velocity models (a kernel
-/// description and history per particle over the cells of several ranks).
+/// In a parallel run, refuse the models that the exchange cannot do exactly: the disturbance
+/// fluid velocity models (a kernel description and history per particle over the cells of
+/// several ranks). The smoothing runs in parallel (src/coupling/smoothing: the processor
+/// faces and the reduced sums of its conjugate gradients).
 pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
     if !par_run() {
         return Ok(());
@@ -292,17 +293,6 @@ pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
                  which the parallel exchange does not do for this model yet"
             ),
             "select voidFractionModel centre, divided, porousSphere, kernel or overlap, or run without -parallel (on the undecomposed case)",
-        );
-    }
-    if props.smoothing.is_active() {
-        return refuse(
-            "smoothingModel",
-            format!(
-                "smoothingModel {} diffuses eps_f and the exchange fields across the mesh, \
-                 which is serial for now",
-                props.smoothing_name
-            ),
-            "set `smoothingModel off;`, or run without -parallel",
         );
     }
     if props.fluid_velocity.corrects() {

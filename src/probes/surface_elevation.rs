@@ -30,6 +30,16 @@
 //! column is liquid it is the top of the top cell. A line through an obstacle skips the
 //! cells outside the mesh (the column continues above the obstacle). A cell that the line
 //! only clips over less than 1/8 of its height can be missed.
+//!
+//! In a parallel run (`-parallel`) each rank samples the line in its own subdomain (the
+//! sample points spaced from the bottom to the top of the whole mesh, as in a serial run),
+//! and the columns of the ranks are merged once, at start-up, by the heights of their cells;
+//! a line along a processor face meets the cells on both sides at the same heights, and the
+//! lower rank's are kept (the serial search keeps the cell of lower index, the lower rank's
+//! for simple or hierarchical decompositions of blockMesh meshes). Each step every rank
+//! sends the liquid fractions of its cells of the columns, the volumes and the extrema are
+//! reduced over the ranks, and the master writes the file, in the undecomposed case's
+//! `postProcessing/` as OpenFOAM's function objects do.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -37,6 +47,7 @@ use std::path::PathBuf;
 
 use crate::dict::fmt_g;
 use crate::error::{Error, Result};
+use crate::foam::parallel::{allgather, n_ranks, par_run, rank, Op};
 use crate::foam::{Case, Mesh};
 
 /// The file, relative to the case.
@@ -50,9 +61,13 @@ struct Probe {
     name: String,
     /// The point as given.
     point: [f64; 3],
-    /// Cells of the line, ordered by the height of their centres.
+    /// This rank's cells of the line, ordered by the height of their centres: the order of
+    /// their values in what this rank sends each step.
     cells: Vec<usize>,
-    /// Heights of the cell centres.
+    /// The column (the cells of all ranks, ordered by height): where each cell's value is
+    /// in the values gathered from all ranks each step.
+    order: Vec<usize>,
+    /// Heights of the cell centres of the column.
     heights: Vec<f64>,
     /// Height of the top of the top cell.
     top: f64,
@@ -66,6 +81,8 @@ pub struct SurfaceElevation {
     file: PathBuf,
     out: Option<BufWriter<File>>,
     liquid: Vec<f64>,
+    /// This rank's values of the columns, sent each step.
+    local: Vec<f64>,
 }
 
 /// Limits of "full" and "empty" cells of the interface band.
@@ -195,10 +212,10 @@ fn cell_extents(mesh: &Mesh, up: [f64; 3]) -> Vec<(f64, f64)> {
 }
 
 /// The point with its coordinate across a one-cell layer (2D mesh) moved to the layer's
-/// centre.
-fn into_layer(mesh: &Mesh, mut p: [f64; 3]) -> [f64; 3] {
+/// centre (the layer of all ranks' cells). Collective.
+fn into_layer(mesh: &Mesh, mut p: [f64; 3]) -> Result<[f64; 3]> {
     let Some(first) = mesh.cell_centres.first() else {
-        return p;
+        return Ok(p);
     };
     let mut lo = *first;
     let mut hi = *first;
@@ -208,42 +225,71 @@ fn into_layer(mesh: &Mesh, mut p: [f64; 3]) -> [f64; 3] {
             hi[k] = hi[k].max(c[k]);
         }
     }
+    mesh.comms.reduce(&mut lo, Op::Min)?;
+    mesh.comms.reduce(&mut hi, Op::Max)?;
     let size = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
     for k in 0..3 {
         if hi[k] - lo[k] <= 1e-9 * size {
             p[k] = first[k];
         }
     }
-    p
+    Ok(p)
 }
 
-/// The cells of the vertical line through `point`, ordered by height, and the top of the
-/// top cell.
+/// The extent of the mesh along -g (all ranks): the lowest and highest face heights and
+/// the smallest cell height. Collective.
+#[derive(Debug, Clone, Copy)]
+struct Extent {
+    lo: f64,
+    hi: f64,
+    min_height: f64,
+}
+
+impl Extent {
+    fn of(mesh: &Mesh, ext: &[(f64, f64)]) -> Result<Extent> {
+        let (lo, hi) = ext
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
+                (lo.min(e.0), hi.max(e.1))
+            });
+        let min_height = ext
+            .iter()
+            .map(|e| e.1 - e.0)
+            .filter(|h| *h > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let mut low = [lo, min_height];
+        mesh.comms.reduce(&mut low, Op::Min)?;
+        Ok(Extent {
+            lo: low[0],
+            hi: mesh.comms.reduced(hi, Op::Max)?,
+            min_height: low[1],
+        })
+    }
+
+    /// A height difference below the rounding of the sample points.
+    fn tiny(&self) -> f64 {
+        1e-9 * (self.hi - self.lo)
+    }
+}
+
+/// This rank's cells of the vertical line through `point`, ordered by height. Collective.
 fn line_cells(
     case: &Case,
     ext: &[(f64, f64)],
+    extent: Extent,
     up: [f64; 3],
     point: [f64; 3],
-) -> Result<(Vec<usize>, f64)> {
+) -> Result<Vec<usize>> {
     let mesh = case.mesh();
-    let p = into_layer(mesh, point);
+    let p = into_layer(mesh, point)?;
     let hp = dot(p, up);
     let base = [p[0] - hp * up[0], p[1] - hp * up[1], p[2] - hp * up[2]];
-    let (lo, hi) = ext
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), e| {
-            (lo.min(e.0), hi.max(e.1))
-        });
-    let min_height = ext
-        .iter()
-        .map(|e| e.1 - e.0)
-        .filter(|h| *h > 0.0)
-        .fold(f64::INFINITY, f64::min);
+    let Extent { lo, hi, min_height } = extent;
     let mut cells = Vec::new();
     if hi <= lo || !min_height.is_finite() {
-        return Ok((cells, hi));
+        return Ok(cells);
     }
-    let tiny = 1e-9 * (hi - lo);
+    let tiny = extent.tiny();
     let mut seen = vec![false; mesh.n_cells];
     let mut hint = None;
     let mut s = lo + tiny;
@@ -271,11 +317,77 @@ fn line_cells(
     }
     let height = |c: &usize| dot(mesh.cell_centres[*c], up);
     cells.sort_by(|a, b| height(a).total_cmp(&height(b)));
-    let top = cells
-        .iter()
-        .map(|&c| ext[c].1)
-        .fold(f64::NEG_INFINITY, f64::max);
-    Ok((cells, top))
+    Ok(cells)
+}
+
+/// A probe's column over all ranks: where each cell's value is in the gathered values of a
+/// step, the heights of the cell centres, the top of the top cell.
+struct Column {
+    order: Vec<usize>,
+    heights: Vec<f64>,
+    top: f64,
+}
+
+/// The columns of the probes over all ranks, from this rank's cells of each line
+/// (`lines`, each ordered by height): the cells of all ranks ordered by height, the lower
+/// rank first where two ranks have cells at the same height (within the rounding of the
+/// sample points), and of such a group the lowest rank's cells only (a line along a
+/// processor face). In a serial run: the cells as they are. Collective.
+fn columns(
+    mesh: &Mesh,
+    ext: &[(f64, f64)],
+    extent: Extent,
+    up: [f64; 3],
+    lines: &[Vec<usize>],
+) -> Result<Vec<Column>> {
+    // per probe: the number of cells, then (height, top) of each
+    let mut packed = Vec::new();
+    for cells in lines {
+        packed.push(cells.len() as f64);
+        for &c in cells {
+            packed.push(dot(mesh.cell_centres[c], up));
+            packed.push(ext[c].1);
+        }
+    }
+    let all = allgather(&packed)?;
+    // per probe: (height, rank, top, index of the value), from the ranks' packs in turn
+    let mut entries: Vec<Vec<(f64, usize, f64, usize)>> = vec![Vec::new(); lines.len()];
+    let (mut at, mut value) = (0, 0);
+    for r in 0..n_ranks().max(1) as usize {
+        for e in entries.iter_mut() {
+            let n = all.get(at).map_or(0, |n| *n as usize);
+            at += 1;
+            for pair in all[at..at + 2 * n].chunks_exact(2) {
+                e.push((pair[0], r, pair[1], value));
+                value += 1;
+            }
+            at += 2 * n;
+        }
+    }
+    let tiny = extent.tiny();
+    Ok(entries
+        .into_iter()
+        .map(|mut e| {
+            // stable: a rank's cells of equal heights stay in its order
+            e.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let mut kept: Vec<(f64, usize, f64, usize)> = Vec::with_capacity(e.len());
+            let mut group = 0;
+            while group < e.len() {
+                let mut end = group + 1;
+                while end < e.len() && e[end].0 - e[end - 1].0 <= tiny {
+                    end += 1;
+                }
+                let lowest = e[group..end].iter().map(|x| x.1).min().unwrap_or(0);
+                kept.extend(e[group..end].iter().filter(|x| x.1 == lowest));
+                group = end;
+            }
+            Column {
+                order: kept.iter().map(|x| x.3).collect(),
+                heights: kept.iter().map(|x| x.0).collect(),
+                top: kept.iter().map(|x| x.2).fold(f64::NEG_INFINITY, f64::max),
+            }
+        })
+        .collect())
 }
 
 /// A number of the output: 12 significant digits, shortest form.
@@ -299,7 +411,7 @@ impl SurfaceElevation {
     /// Read system/surfaceElevation and find the cells of each probe's line; `Ok(None)` if
     /// the case has no such file.
     pub fn new(case: &mut Case) -> Result<Option<SurfaceElevation>> {
-        if case.single_phase() && PathBuf::from(case.path()).join(FILE).exists() {
+        if case.single_phase() && case.file(FILE).exists() {
             return Err(Error::input(
                 FILE,
                 "probes",
@@ -310,7 +422,7 @@ impl SurfaceElevation {
             ));
         }
         if !case.read_dict(FILE)? {
-            if PathBuf::from(case.path()).join(FILE).exists() {
+            if case.file(FILE).exists() {
                 return Err(Error::input(
                     FILE,
                     "FoamFile",
@@ -409,10 +521,15 @@ impl SurfaceElevation {
 
         let up = up_direction(case)?;
         let ext = cell_extents(case.mesh(), up);
+        let extent = Extent::of(case.mesh(), &ext)?;
+        let mut lines = Vec::new();
+        for (_, point) in &points {
+            lines.push(line_cells(case, &ext, extent, up, *point)?);
+        }
+        let columns = columns(case.mesh(), &ext, extent, up, &lines)?;
         let mut probes = Vec::new();
-        for (name, point) in points {
-            let (cells, top) = line_cells(case, &ext, up, point)?;
-            if cells.is_empty() {
+        for (((name, point), cells), column) in points.into_iter().zip(lines).zip(columns) {
+            if column.order.is_empty() {
                 return Err(Error::input(
                     FILE,
                     &format!("probes/{name}/point"),
@@ -423,21 +540,23 @@ impl SurfaceElevation {
                     "place the point within the horizontal extent of the mesh",
                 ));
             }
-            let heights = cells
-                .iter()
-                .map(|&c| dot(case.mesh().cell_centres[c], up))
-                .collect();
             probes.push(Probe {
                 name,
                 point,
                 cells,
-                heights,
-                top,
+                order: column.order,
+                heights: column.heights,
+                top: column.top,
             });
         }
 
         let start = case.time_name();
-        let file = PathBuf::from(case.path())
+        // a parallel run: the undecomposed case's folder (the parent of processor<N>)
+        let mut root = PathBuf::from(case.path());
+        if par_run() {
+            root.pop();
+        }
+        let file = root
             .join("postProcessing/surfaceElevation")
             .join(&start)
             .join("surfaceElevation.dat");
@@ -456,7 +575,7 @@ impl SurfaceElevation {
                 fmt_g(p.point[0]),
                 fmt_g(p.point[1]),
                 fmt_g(p.point[2]),
-                p.cells.len(),
+                p.heights.len(),
                 fmt_g(p.heights[0]),
                 fmt_g(*p.heights.last().expect("non-empty line"))
             );
@@ -467,6 +586,7 @@ impl SurfaceElevation {
             file,
             out: None,
             liquid: Vec::new(),
+            local: Vec::new(),
         }))
     }
 
@@ -482,7 +602,8 @@ impl SurfaceElevation {
 
     /// Append the current time's line: the elevations, sum(eps*alpha*V), sum((1-eps)*V),
     /// `n_particles` and the smallest and largest alpha1 of the cells; `eps` is eps_f per
-    /// cell. Flushed at once.
+    /// cell. Flushed at once. In a parallel run: collective, the sums and extrema over all
+    /// ranks (`n_particles`: this rank's), written by the master.
     pub fn sample(&mut self, case: &mut Case, eps: &[f64], n_particles: usize) -> Result<()> {
         let n = case.mesh().n_cells;
         if eps.len() != n {
@@ -490,6 +611,53 @@ impl SurfaceElevation {
                 "surfaceElevation: eps_f has {} values for {n} cells",
                 eps.len()
             )));
+        }
+        let comms = case.mesh().comms;
+        let t = case.time()?.value;
+        let volumes = case.mesh().cell_volumes;
+        let alpha1 = case.alpha1_mut();
+        self.liquid.clear();
+        if self.liquid_is_alpha1 {
+            self.liquid.extend_from_slice(alpha1);
+        } else {
+            self.liquid.extend(alpha1.iter().map(|a| 1.0 - a));
+        }
+        self.local.clear();
+        for p in &self.probes {
+            self.local.extend(p.cells.iter().map(|&c| self.liquid[c]));
+        }
+        let all = allgather(&self.local)?;
+        let mut line = num(t);
+        let mut column = Vec::new();
+        for p in &self.probes {
+            column.clear();
+            column.extend(p.order.iter().map(|&i| all[i]));
+            line.push(' ');
+            line.push_str(&num(surface_height(&p.heights, &column, p.top)));
+        }
+        let mut sums = [0.0, 0.0, n_particles as f64];
+        for ((a, e), v) in self.liquid.iter().zip(eps).zip(volumes) {
+            sums[0] += e * a * v;
+            sums[1] += (1.0 - e) * v;
+        }
+        comms.reduce(&mut sums, Op::Sum)?;
+        let [liquid, solid, n_particles] = sums;
+        let (lo, hi) = alpha1
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| {
+                (lo.min(*a), hi.max(*a))
+            });
+        let (lo, hi) = (comms.reduced(lo, Op::Min)?, comms.reduced(hi, Op::Max)?);
+        line.push_str(&format!(
+            " {} {} {} {} {}",
+            num(liquid),
+            num(solid),
+            n_particles as usize,
+            num(lo),
+            num(hi)
+        ));
+        if rank() != 0 {
+            return Ok(());
         }
         if self.out.is_none() {
             let dir = self.file.parent().expect("file in a folder").to_path_buf();
@@ -505,40 +673,6 @@ impl SurfaceElevation {
             writeln!(w, "{header}").map_err(|e| io_err(&self.file, e))?;
             self.out = Some(w);
         }
-        let t = case.time()?.value;
-        let volumes = case.mesh().cell_volumes;
-        let alpha1 = case.alpha1_mut();
-        self.liquid.clear();
-        if self.liquid_is_alpha1 {
-            self.liquid.extend_from_slice(alpha1);
-        } else {
-            self.liquid.extend(alpha1.iter().map(|a| 1.0 - a));
-        }
-        let mut line = num(t);
-        let mut column = Vec::new();
-        for p in &self.probes {
-            column.clear();
-            column.extend(p.cells.iter().map(|&c| self.liquid[c]));
-            line.push(' ');
-            line.push_str(&num(surface_height(&p.heights, &column, p.top)));
-        }
-        let (mut liquid, mut solid) = (0.0, 0.0);
-        for ((a, e), v) in self.liquid.iter().zip(eps).zip(volumes) {
-            liquid += e * a * v;
-            solid += (1.0 - e) * v;
-        }
-        let (lo, hi) = alpha1
-            .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| {
-                (lo.min(*a), hi.max(*a))
-            });
-        line.push_str(&format!(
-            " {} {} {n_particles} {} {}",
-            num(liquid),
-            num(solid),
-            num(lo),
-            num(hi)
-        ));
         let w = self.out.as_mut().expect("opened above");
         writeln!(w, "{line}")
             .and_then(|_| w.flush())

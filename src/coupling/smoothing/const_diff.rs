@@ -12,7 +12,10 @@
 //! [alphaMin, 1] needs no bounding) and the sum of the rows gives sum V x = sum V x0.
 //! Solved with Jacobi-preconditioned conjugate gradients from x0, until the residual is
 //! below 1e-14 of the right-hand side and the integral is kept to 1e-14 relative. The time
-//! step cancels: D deltaT = L^2.
+//! step cancels: D deltaT = L^2. In a parallel run the faces of the processor patches are
+//! terms of the sum like internal faces (x_nb from the rank across, exchanged once per
+//! product A p), and the dot products, the norms and the integral are summed over the
+//! ranks, so every rank takes the same decisions and the same number of iterations.
 //!
 //! `constDiffSmoothingProps { lowerLimit 0.1; upperLimit 1e10; smoothingLength 0.006; }`:
 //! the smoothed void fraction is clipped to [lowerLimit, upperLimit] (CFDEMcoupling's
@@ -20,6 +23,7 @@
 //! [`super::smoothen_void_fraction`] reports by how much.
 
 use super::{DiffusionMesh, SmoothingError, SmoothingModel};
+use crate::foam::parallel::Op;
 
 /// The settings (constDiffSmoothingProps).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -62,6 +66,8 @@ pub struct ConstDiffSmoothing {
     z: Vec<f64>,
     p: Vec<f64>,
     q: Vec<f64>,
+    /// Face-indexed values across the processor patches (parallel runs).
+    across: Vec<f64>,
 }
 
 impl ConstDiffSmoothing {
@@ -89,11 +95,13 @@ impl ConstDiffSmoothing {
             z: Vec::new(),
             p: Vec::new(),
             q: Vec::new(),
+            across: Vec::new(),
         })
     }
 
-    /// q = A p with A = V + L^2 (graph Laplacian).
-    fn apply(mesh: &DiffusionMesh, l2: f64, p: &[f64], q: &mut [f64]) {
+    /// q = A p with A = V + L^2 (graph Laplacian); `across` receives the values of p across
+    /// the processor patches (collective in a parallel run).
+    fn apply(mesh: &DiffusionMesh, l2: f64, p: &[f64], q: &mut [f64], across: &mut [f64]) {
         for ((q, v), p) in q.iter_mut().zip(&mesh.volumes).zip(p) {
             *q = v * p;
         }
@@ -102,6 +110,23 @@ impl ConstDiffSmoothing {
             q[a] += flux;
             q[b] -= flux;
         }
+        if let Some(proc) = &mesh.processor {
+            mesh.fetch_across(p, across);
+            for &(c, f, k) in &proc.faces {
+                q[c] += l2 * k * (p[c] - across[f]);
+            }
+        }
+    }
+
+    /// (r.z, r.r, sum V x) over all ranks.
+    fn sums(&self, mesh: &DiffusionMesh, x: &[f64]) -> [f64; 3] {
+        let mut s = [
+            dot(&self.r, &self.z),
+            dot(&self.r, &self.r),
+            mesh.integral(x),
+        ];
+        mesh.reduce(&mut s, Op::Sum);
+        s
     }
 }
 
@@ -123,13 +148,20 @@ impl SmoothingModel for ConstDiffSmoothing {
             self.diag[a] += l2 * k;
             self.diag[b] += l2 * k;
         }
-        let target = mesh.integral(x);
+        if let Some(proc) = &mesh.processor {
+            for &(c, _, k) in &proc.faces {
+                self.diag[c] += l2 * k;
+            }
+        }
         let scale: f64 = mesh
             .volumes
             .iter()
             .zip(x.iter())
             .map(|(v, x)| (v * x).abs())
             .sum();
+        let mut global = [mesh.integral(x), scale];
+        mesh.reduce(&mut global, Op::Sum);
+        let [target, scale] = global;
         if scale == 0.0 {
             return 0;
         }
@@ -137,26 +169,29 @@ impl SmoothingModel for ConstDiffSmoothing {
         for w in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
             w.resize(n, 0.0);
         }
+        self.across.resize(mesh.n_faces(), 0.0);
         // r = b - A x0 = -L^2 (Laplacian x0)
-        Self::apply(mesh, l2, x, &mut self.q);
+        Self::apply(mesh, l2, x, &mut self.q, &mut self.across);
         for c in 0..n {
             self.r[c] = mesh.volumes[c] * x[c] - self.q[c];
             self.z[c] = self.r[c] / self.diag[c];
         }
         self.p.copy_from_slice(&self.z);
-        let mut rz = dot(&self.r, &self.z);
+        let [mut rz, mut rr, mut integral] = self.sums(mesh, x);
         let mut it = 0;
         while it < MAX_ITERATIONS {
-            let residual = dot(&self.r, &self.r).sqrt();
-            let converged = residual <= TOLERANCE * b_norm
-                && (mesh.integral(x) - target).abs() <= TOLERANCE * scale;
+            let residual = rr.sqrt();
+            let converged =
+                residual <= TOLERANCE * b_norm && (integral - target).abs() <= TOLERANCE * scale;
             // below ROUNDING the iterations only chase rounding errors (and rz and p.q
             // would underflow towards a division by zero)
             if converged || residual <= ROUNDING * b_norm || rz <= 0.0 {
                 break;
             }
-            Self::apply(mesh, l2, &self.p, &mut self.q);
-            let pq = dot(&self.p, &self.q);
+            Self::apply(mesh, l2, &self.p, &mut self.q, &mut self.across);
+            let mut pq = [dot(&self.p, &self.q)];
+            mesh.reduce(&mut pq, Op::Sum);
+            let [pq] = pq;
             if pq <= 0.0 {
                 break;
             }
@@ -166,7 +201,8 @@ impl SmoothingModel for ConstDiffSmoothing {
                 self.r[c] -= alpha * self.q[c];
                 self.z[c] = self.r[c] / self.diag[c];
             }
-            let rz_new = dot(&self.r, &self.z);
+            let rz_new;
+            [rz_new, rr, integral] = self.sums(mesh, x);
             let beta = rz_new / rz;
             rz = rz_new;
             for c in 0..n {

@@ -14,6 +14,14 @@
 //! centre, across a cyclic face to the image of the neighbour). Boundary faces carry no flux.
 //! Every face term appears in its two cells with opposite signs, so the integral
 //! sum_c V_c x_c of each field is kept (to the solver tolerance, 1e-14 relative).
+//!
+//! In a parallel run (`-parallel`) the faces of the processor patches couple the two sides
+//! like internal faces: d_f is the patch's `fvPatch::delta()` (face cell to the cell across,
+//! the same vector with the opposite sign on the two ranks), the values across come from
+//! OpenFOAM's processor-patch evaluation ([`crate::foam::parallel::Comms`], as the VOF's flux
+//! correction gets them), and the sums of the conjugate gradients, the integrals and the
+//! reported numbers are reduced over the ranks: the iteration of the undecomposed mesh, up
+//! to the order of the sums, and the integrals kept over all ranks.
 
 mod const_diff;
 mod off;
@@ -21,7 +29,8 @@ mod off;
 pub use const_diff::{ConstDiffSmoothing, ConstDiffSmoothingProps};
 pub use off::Off;
 
-use crate::foam::{CouplingFields, Mesh};
+use crate::foam::parallel::{exit_if_parallel, rank, Comms, Op};
+use crate::foam::{CouplingFields, FoamError, Mesh};
 
 /// The names [`new_model`] accepts.
 pub const MODEL_NAMES: &[&str] = &["off", "constDiffSmoothing"];
@@ -33,6 +42,25 @@ pub struct DiffusionMesh {
     pub volumes: Vec<f64>,
     /// Faces between two cells: (cell a, cell b, |S_f| / |d_f|), each face once.
     pub faces: Vec<(usize, usize, f64)>,
+    /// A parallel run: the faces to the cells of the other ranks (`None` in a serial run).
+    pub processor: Option<ProcessorFaces>,
+}
+
+/// The faces of a rank's processor patches, whose cells across are on the neighbour ranks.
+#[derive(Debug, Clone)]
+pub struct ProcessorFaces {
+    /// The rank's mesh, for the exchange of the values across (OpenFOAM's processor-patch
+    /// evaluation) and the reductions.
+    mesh: Mesh,
+    /// (cell, face, |S_f| / |d_f|): the face cell, the face's index in the mesh (where the
+    /// value across is), the coefficient.
+    pub faces: Vec<(usize, usize, f64)>,
+}
+
+impl PartialEq for ProcessorFaces {
+    fn eq(&self, other: &Self) -> bool {
+        self.faces == other.faces
+    }
 }
 
 impl DiffusionMesh {
@@ -69,6 +97,10 @@ impl DiffusionMesh {
         DiffusionMesh {
             volumes: mesh.cell_volumes.to_vec(),
             faces,
+            processor: mesh
+                .comms
+                .parallel()
+                .then(|| ProcessorFaces::from_mesh(mesh)),
         }
     }
 
@@ -77,9 +109,80 @@ impl DiffusionMesh {
         self.volumes.len()
     }
 
-    /// sum_c V_c x_c.
+    /// sum_c V_c x_c of this rank's cells.
     pub fn integral(&self, x: &[f64]) -> f64 {
         self.volumes.iter().zip(x).map(|(v, x)| v * x).sum()
+    }
+
+    /// The number of faces of the mesh (the length of the face-indexed values across the
+    /// processor patches); 0 in a serial run.
+    pub fn n_faces(&self) -> usize {
+        self.processor.as_ref().map_or(0, |p| p.mesh.n_faces)
+    }
+
+    /// The ranks of a parallel run (serial: every reduction is the identity).
+    fn comms(&self) -> Comms {
+        self.processor
+            .as_ref()
+            .map_or_else(Comms::serial, |p| p.mesh.comms)
+    }
+
+    /// `values` combined over the ranks element by element, in place (nothing in a serial
+    /// run). Collective.
+    pub fn reduce(&self, values: &mut [f64], op: Op) {
+        or_abort(self.comms().reduce(values, op));
+    }
+
+    /// The values of `x` in the cells across the processor patches, into the face-indexed
+    /// `across` (nothing in a serial run). Collective.
+    pub fn fetch_across(&self, x: &[f64], across: &mut [f64]) {
+        if let Some(p) = &self.processor {
+            or_abort(p.mesh.comms.processor_neighbour(&p.mesh, x, across));
+        }
+    }
+}
+
+impl ProcessorFaces {
+    /// The translational processor patches of `mesh` (processor, and processorCyclic of a
+    /// translational cyclic pair; a rotational one carries no flux, as a rotational cyclic
+    /// patch in a serial run).
+    fn from_mesh(mesh: &Mesh) -> ProcessorFaces {
+        let mut faces = Vec::new();
+        for p in &mesh.patches {
+            if !p.processor.is_some_and(|pr| pr.parallel) {
+                continue;
+            }
+            for (i, f) in p.faces().enumerate() {
+                let d = p.delta[i];
+                let dist = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                if dist > 0.0 {
+                    faces.push((p.face_cells[i] as usize, f, mesh.mag_face_areas[f] / dist));
+                }
+            }
+        }
+        ProcessorFaces {
+            mesh: mesh.clone(),
+            faces,
+        }
+    }
+}
+
+/// The result of a collective exchange of a parallel run. Its failure (an OpenFOAM error
+/// in the shim, not expected) leaves the ranks out of step, the others waiting in the
+/// exchange: the run is ended as after any error of a parallel run (MPI_Abort, which ends
+/// the other ranks too), with the error on standard error. A serial run never gets here
+/// (its exchanges do nothing).
+fn or_abort<T>(r: Result<T, FoamError>) -> T {
+    match r {
+        Ok(v) => v,
+        Err(e) => {
+            eprintln!(
+                "\n--> cfdemSolverVOF: error (rank {}):\n    smoothingModel: an exchange with the other ranks failed: {e}\n",
+                rank()
+            );
+            exit_if_parallel(1);
+            std::process::exit(1)
+        }
     }
 }
 
@@ -147,17 +250,22 @@ pub struct SmoothingReport {
 
 impl SmoothingReport {
     /// Smooth one field and add its iterations and integral change to the report.
+    /// The integrals and the error are those of all ranks of a parallel run.
     fn smoothen(&mut self, model: &mut dyn SmoothingModel, mesh: &DiffusionMesh, x: &mut [f64]) {
-        let before = mesh.integral(x);
         let scale: f64 = mesh
             .volumes
             .iter()
             .zip(x.iter())
             .map(|(v, x)| v * x.abs())
             .sum();
+        let mut before = [mesh.integral(x), scale];
+        mesh.reduce(&mut before, Op::Sum);
+        let [before, scale] = before;
         self.iterations += model.smoothen(mesh, x);
         if scale > 0.0 {
-            let error = (mesh.integral(x) - before).abs() / scale;
+            let mut after = [mesh.integral(x)];
+            mesh.reduce(&mut after, Op::Sum);
+            let error = (after[0] - before).abs() / scale;
             self.integral_error = self.integral_error.max(error);
         }
     }
@@ -189,6 +297,10 @@ pub fn smoothen_void_fraction(
         }
         *e = bounded;
     }
+    let mut clipped = [report.clipped as f64, report.clipped_solid_volume];
+    mesh.reduce(&mut clipped, Op::Sum);
+    report.clipped = clipped[0] as usize;
+    report.clipped_solid_volume = clipped[1];
     report
 }
 
@@ -207,13 +319,15 @@ pub fn smoothen_exchange(
     if !model.is_active() {
         return report;
     }
-    let u_max = cf
+    let mut u_max = [cf
         .us
         .iter()
         .zip(cf.ksl.iter())
         .filter(|(_, k)| **k > 0.0)
         .flat_map(|(u, _)| u.iter().map(|x| x.abs()))
-        .fold(0.0, f64::max);
+        .fold(0.0, f64::max)];
+    mesh.reduce(&mut u_max, Op::Max);
+    let [u_max] = u_max;
     let mut momentum: Vec<[f64; 3]> = cf
         .ksl
         .iter()
@@ -260,6 +374,7 @@ mod tests {
         DiffusionMesh {
             volumes: vec![h; n],
             faces: (0..n - 1).map(|i| (i, i + 1, 1.0 / h)).collect(),
+            processor: None,
         }
     }
 
