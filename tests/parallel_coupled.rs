@@ -64,8 +64,8 @@ fn mpirun(dir: &Path, np: usize) -> Output {
 
 /// pouringSmall in `dir` with 108 grains created on a lattice (see the module
 /// documentation), to `end` s, written every 0.025 s at 17 digits, the linear solvers
-/// converged to round-off, without the surface elevation probes (serial only); meshed.
-/// Returns the CFD folder.
+/// converged to round-off, with its surface elevation probe (the line x = y = 0.025 m, on
+/// rank 1 of the decomposition); meshed. Returns the CFD folder.
 fn prepare(dir: &Path, end: &str) -> PathBuf {
     copy_dir(&repo("tests/cases/pouringSmall"), dir);
     let script = dir.join("DEM/in.liggghts_run");
@@ -87,7 +87,6 @@ fn prepare(dir: &Path, end: &str) -> PathBuf {
                velocity        all set 0.1 0 0 units box\n";
     std::fs::write(&script, format!("{}{grains}{}", &text[..from], &text[to..])).unwrap();
     let cfd = dir.join("CFD");
-    std::fs::remove_file(cfd.join("system/surfaceElevation")).unwrap();
     let control = cfd.join("system/controlDict");
     set_entry(&control, "endTime", end);
     set_entry(&control, "writeInterval", "0.025");
@@ -174,7 +173,22 @@ fn liquid_volumes(case: &Path) -> Vec<f64> {
 
 #[test]
 fn parallel_pouring_matches_serial() {
-    np2_matches_np1("centre", &[], 1e-14);
+    np2_matches_np1("centre", &[], 1e-14, &[]);
+}
+
+/// smoothingModel constDiffSmoothing (smoothing length 15 mm, 1.5 cells) on the centre
+/// model: the diffusion of eps_f, Ksl, Ksl Us and the explicit force crosses the plane
+/// x = 0.02 m through the processor faces. Bars: voidfraction's 1e-14 as unsmoothed (the
+/// module documentation), and the integrals kept to 1e-12 over all ranks in every
+/// smoothing (the log's figures; [`smoothing_integrals`]).
+#[test]
+fn parallel_smoothing_matches_serial() {
+    let on = (
+        "momCoupleModel      implicit;",
+        "momCoupleModel      implicit;\nsmoothingModel constDiffSmoothing;\n\
+         constDiffSmoothingProps { lowerLimit 0.1; upperLimit 1e10; smoothingLength 0.015; }",
+    );
+    np2_matches_np1("centre", &[], 1e-14, &[on]);
 }
 
 /// The divided model (4 sample points per diameter, 32 samples: a grain of 4 mm in cells
@@ -183,14 +197,14 @@ fn parallel_pouring_matches_serial() {
 /// rank): the same bars as the centre model's.
 #[test]
 fn parallel_divided_matches_serial() {
-    np2_matches_np1("divided", &["virtualMassForce"], 1e-14);
+    np2_matches_np1("divided", &["virtualMassForce"], 1e-14, &[]);
 }
 
 /// The porous sphere with a = 4 (a sphere of radius 8 mm: 2 to 4 cells of 10 mm, across the
 /// plane for a grain within 8 mm of it): the same bars.
 #[test]
 fn parallel_porous_sphere_matches_serial() {
-    np2_matches_np1("porousSphere", &[], 1e-14);
+    np2_matches_np1("porousSphere", &[], 1e-14, &[]);
 }
 
 /// The kernel model (the quadratic shape: 3 cells per direction, always across the plane
@@ -198,7 +212,7 @@ fn parallel_porous_sphere_matches_serial() {
 /// over the ranks): the same bars, but voidfraction's at 1e-13 (module documentation).
 #[test]
 fn parallel_kernel_matches_serial() {
-    np2_matches_np1("kernel", &[], 1e-13);
+    np2_matches_np1("kernel", &[], 1e-13, &[]);
 }
 
 /// The overlap model (a grain's volume in the boxes it overlaps: across the plane for a
@@ -206,12 +220,13 @@ fn parallel_kernel_matches_serial() {
 /// documentation).
 #[test]
 fn parallel_overlap_matches_serial() {
-    np2_matches_np1("overlap", &[], 1e-13);
+    np2_matches_np1("overlap", &[], 1e-13, &[]);
 }
 
-/// pouringSmall prepared to 0.1 s with `model` and the `extra` force models, run on 1 and
-/// 2 ranks and compared with the bars of the module documentation (`eps_bar`: voidfraction's).
-fn np2_matches_np1(model: &str, extra: &[&str], eps_bar: f64) {
+/// pouringSmall prepared to 0.1 s with `model`, the `extra` force models and the `edits`
+/// (text, replacement) of constant/couplingProperties, run on 1 and 2 ranks and compared
+/// with the bars of the module documentation (`eps_bar`: voidfraction's).
+fn np2_matches_np1(model: &str, extra: &[&str], eps_bar: f64, edits: &[(&str, &str)]) {
     let _cores = require_mpirun();
     let tmp = tempfile::tempdir().unwrap();
     let serial = prepare(&tmp.path().join("serial"), "0.1");
@@ -222,6 +237,9 @@ fn np2_matches_np1(model: &str, extra: &[&str], eps_bar: f64) {
         let forces = ["DiFeliceDrag", "gradPForce"].iter().chain(extra);
         let forces: Vec<&str> = forces.copied().collect();
         set_entry(&file, "forceModels", &format!("({})", forces.join(" ")));
+        for (from, to) in edits {
+            edit(cfd, "constant/couplingProperties", from, to);
+        }
     }
     decompose_in_two(&par);
 
@@ -313,6 +331,63 @@ fn np2_matches_np1(model: &str, extra: &[&str], eps_bar: f64) {
             assert!(d <= tol, "{field} at {t}: mean |d| = {d:e}");
         }
     }
+    compare_surface_elevation(&serial, &par);
+    if edits.iter().any(|e| e.1.contains("constDiffSmoothing")) {
+        let (s, p) = (
+            smoothing_integrals(&serial.join("log.cfdemSolverVOF")),
+            smoothing_integrals(&par.join("log.mpirun")),
+        );
+        println!("smoothing, 1 rank: {s:?}; 2 ranks: {p:?}");
+        assert_eq!(s.0, p.0, "the same number of smoothings");
+        assert!(s.0 >= 200, "two smoothings a coupling step: {}", s.0);
+        for (n, e) in [s, p] {
+            assert!(n > 0 && e <= 1e-12, "integrals kept to {e:e}");
+        }
+    }
+}
+
+/// The smoothings of a run's log ("smoothing eps_f: N iterations, solid volume kept to E
+/// relative", "smoothing Ksl, Ksl Us, f: N iterations, integrals kept to E relative"): their
+/// number and the largest E.
+fn smoothing_integrals(log: &Path) -> (usize, f64) {
+    let text = std::fs::read_to_string(log).unwrap();
+    let mut out = (0, 0.0f64);
+    for line in text.lines().filter(|l| l.starts_with("smoothing ")) {
+        let e: f64 = line
+            .split(" kept to ")
+            .nth(1)
+            .and_then(|r| r.split_whitespace().next())
+            .unwrap_or_else(|| panic!("{line}"))
+            .parse()
+            .unwrap();
+        out = (out.0 + 1, out.1.max(e));
+    }
+    out
+}
+
+/// The surface elevation probe of the serial run and of the parallel run (written by the
+/// master into the undecomposed case's postProcessing/): the same steps; the particle count
+/// equal; the elevation, the liquid and solid volumes and the extrema of alpha to the
+/// round-off of the fields (alpha's 1e-10 bar, 12 digits printed: 1e-9 relative).
+fn compare_surface_elevation(serial: &Path, par: &Path) {
+    let file = "postProcessing/surfaceElevation/0/surfaceElevation.dat";
+    let (names_s, s) = table(&serial.join(file));
+    let (names_p, p) = table(&par.join(file));
+    assert_eq!(names_s, names_p);
+    assert_eq!(s.len(), p.len(), "the same steps");
+    let count = names_s.iter().position(|n| n == "nParticles").unwrap();
+    let mut worst = vec![0.0f64; names_s.len()];
+    for (a, b) in s.iter().zip(&p) {
+        assert_eq!(a[0], b[0], "the same times");
+        for (k, (x, y)) in a.iter().zip(b).enumerate() {
+            worst[k] = worst[k].max((x - y).abs() / x.abs().max(1e-3));
+        }
+        assert_eq!(a[count], b[count], "the same particle count");
+    }
+    println!(
+        "surfaceElevation.dat, max |d| (relative above 1e-3) per column {names_s:?}: {worst:?}"
+    );
+    assert!(worst.iter().all(|w| *w <= 1e-9), "{worst:?}");
 }
 
 /// A bad parallel coupled case: refused before the first step, on stderr with the file,
@@ -389,29 +464,6 @@ fn parallel_liggghts_processors_grid_must_fit_the_ranks() {
             "processors",
             "needs 3 ranks for LIGGGHTS, which runs on 2",
             "fix: write `processors * * *`",
-        ],
-    );
-}
-
-#[test]
-fn parallel_refuses_the_smoothing() {
-    let smoothing = |_: &Path, cfd: &Path| {
-        edit(
-            cfd,
-            "constant/couplingProperties",
-            "momCoupleModel      implicit;",
-            "momCoupleModel      implicit;\nsmoothingModel constDiffSmoothing;\n\
-             constDiffSmoothingProps { lowerLimit 0.1; upperLimit 1e10; smoothingLength 5e-3; }",
-        );
-    };
-    refused(
-        2,
-        smoothing,
-        &[
-            "constant/couplingProperties",
-            "smoothingModel",
-            "`-parallel`: smoothingModel constDiffSmoothing",
-            "fix: set `smoothingModel off;`",
         ],
     );
 }
