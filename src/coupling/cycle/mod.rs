@@ -27,11 +27,13 @@ use crate::vof::Porosity;
 mod mesh;
 mod output;
 mod restart;
+mod sub_steps;
 mod time_step;
 
 pub use mesh::{extent_along, is_3d, topology, FoamLocator};
 use restart::RESTART_LOSSES;
-use time_step::time_step_mismatch;
+use sub_steps::{check_write_schedule, SubSteps};
+use time_step::coupling_steps;
 
 /// The coupling state of a run.
 pub struct Coupling {
@@ -86,6 +88,8 @@ pub struct Coupling {
     smoothing_work: Vec<f64>,
     /// Wall and CPU time of the smoothing in this step's coupling.
     smoothing_time: Spent,
+    /// CFD steps per coupling and the fields blended over them (CFDEM's sub time steps).
+    sub: SubSteps,
 }
 
 /// Fill the fluid's momentum exchange fields from the particles' drag. Implicit:
@@ -229,8 +233,15 @@ impl Coupling {
         preflight(&run_script, &screen)?;
         let dem = Dem::open(&run_script, &screen, info.implicit_drag)?;
         let dem_dt = dem.timestep()?;
-        if let Some(e) = time_step_mismatch(t.delta_t, props.coupling_interval, dem_dt) {
-            return Err(e);
+        let n_sub = coupling_steps(t.delta_t, props.coupling_interval, dem_dt)?;
+        check_write_schedule(case, n_sub, t.value, t.delta_t)?;
+        if n_sub > 1 {
+            println!(
+                "Coupling: {n_sub} CFD steps per coupling (couplingInterval {} x DEM timestep {} s = {n_sub} x deltaT {} s), as CFDEMcoupling runs them: LIGGGHTS and the forces at the first step of each, eps_f, Ksl, Us and f blended in time between two couplings",
+                props.coupling_interval,
+                crate::dict::fmt_g(dem_dt),
+                crate::dict::fmt_g(t.delta_t)
+            );
         }
         println!(
             "LIGGGHTS: {} (screen output in {})",
@@ -297,6 +308,7 @@ impl Coupling {
             diffusion,
             smoothing_work: Vec::new(),
             smoothing_time: Spent::default(),
+            sub: SubSteps::new(1, &[]),
         };
         // Initial particles: sound, and all inside the mesh.
         c.dem.particles(&mut c.particles)?;
@@ -320,6 +332,7 @@ impl Coupling {
         c.map_porosity(case)?;
         super::clipping::check_first_mapping(case, &c.props, &c.mapping, &c.topo.volumes)?;
         c.eps_old.copy_from_slice(&c.eps_new);
+        c.sub = SubSteps::new(n_sub, &c.eps_new);
         if restarted {
             c.restore_particle_state(&start_dir)?;
         }
@@ -442,6 +455,26 @@ impl Coupling {
 
     /// The coupling part of one CFD step, after the time was incremented.
     pub fn evolve(&mut self, case: &mut Case, timers: &mut Timers) -> Result<()> {
+        if self.sub.couples_now() {
+            self.dem_and_couple(case, timers)?;
+        }
+        if self.sub.n() <= 1 {
+            self.sub.advance(&mut [], &mut [], None);
+            return Ok(());
+        }
+        timers.time(Phase::Coupling, || -> Result<()> {
+            let cf = case.coupling_fields_mut();
+            let active = self.sub.advance(&mut self.eps_old, &mut self.eps_new, cf);
+            case.set_coupling_active(active);
+            if self.props.mom_couple != MomCouple::Off {
+                case.set_voidfraction(&self.eps_new)?;
+            }
+            Ok(())
+        })
+    }
+
+    /// The DEM steps of one coupling and the coupling.
+    fn dem_and_couple(&mut self, case: &mut Case, timers: &mut Timers) -> Result<()> {
         if self.dem.natoms() == 0 && !self.has_insertion {
             if !self.dem_idle {
                 println!("LIGGGHTS: no particles, and the script inserts none: DEM steps skipped from now on");
@@ -516,7 +549,8 @@ impl Coupling {
         } else {
             Vec::new()
         };
-        let dt = case.time()?.delta_t;
+        // The time between two couplings (CFD steps per coupling x deltaT).
+        let dt = self.sub.n() as f64 * case.time()?.delta_t;
         self.self_velocity.clear();
         self.exchange_velocity.clear();
         // This rank's part of the fluid state at each particle (all of it in a serial run),
@@ -615,7 +649,8 @@ impl Coupling {
         }
 
         // Momentum exchange with the fluid.
-        case.set_coupling_active(np > 0 && self.props.mom_couple != MomCouple::Off);
+        let active = np > 0 && self.props.mom_couple != MomCouple::Off;
+        case.set_coupling_active(active);
         if let Some(cf) = case.coupling_fields_mut() {
             momentum_exchange(
                 self.props.mom_couple,
@@ -642,6 +677,8 @@ impl Coupling {
                 );
             }
         }
+        self.sub
+            .store(&self.eps_new, case.coupling_fields_mut(), active);
         self.dem.set_forces(&self.forces, &self.particle_fluid)?;
         if !lost.is_empty() {
             self.lost_total += lost.len();
@@ -659,7 +696,7 @@ impl Coupling {
                 self.slip_history.remove(id);
             }
         }
-        if self.props.mom_couple != MomCouple::Off {
+        if self.props.mom_couple != MomCouple::Off && self.sub.n() == 1 {
             case.set_voidfraction(&self.eps_new)?;
         }
         Ok(())

@@ -12,8 +12,13 @@ use crate::foam::Case;
 
 impl Coupling {
     /// Append this step's particles to postProcessing/particles/<start>/particleTrack.dat
-    /// (all up to 1000 particles, or the `particleTrack` subset: [`crate::coupling::track`]).
+    /// (all up to 1000 particles, or the `particleTrack` subset: [`crate::coupling::track`]);
+    /// with several CFD steps per coupling, at the last of each (the fluid at the DEM's time).
     pub fn write_track(&mut self, case: &Case, start_time: &str) -> Result<()> {
+        if !self.sub.at_dem_time() {
+            // Inside a coupling interval: the particles are LIGGGHTS', at the interval's end.
+            return Ok(());
+        }
         let rows = TrackRows {
             id: &self.particles.id,
             x: &self.particles.x,
