@@ -335,6 +335,7 @@ impl Coupling {
         c.sub = SubSteps::new(n_sub, &c.eps_new);
         if restarted {
             c.restore_particle_state(&start_dir)?;
+            c.restore_held_fields(&start_dir)?;
         }
         if c.props.mom_couple != MomCouple::Off {
             case.set_voidfraction(&c.eps_new)?;

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use super::sub_steps::HELD_FILE;
 use super::Coupling;
 use crate::coupling::dem::RESTART_FILE;
 use crate::coupling::forces::FluidAtParticle;
@@ -56,13 +57,44 @@ impl Coupling {
         self.dem.set_forces(&self.forces, &self.particle_fluid)
     }
 
+    /// With CFD sub-steps: the exchange fields of the coupling at the restart time, which
+    /// the fluid blends with those of the next coupling (absent: zero, with a log line).
+    pub(super) fn restore_held_fields(&mut self, dir: &Path) -> Result<()> {
+        if self.sub.n() <= 1 {
+            return Ok(());
+        }
+        let file = dir.join("uniform").join(HELD_FILE);
+        match std::fs::read_to_string(&file) {
+            Ok(text) => {
+                self.sub
+                    .restore_held(&text, &file.display().to_string())?;
+                println!("Coupling restart: Ksl, Us and f of the restart time from {}", file.display());
+            }
+            Err(_) => println!(
+                "Coupling restart: no {}: the first coupling interval blends from zero momentum exchange",
+                file.display()
+            ),
+        }
+        Ok(())
+    }
+
     /// Write the coupled state of this write time into its directory `dir`: LIGGGHTS'
     /// `write_restart` ([`RESTART_FILE`]) and the forces of the coupling
     /// ([`crate::coupling::particle_state`]), both atomically.
     pub fn write_restart(&mut self, dir: &Path, time: &str) -> Result<()> {
+        if !self.sub.at_dem_time() {
+            println!(
+                "LIGGGHTS: no {RESTART_FILE} at {time}: the time is inside a coupling interval \
+                 (LIGGGHTS is at its end); a restart from here creates the particles again"
+            );
+            return Ok(());
+        }
         self.dem.write_restart(&dir.join(RESTART_FILE))?;
         let uniform = dir.join("uniform");
         std::fs::create_dir_all(&uniform).map_err(|e| to_err(&uniform, e))?;
+        if let Some(text) = self.sub.held_text(time) {
+            crate::restart::write_text_atomically(&uniform.join(HELD_FILE), &text)?;
+        }
         let saved = self
             .forces
             .iter()

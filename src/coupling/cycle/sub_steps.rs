@@ -147,6 +147,82 @@ impl SubSteps {
     }
 }
 
+/// The file of the held exchange fields in a write time's `uniform/` (N > 1 only).
+pub(super) const HELD_FILE: &str = "couplingFieldsHeld";
+
+impl SubSteps {
+    /// The exchange fields of the last coupling as text (exact: shortest round-trip
+    /// decimals), for a restart from this write time; `None` with N = 1 (each coupling
+    /// sets them anew).
+    pub(super) fn held_text(&self, time: &str) -> Option<String> {
+        if self.n <= 1 {
+            return None;
+        }
+        use std::fmt::Write;
+        let q = &self.next;
+        let mut t = format!(
+            "// cfdemSolverVOF: Ksl Us f of the coupling at time {time} (CFD sub-steps: the \
+             'previous' fields of the next interval)\nactive {}\ncells {}\n",
+            u8::from(q.active),
+            q.ksl.len()
+        );
+        for c in 0..q.ksl.len() {
+            let (u, f) = (q.us[c], q.f[c]);
+            let _ = writeln!(
+                t,
+                "{:e} {:e} {:e} {:e} {:e} {:e} {:e}",
+                q.ksl[c], u[0], u[1], u[2], f[0], f[1], f[2]
+            );
+        }
+        Some(t)
+    }
+
+    /// Restore the fields of [`SubSteps::held_text`] (`file` names it in errors).
+    pub(super) fn restore_held(&mut self, text: &str, file: &str) -> Result<()> {
+        let bad = |what: String| {
+            Error::input(
+                file,
+                "cells",
+                what,
+                "restart from a time written completely by cfdemSolverVOF on this mesh",
+            )
+        };
+        let mut lines = text.lines().filter(|l| !l.starts_with("//"));
+        let mut header = |key: &str| -> Result<usize> {
+            lines
+                .next()
+                .and_then(|l| l.strip_prefix(key))
+                .and_then(|v| v.trim().parse().ok())
+                .ok_or_else(|| bad(format!("no `{key}` line")))
+        };
+        let active = header("active")? == 1;
+        let cells = header("cells")?;
+        if cells != self.next.ksl.len() {
+            return Err(bad(format!(
+                "{cells} cells, the mesh has {}",
+                self.next.ksl.len()
+            )));
+        }
+        for (c, l) in lines.enumerate().take(cells) {
+            let v: Vec<f64> = l
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            if v.len() != 7 {
+                return Err(bad(format!(
+                    "line {} of cell {c}: 7 numbers expected",
+                    c + 4
+                )));
+            }
+            self.next.ksl[c] = v[0];
+            self.next.us[c] = [v[1], v[2], v[3]];
+            self.next.f[c] = [v[4], v[5], v[6]];
+        }
+        self.next.active = active;
+        Ok(())
+    }
+}
+
 /// With N > 1 CFD steps per coupling, the write times must fall at the ends of coupling
 /// intervals (the fluid at the DEM's time), so that a restart from them continues the run:
 /// writeInterval and the start time must be whole numbers of couplings.
@@ -282,6 +358,33 @@ mod tests {
         assert_eq!(old[0], 0.6);
         assert!((new[0] - 0.65).abs() < 1e-15);
         assert_eq!(ksl[0], 6.0);
+    }
+
+    /// The held fields survive a restart exactly.
+    #[test]
+    fn held_fields_round_trip() {
+        let mut s = SubSteps::new(2, &[1.0, 1.0]);
+        let (mut ksl, mut us, mut f) = fields(2);
+        ksl[1] = 0.1 + 0.2;
+        us[1] = [1.0 / 3.0, -2e-300, 7.0];
+        f[0] = [f64::MIN_POSITIVE, 0.0, -1.5];
+        let cf = CouplingFields {
+            ksl: &mut ksl,
+            us: &mut us,
+            f_explicit: &mut f,
+        };
+        s.store(&[0.9, 1.0], Some(cf), true);
+        let text = s.held_text("0.01").unwrap();
+        let mut r = SubSteps::new(2, &[0.9, 1.0]);
+        r.restore_held(&text, "uniform/couplingFieldsHeld").unwrap();
+        assert_eq!(r.next.ksl, s.next.ksl);
+        assert_eq!(r.next.us, s.next.us);
+        assert_eq!(r.next.f, s.next.f);
+        assert!(r.next.active);
+        let mut other = SubSteps::new(2, &[1.0; 3]);
+        let e = other.restore_held(&text, "f").unwrap_err().to_string();
+        assert!(e.contains("2 cells, the mesh has 3"), "{e}");
+        assert!(SubSteps::new(1, &[1.0]).held_text("0").is_none());
     }
 
     /// N = 1: nothing is stored or blended; the step count still cycles.
