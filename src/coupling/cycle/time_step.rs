@@ -35,10 +35,11 @@ fn time_step_mismatch(delta_t: f64, interval: usize, dem_dt: f64) -> Error {
     let steps = if delta_t > 0.0 { expect / delta_t } else { 0.0 };
     let sub = if steps < 1.0 {
         "; it must be a whole number N >= 1 of CFD steps (N CFD steps per coupling): a CFD \
-         step longer than a coupling would leave the DEM behind, which CFDEMcoupling refuses too"
+         step longer than a coupling leaves the DEM behind (CFDEMcoupling-PUBLIC stops on it)"
     } else {
-        "; it must be a whole number N of CFD steps (N CFD steps per coupling), as CFDEMcoupling \
-         needs it too"
+        "; it must be a whole number N of CFD steps (N CFD steps per coupling): otherwise the \
+         couplings drift against the CFD steps (CFDEMcoupling runs it so, with LIGGGHTS ahead \
+         of the fluid by a varying time)"
     };
     Error::input(
         "system/controlDict",
@@ -87,6 +88,6 @@ mod tests {
             !e.contains("`couplingInterval") && e.contains("`deltaT 1e-05;`"),
             "{e}"
         );
-        assert!(e.contains("leave the DEM behind"), "{e}");
+        assert!(e.contains("leaves the DEM behind"), "{e}");
     }
 }
