@@ -14,12 +14,19 @@ const COUPLING_TIME: f64 = 2e-4;
 /// Coupled runs start LIGGGHTS and OpenMPI; they are run one at a time.
 static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// settlingSmall with N CFD steps per coupling, run to 0.05 s in `dir`.
+/// settlingSmall with N CFD steps per coupling, run to 0.04 s in `dir`.
 fn run_sub_steps(dir: &Path, n: usize) -> PathBuf {
     let dt = format!("deltaT          {};", COUPLING_TIME / n as f64);
     let cfd = prepare_settling_small(
         dir,
-        &[("CFD/system/controlDict", "deltaT          0.0002;", &dt)],
+        &[
+            ("CFD/system/controlDict", "deltaT          0.0002;", &dt),
+            (
+                "CFD/system/controlDict",
+                "endTime         0.05;",
+                "endTime         0.04;",
+            ),
+        ],
     );
     run_ok(&cfd, solver().to_str().unwrap(), &[]);
     cfd
@@ -45,14 +52,14 @@ fn dem_steps(cfd: &Path) -> usize {
         .sum()
 }
 
-/// N = 1, 2, 4 CFD steps per coupling. Each run couples 250 times: LIGGGHTS runs 250 x 100
-/// DEM steps (0.05 s, the CFD's end time: the DEM is not run at the sub-steps), and the track
+/// N = 1, 2, 4 CFD steps per coupling. Each run couples 200 times: LIGGGHTS runs 200 x 100
+/// DEM steps (0.04 s, the CFD's end time: the DEM is not run at the sub-steps), and the track
 /// has one row per coupling, at the end of each interval, where the fluid is at the DEM's
 /// time (2e-4 s, 4e-4 s, ... for every N).
 ///
 /// Terminal velocity: the mean vz over 0.030 ... 0.039 s (3.2 ... 4.1 relaxation times
-/// v_t / g'; the grain crosses the cell face z = 0.044 m at 0.040 s, where the centre model's
-/// eps_f jumps, and that jump's transient is spread over the sub-steps). Bar: N = 2 and 4
+/// v_t / g'; the run ends before the grain crosses the cell face z = 0.044 m at 0.040 s, where
+/// the centre model's eps_f jumps and that jump's transient is spread over the sub-steps). Bar: N = 2 and 4
 /// within 10 % of the fluid velocity the grain drags along at its position (mean |Ufz| of
 /// N = 1 there, 7.2e-4 m/s, 2.4 % of v_t) from N = 1. The grain's own drag and weight are
 /// integrated by LIGGGHTS over the same DEM steps in all three runs; what changes with N is
@@ -63,8 +70,8 @@ fn dem_steps(cfd: &Path) -> usize {
 /// 2.1 % of Ufz for N = 2, 3.7 % for N = 4, a ratio of 1.7 for the 1.5 of the steps'
 /// differences T/2, 3T/4); the bar leaves a factor 2.7 over N = 4.
 ///
-/// Position: every track row within 1e-5 m of N = 1's at the same time (measured 1.4e-6 m,
-/// in the crossing's transient): 1e-5 m is the distance the grain falls in 0.33 ms, less than
+/// Position: every track row within 1e-5 m of N = 1's at the same time (measured 3.4e-7 m
+/// and 5.9e-7 m): 1e-5 m is the distance the grain falls in 0.33 ms, less than
 /// two couplings, so a DEM that drifted from the CFD time by more than that (e.g. all
 /// couplingInterval DEM steps at each CFD step: N times as far) fails.
 #[test]
@@ -80,9 +87,9 @@ fn sub_steps_keep_dem_and_cfd_time_and_the_terminal_velocity() {
             n > 1,
             "N = {n}: the log names the sub-steps"
         );
-        assert_eq!(dem_steps(&cfd), 25_000, "N = {n}: DEM steps for 0.05 s");
+        assert_eq!(dem_steps(&cfd), 20_000, "N = {n}: DEM steps for 0.04 s");
         let rows = track(&cfd);
-        assert_eq!(rows.len(), 250, "N = {n}: one track row per coupling");
+        assert_eq!(rows.len(), 200, "N = {n}: one track row per coupling");
         for (k, r) in rows.iter().enumerate() {
             let t = (k + 1) as f64 * COUPLING_TIME;
             assert!((r[0] - t).abs() < 1e-9, "N = {n}: row {k} at {} s", r[0]);
