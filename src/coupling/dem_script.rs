@@ -1,11 +1,14 @@
 //! A LIGGGHTS input script read as LIGGGHTS reads it, for the checks made before the script
-//! is handed over: `#` comments (outside quotes), `&` at the end of a line continuing it,
-//! and the variables of `variable NAME equal|string|index VALUE` substituted as `${NAME}` and
-//! `$X` (one-letter names) in the lines after their definition. `equal` variables holding a
-//! formula are substituted as their text (the checks that need a number parse it and skip
-//! what is not a number). At most [`MAX_SUBSTITUTED`] bytes of values are substituted in a
-//! script; past that, `${NAME}` and `$X` are left as they are.
+//! is handed over: its logical lines and words from the one tokenizer,
+//! [`cfdem_text::liggghts_script`] (`&` continuations, `#` comments outside quotes, quoted
+//! words, as LIGGGHTS 3.8's src/input.cpp), and the variables of
+//! `variable NAME equal|string|index VALUE` substituted as `${NAME}` and `$X` (one-letter
+//! names) in the lines after their definition. `equal` variables holding a formula are
+//! substituted as their text (the checks that need a number parse it and skip what is not a
+//! number). At most [`MAX_SUBSTITUTED`] bytes of values are substituted in a script; past
+//! that, `${NAME}` and `$X` are left as they are.
 
+use cfdem_text::liggghts_script;
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -40,23 +43,14 @@ impl Command {
 pub fn parse(text: &str) -> Vec<Command> {
     let mut vars: HashMap<String, String> = HashMap::new();
     let mut out = Vec::new();
-    let mut pending = String::new();
-    let mut start = 0;
     let mut budget = MAX_SUBSTITUTED;
-    for (i, raw) in text.lines().enumerate() {
-        if pending.is_empty() {
-            start = i + 1;
-        }
-        let line = strip_comment(raw);
-        let trimmed = line.trim_end();
-        if let Some(body) = trimmed.strip_suffix('&') {
-            pending.push_str(body);
-            pending.push(' ');
-            continue;
-        }
-        pending.push_str(trimmed);
-        let full = substitute(&std::mem::take(&mut pending), &vars, &mut budget);
-        let words = split_words(&full);
+    for line in liggghts_script::lines(text) {
+        // LIGGGHTS substitutes on the line without its comment, then splits it into words
+        let full = substitute(line.code(), &vars, &mut budget);
+        let words: Vec<String> = liggghts_script::split(&full)
+            .into_iter()
+            .map(|p| full[p.range].to_string())
+            .collect();
         if words.is_empty() {
             continue;
         }
@@ -73,7 +67,10 @@ pub fn parse(text: &str) -> Vec<Command> {
                 _ => {}
             }
         }
-        out.push(Command { words, line: start });
+        out.push(Command {
+            words,
+            line: line.line,
+        });
     }
     out
 }
@@ -81,20 +78,6 @@ pub fn parse(text: &str) -> Vec<Command> {
 /// The commands of the script at `path`.
 pub fn read(path: &Path) -> std::io::Result<Vec<Command>> {
     Ok(parse(&std::fs::read_to_string(path)?))
-}
-
-/// The line without its `#` comment (a `#` inside quotes is kept).
-fn strip_comment(line: &str) -> &str {
-    let mut quote = None;
-    for (i, c) in line.char_indices() {
-        match (c, quote) {
-            ('"' | '\'', None) => quote = Some(c),
-            (q, Some(open)) if q == open => quote = None,
-            ('#', None) => return &line[..i],
-            _ => {}
-        }
-    }
-    line
 }
 
 /// `${NAME}` and `$X` replaced by the variables' values (unknown ones, and those longer than
@@ -131,38 +114,6 @@ fn substitute(line: &str, vars: &HashMap<String, String>, budget: &mut usize) ->
     }
     out.push_str(rest);
     out
-}
-
-/// Whitespace-separated words; a quoted word keeps its spaces (without the quotes).
-fn split_words(line: &str) -> Vec<String> {
-    let mut words = Vec::new();
-    let mut chars = line.chars().peekable();
-    while let Some(&c) = chars.peek() {
-        if c.is_whitespace() {
-            chars.next();
-            continue;
-        }
-        let mut w = String::new();
-        if c == '"' || c == '\'' {
-            chars.next();
-            for d in chars.by_ref() {
-                if d == c {
-                    break;
-                }
-                w.push(d);
-            }
-        } else {
-            while let Some(&d) = chars.peek() {
-                if d.is_whitespace() {
-                    break;
-                }
-                w.push(d);
-                chars.next();
-            }
-        }
-        words.push(w);
-    }
-    words
 }
 
 #[cfg(test)]
@@ -203,5 +154,25 @@ mod tests {
         assert!(total < 2 * super::MAX_SUBSTITUTED + text.len(), "{total}");
         assert_eq!(c.last().unwrap().words, ["print", "$a"]);
         assert_eq!(c[1].words[3], "xxxx");
+    }
+
+    /// `&` continuations are joined as LIGGGHTS 3.8 joins them (nothing added between the
+    /// lines; a comment ending in `&` continues over the next line), and each command keeps
+    /// the line it starts on, for the errors that name it.
+    #[test]
+    fn continued_commands_keep_their_first_line() {
+        let text = "variable d equal 0.0&\n01\n\
+                    fix pts all particletemplate/sphere 15485863 &\n\
+                    \x20 atom_type 1 # the type &\n\
+                    \x20 radius constant ${d}\n\
+                    frobnicate ${d}\n";
+        let c = parse(text);
+        assert_eq!(c.len(), 3);
+        assert_eq!((c[0].line, c[0].words[3].as_str()), (1, "0.001"));
+        assert_eq!(c[1].line, 3);
+        assert_eq!(c[1].words.last().map(String::as_str), Some("1"));
+        assert_eq!(c[1].after("radius"), None);
+        assert_eq!(c[2].line, 6);
+        assert_eq!(c[2].words, ["frobnicate", "0.001"]);
     }
 }

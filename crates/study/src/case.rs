@@ -5,6 +5,7 @@ use super::spec::{MetricKind, Spec};
 use super::variants::Variant;
 use cfdem_text::error::{Error, Result};
 use cfdem_text::foam_text::editor::{self, NewValue};
+use cfdem_text::liggghts_script;
 use std::path::{Path, PathBuf};
 
 /// Where a parameter's value goes.
@@ -76,35 +77,26 @@ fn dem_scripts(case: &Path) -> Result<Vec<PathBuf>> {
 /// The byte ranges of the value `NAME` stands for in the LIGGGHTS script `text`: the value of
 /// `variable NAME equal|index|string VALUE` lines; without such a line, the argument after
 /// the word NAME in commands (`timestep 1e-6`, `couple_every 100` of `fix ... couple/cfd`).
+/// Commands are LIGGGHTS' logical lines ([`liggghts_script`]: `&` continuations, comments
+/// outside quotes); a quoted value's range leaves its quotes out.
 fn liggghts_values(text: &str, name: &str) -> Vec<std::ops::Range<usize>> {
     let mut vars = Vec::new();
     let mut args = Vec::new();
-    let mut offset = 0;
-    for line in text.split_inclusive('\n') {
-        let code = line.split('#').next().unwrap_or("");
-        // words with their byte offsets in the line
-        let mut words = Vec::new();
-        let mut at = 0;
-        for w in code.split_whitespace() {
-            let k = code[at..].find(w).map_or(at, |k| at + k);
-            words.push((k, w));
-            at = k + w.len();
-        }
-        let range = |(k, w): (usize, &str)| offset + k..offset + k + w.len();
+    for (_, words) in liggghts_script::commands(text) {
+        let w = |i: usize| words.get(i).map_or("", |w| w.text.as_str());
         if words.len() == 4
-            && words[0].1 == "variable"
-            && words[1].1 == name
-            && ["equal", "index", "string"].contains(&words[2].1)
+            && w(0) == "variable"
+            && w(1) == name
+            && ["equal", "index", "string"].contains(&w(2))
         {
-            vars.push(range(words[3]));
-        } else if words.first().is_some_and(|w| w.1 != "variable") {
-            if let Some(i) = words.iter().position(|w| w.1 == name) {
-                if let Some(&next) = words.get(i + 1) {
-                    args.push(range(next));
+            vars.push(words[3].span.clone());
+        } else if w(0) != "variable" {
+            if let Some(i) = words.iter().position(|x| x.text == name) {
+                if let Some(next) = words.get(i + 1) {
+                    args.push(next.span.clone());
                 }
             }
         }
-        offset += line.len();
     }
     if vars.is_empty() {
         args
@@ -115,11 +107,10 @@ fn liggghts_values(text: &str, name: &str) -> Vec<std::ops::Range<usize>> {
 
 /// The names of the single-valued variables of `text`.
 fn liggghts_names(text: &str) -> Vec<String> {
-    text.lines()
-        .filter_map(|l| {
-            let w: Vec<&str> = l.split('#').next()?.split_whitespace().collect();
-            (w.len() == 4 && w[0] == "variable").then(|| w[1].to_string())
-        })
+    liggghts_script::commands(text)
+        .into_iter()
+        .filter(|(_, w)| w.len() == 4 && w[0].text == "variable")
+        .map(|(_, w)| w[1].text.clone())
         .collect()
 }
 
@@ -151,6 +142,16 @@ pub fn apply(case: &Path, target: &Target, value: &NewValue) -> Result<()> {
                 let mut new = text.clone();
                 for r in ranges.iter().rev() {
                     let old = &text[r.clone()];
+                    if old.contains('\n') {
+                        let line = text[..r.start].matches('\n').count() + 1;
+                        return Err(Error::file(
+                            shown,
+                            format!(
+                                "line {line}: the value `{old}` of {name} runs over an `&` continuation; \
+                                 write it on one line"
+                            ),
+                        ));
+                    }
                     let numeric = old.parse::<f64>().is_ok();
                     let v = match value {
                         NewValue::Integer(_) | NewValue::Number(_) => value.label(),
@@ -499,5 +500,53 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("variables there: dp, r"), "{e:?}");
+    }
+
+    /// A value on a continued line (`&`) is edited in place: the rest of the file stays
+    /// byte for byte; a value split by the continuation itself is refused with its line.
+    #[test]
+    fn edits_a_value_on_a_continued_line_and_nothing_else() {
+        let script = "variable rhop equal 2500 # \"kg/m3 & more\"\n\
+                      fix cfd all couple/cfd &  \n\
+                      \x20   couple_every 100 mpi   # every 'n' steps\n\
+                      print \"couple_every # 7\" &\n\
+                      \x20 couple_every 9\n\
+                      timestep 1e-&\n6\n";
+        // an `&` that is not last continues nothing; the `couple_every` in the quoted word of
+        // `print` is not the word `couple_every`
+        assert_eq!(
+            liggghts_values(script, "couple_every")
+                .into_iter()
+                .map(|r| &script[r])
+                .collect::<Vec<_>>(),
+            ["100", "9"]
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let case = dir.path().join("CFD");
+        std::fs::create_dir_all(case.join("constant")).unwrap();
+        std::fs::create_dir_all(dir.path().join("DEM")).unwrap();
+        std::fs::write(
+            case.join("constant/couplingProperties"),
+            "FoamFile { object couplingProperties; }\nliggghtsScript \"../DEM/in.run\";\n",
+        )
+        .unwrap();
+        let path = dir.path().join("DEM/in.run");
+        std::fs::write(&path, script).unwrap();
+        let target = Target::Liggghts("couple_every".into());
+        apply(&case, &target, &NewValue::Integer(50)).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        let expected = script
+            .replacen("couple_every 100 mpi", "couple_every 50 mpi", 1)
+            .replacen("couple_every 9", "couple_every 50", 1);
+        assert_eq!(text, expected);
+        let e = apply(
+            &case,
+            &Target::Liggghts("timestep".into()),
+            &NewValue::Number(2e-6),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("line 6") && e.contains("one line"), "{e}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), expected);
     }
 }

@@ -27,7 +27,8 @@ pub struct Insertion {
 pub fn parse_insertion(text: &str) -> Insertion {
     let mut p = Insertion::default();
     let (mut seen_insert, mut seen_template) = (false, false);
-    for w in script_commands(text) {
+    for words in script_commands(text) {
+        let w: Vec<&str> = words.iter().map(String::as_str).collect();
         let after = |key: &str, skip: usize| {
             w.iter()
                 .position(|x| *x == key)

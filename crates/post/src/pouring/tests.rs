@@ -97,6 +97,27 @@ fn insertion_of_a_liggghts_script() {
     );
 }
 
+/// The commands as LIGGGHTS 3.8 reads them: `&` continuations joined (the lines read one by
+/// one gave no `nparticles`, `density` or `radius`).
+#[test]
+fn insertion_over_continued_lines() {
+    let p = parse_insertion(
+        "fix pts1 all particletemplate/sphere 15485863 atom_type 1 &\n\
+         \x20   density constant 2600 radius constant 0.0025\n\
+         fix ins all insert/rate/region seed 1 distributiontemplate pdd1 &\n\
+         \x20   nparticles 3000 particlerate 3000 &   \n\
+         \x20   insert_every 500 overlapcheck yes region ins\n",
+    );
+    assert_eq!(
+        (p.density, p.diameter, p.timestep),
+        (Some(2600.0), Some(0.005), None)
+    );
+    assert_eq!(
+        (p.total, p.rate, p.every),
+        (Some(3000.0), Some(3000.0), Some(500.0))
+    );
+}
+
 #[test]
 fn perfect_pouring_meets_the_theory() {
     let s = parse_series(

@@ -158,25 +158,21 @@ pub struct DemParticle {
     pub position: Option<[f64; 3]>,
 }
 
-/// The words of each command of a LIGGGHTS script: its lines without comments (`#` to the
-/// end of the line), empty ones left out.
-pub fn script_commands(text: &str) -> impl Iterator<Item = Vec<&str>> {
-    text.lines()
-        .map(|l| {
-            l.split('#')
-                .next()
-                .unwrap_or("")
-                .split_whitespace()
-                .collect::<Vec<_>>()
-        })
-        .filter(|w| !w.is_empty())
+/// The words of each command of a LIGGGHTS script, as LIGGGHTS 3.8 splits them (the one
+/// tokenizer, [`cfdem_text::liggghts_script`]: `&` continuations, `#` comments outside
+/// quotes, quoted words without their quotes); lines without a command left out.
+pub fn script_commands(text: &str) -> impl Iterator<Item = Vec<String>> {
+    cfdem_text::liggghts_script::commands(text)
+        .into_iter()
+        .map(|(_, words)| words.into_iter().map(|w| w.text).collect())
 }
 
 /// Parses a LIGGGHTS script for the particle's diameter, density and position. Values
 /// that are not plain numbers (e.g. `${d}`) are left out.
 pub fn parse_dem_script(text: &str) -> DemParticle {
     let mut p = DemParticle::default();
-    for w in script_commands(text) {
+    for words in script_commands(text) {
+        let w: Vec<&str> = words.iter().map(String::as_str).collect();
         let num = |i: usize| w.get(i).and_then(|s| s.parse::<f64>().ok());
         match w.first() {
             Some(&"set") => {
