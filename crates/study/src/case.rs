@@ -456,8 +456,9 @@ mod tests {
         assert_eq!(liggghts_names(SCRIPT), ["dp", "r"]);
     }
 
-    #[test]
-    fn sets_liggghts_targets_in_the_scripts_of_the_case() {
+    /// A coupled case CFD/ in a temporary folder, its LIGGGHTS script DEM/in.run holding
+    /// `script`: the folder, the case and the script.
+    fn coupled_case(script: &str) -> (tempfile::TempDir, PathBuf, PathBuf) {
         let dir = tempfile::tempdir().unwrap();
         let case = dir.path().join("CFD");
         std::fs::create_dir_all(case.join("constant")).unwrap();
@@ -467,7 +468,14 @@ mod tests {
             "FoamFile { object couplingProperties; }\nliggghtsScript \"../DEM/in.run\";\n",
         )
         .unwrap();
-        std::fs::write(dir.path().join("DEM/in.run"), SCRIPT).unwrap();
+        let path = dir.path().join("DEM/in.run");
+        std::fs::write(&path, script).unwrap();
+        (dir, case, path)
+    }
+
+    #[test]
+    fn sets_liggghts_targets_in_the_scripts_of_the_case() {
+        let (_dir, case, path) = coupled_case(SCRIPT);
         apply(
             &case,
             &Target::Liggghts("timestep".into()),
@@ -480,7 +488,7 @@ mod tests {
             &NewValue::Integer(50),
         )
         .unwrap();
-        let text = std::fs::read_to_string(dir.path().join("DEM/in.run")).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
         assert!(
             text.contains("timestep        2e-6\n") && text.contains("couple_every 50 mpi"),
             "{text}"
@@ -521,17 +529,7 @@ mod tests {
                 .collect::<Vec<_>>(),
             ["100", "9"]
         );
-        let dir = tempfile::tempdir().unwrap();
-        let case = dir.path().join("CFD");
-        std::fs::create_dir_all(case.join("constant")).unwrap();
-        std::fs::create_dir_all(dir.path().join("DEM")).unwrap();
-        std::fs::write(
-            case.join("constant/couplingProperties"),
-            "FoamFile { object couplingProperties; }\nliggghtsScript \"../DEM/in.run\";\n",
-        )
-        .unwrap();
-        let path = dir.path().join("DEM/in.run");
-        std::fs::write(&path, script).unwrap();
+        let (_dir, case, path) = coupled_case(script);
         let target = Target::Liggghts("couple_every".into());
         apply(&case, &target, &NewValue::Integer(50)).unwrap();
         let text = std::fs::read_to_string(&path).unwrap();

@@ -20,6 +20,13 @@
 //!   (an unbalanced quote, a closing quote followed by something else than whitespace), the
 //!   word is still given, and [`Word::problem`] says what LIGGGHTS would say.
 //!
+//! These rules were checked against /usr/bin/liggghts (Debian 3.8.0+repack1-9) with `echo
+//! screen`: `print "ab&` + `cd"` prints `abcd`; `print "x  &  ` + `  y" # &` prints `x    y`
+//! and swallows the next line into the comment; `print a &` as the last line (with its line
+//! break) is "Illegal print command" (the `&` is a word); a lone `&` as the last line is
+//! ignored; `print "a"b` is "Input line quote not followed by whitespace";
+//! `variable s string "it's # x" # y` is "Illegal variable command" (no comment: 6 words).
+//!
 //! Variables (`$x`, `${name}`, `$(expr)`) are not substituted here: that needs the values,
 //! and a caller that substitutes does so on [`Line::code`] and splits the result with
 //! [`split`]. NUL bytes are read as ordinary characters (3.8's `strlen` would stop at one).

@@ -99,3 +99,48 @@ fn spans_and_lines_of_non_ascii_text() {
     assert_eq!(c[1].1[3].line, 4);
     assert_eq!(&text[c[1].1[3].span.clone()], "2");
 }
+
+/// Random scripts of the characters that matter (50 000 of up to 24 characters, a fixed
+/// xorshift sequence): no panic, every word not [`Word::joined`] is its span of the original,
+/// a joined one is its span less (some of) the `&` ... line breaks in it and starts and ends
+/// where its span does, and every word's line is one of its logical line's.
+#[test]
+fn spans_hold_on_random_scripts() {
+    let alphabet = [
+        "a", " ", "&", "\n", "#", "\"", "'", "\u{e9}", "\r", "\t", "b", "\n",
+    ];
+    let joint = regex::Regex::new("&[ \t\r\x0b\x0c]*\n").unwrap();
+    let mut x: u64 = 12345;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        x
+    };
+    for _ in 0..50_000 {
+        let n = next() % 24;
+        let s: String = (0..n)
+            .map(|_| alphabet[(next() % alphabet.len() as u64) as usize])
+            .collect();
+        for (l, words) in commands(&s) {
+            assert!(l.line >= 1 && l.last_line >= l.line, "{s:?}");
+            for w in words {
+                let span = &s[w.span.clone()];
+                if w.joined {
+                    // the span less the dropped `&` ... line break of each joint
+                    let mut rest = span.to_string();
+                    while rest != w.text {
+                        let Some(m) = joint.find(&rest) else { break };
+                        rest.replace_range(m.range(), "");
+                    }
+                    assert_eq!(rest, w.text, "{s:?}");
+                    assert!(span.starts_with(w.text.chars().next().unwrap()), "{s:?}");
+                    assert!(span.ends_with(w.text.chars().last().unwrap()), "{s:?}");
+                } else {
+                    assert_eq!(span, w.text, "{s:?}");
+                }
+                assert!((l.line..=l.last_line).contains(&w.line), "{s:?}");
+            }
+        }
+    }
+}
