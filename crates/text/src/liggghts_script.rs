@@ -216,11 +216,6 @@ impl Line {
             })
             .collect()
     }
-
-    /// The words' texts.
-    pub fn texts(&self) -> Vec<String> {
-        self.words().into_iter().map(|w| w.text).collect()
-    }
 }
 
 /// The logical lines of `text` (`Input::file`), empty ones included.
