@@ -33,7 +33,7 @@ mod tests {
 
     /// Three particles larger than their cell, all centred in cell (1, 1, 1) of a 4^3 mesh of
     /// unit cells, plus one in cell (2, 1, 1): every volume lands in the centre's cell,
-    /// nothing in the neighbours, and eps_f is clipped at eps_min in exactly those 2 cells.
+    /// nothing in the neighbours; eps_f falls below eps_min in exactly those 2 cells.
     #[test]
     fn centre_puts_everything_in_one_cell() {
         let (mesh, topo) = unit_cells(4);
@@ -60,13 +60,14 @@ mod tests {
         for (i, w) in out.weights.iter().enumerate() {
             assert_eq!(w, &vec![(if i < 3 { c } else { d }, 1.0)]);
         }
-        // 0.6^3 * 4/3 pi = 0.905 > 1 - 0.3 in cell d; cell c holds 2.87 cell volumes.
+        // 0.6^3 * 4/3 pi = 0.905 > 1 - 0.3 in cell d; cell c holds 2.87 cell volumes: both
+        // end at eps_min, their excess passed to the cells around (keep.rs), none lost.
         let mut eps = vec![0.0; topo.n_cells()];
         assert_eq!(out.void_fraction(&topo.volumes, 0.3, &mut eps), 2);
-        assert_eq!((eps[c], eps[d]), (0.3, 0.3));
-        assert_eq!(
-            eps.iter().filter(|&&e| e == 1.0).count(),
-            topo.n_cells() - 2
-        );
+        assert!((eps[c] - 0.3).abs() < 1e-12 && (eps[d] - 0.3).abs() < 1e-12);
+        assert!(eps.iter().all(|&e| e >= 0.3));
+        let all: f64 = particles.iter().map(|p| p.volume()).sum();
+        let kept: f64 = eps.iter().map(|e| 1.0 - e).sum();
+        assert!((kept - all).abs() < 1e-12 * all, "{kept} vs {all}");
     }
 }

@@ -3,7 +3,8 @@
 //! A model maps each particle's volume onto the fluid cells: it gives every particle a list
 //! of (cell, fraction of its volume) pairs summing to 1 and accumulates the solid volume per
 //! cell; [`Mapping::void_fraction`] turns that into the fluid fraction eps_f = 1 - solid / V,
-//! clipped at eps_min. The models (model.md, "Porosity (void fraction) models"), selected at
+//! at least eps_min: the solid a cell holds above (1 - eps_min) V is passed to its neighbours
+//! with the particles' weights (`keep.rs`), so the solid volume is kept. The models (model.md, "Porosity (void fraction) models"), selected at
 //! run time by name with [`new_model`]:
 //!
 //! | name | file | mapping |
@@ -28,6 +29,7 @@ mod cell_weight;
 mod centre;
 mod divided;
 mod flood_fill;
+mod keep;
 mod kernel;
 mod overlap;
 mod porous_sphere;
@@ -40,6 +42,7 @@ pub use cell_weight::{Around, CellWeight};
 pub use centre::Centre;
 pub use divided::Divided;
 pub(crate) use flood_fill::FloodFill;
+pub use keep::Neighbourhood;
 pub use kernel::{Kernel, KernelShape};
 pub use overlap::Overlap;
 pub use porous_sphere::PorousSphere;
@@ -286,6 +289,12 @@ pub struct Mapping {
     pub skipped: usize,
     /// Particles that hit `max_cells_per_particle` (see the model for what it then does).
     pub capped: usize,
+    /// The solid volume [`Mapping::void_fraction`] found no room for (every cell reachable
+    /// from a full cell was full) and clipped, m3; 0 when the volume was kept.
+    pub dropped_volume: f64,
+    /// The mesh's cell neighbours, taken by the models' `map` ([`Mapping::set_neighbours`]):
+    /// without them [`Mapping::void_fraction`] drops the excess (a cache, ignored by `==`).
+    pub neighbourhood: Neighbourhood,
 }
 
 impl Mapping {
@@ -303,6 +312,13 @@ impl Mapping {
         self.weights.iter_mut().for_each(Vec::clear);
         self.skipped = 0;
         self.capped = 0;
+        self.dropped_volume = 0.0;
+    }
+
+    /// Takes the cell neighbours of `topo` (compared, copied only when they differ), over
+    /// which [`Mapping::void_fraction`] passes on the solid a cell has no room for.
+    pub fn set_neighbours(&mut self, topo: &MeshTopology) {
+        self.neighbourhood.update(topo);
     }
 
     /// Total solid volume mapped onto the mesh.
@@ -310,27 +326,38 @@ impl Mapping {
         self.solid_volume.iter().sum()
     }
 
-    /// Fluid fraction per cell, eps_f = max(1 - solid / V, eps_min), into `out`; returns the
-    /// number of cells clipped at `eps_min`.
+    /// Fluid fraction per cell, eps_f = 1 - solid / V, into `out`; returns the number of
+    /// cells whose solid left less than `eps_min` (eps_f < eps_min). Their solid above
+    /// (1 - eps_min) V is passed to the neighbouring cells with room, with the particles'
+    /// weights (`keep.rs`): `solid_volume` and `weights` change, their total does not, and
+    /// these cells get eps_f = eps_min. What finds no room, or every excess if the mapping
+    /// has no neighbours ([`Mapping::set_neighbours`]), is clipped: eps_f = eps_min drops it,
+    /// [`Mapping::dropped_volume`]. Without such cells nothing changes.
     ///
     /// # Panics
     /// If `volumes` or `out` do not have one entry per cell of the mapping.
-    pub fn void_fraction(&self, volumes: &[f64], eps_min: f64, out: &mut [f64]) -> usize {
+    pub fn void_fraction(&mut self, volumes: &[f64], eps_min: f64, out: &mut [f64]) -> usize {
         assert_eq!(
             volumes.len(),
             self.solid_volume.len(),
             "one volume per cell"
         );
         assert_eq!(out.len(), self.solid_volume.len(), "one output per cell");
-        let mut clipped = 0;
-        for ((e, &s), &v) in out.iter_mut().zip(&self.solid_volume).zip(volumes) {
-            let eps = 1.0 - s / v;
-            if eps < eps_min {
-                clipped += 1;
-                *e = eps_min;
-            } else {
-                *e = eps;
-            }
+        let clipped = keep::fluid_fraction(&self.solid_volume, volumes, eps_min, out);
+        self.dropped_volume = 0.0;
+        if clipped > 0 {
+            let full: Vec<usize> = (0..out.len())
+                .filter(|&c| 1.0 - self.solid_volume[c] / volumes[c] < eps_min)
+                .collect();
+            self.dropped_volume = keep::pass_on(
+                &self.neighbourhood,
+                volumes,
+                eps_min,
+                &full,
+                &mut self.solid_volume,
+                &mut self.weights,
+            );
+            keep::fluid_fraction(&self.solid_volume, volumes, eps_min, out);
         }
         clipped
     }
@@ -370,6 +397,7 @@ pub trait VoidFractionModel {
         out: &mut Mapping,
     ) {
         out.reset(topo.n_cells(), particles.len());
+        out.set_neighbours(topo);
         for (particle, weights) in particles.iter().zip(out.weights.iter_mut()) {
             let Some(cell) = particle.cell else {
                 out.skipped += 1;
@@ -688,18 +716,6 @@ mod tests {
                 assert!((a.total_solid_volume() - vp).abs() <= 1e-12 * vp, "{name}");
             }
         }
-    }
-
-    #[test]
-    fn void_fraction_clips_at_eps_min() {
-        let mapping = Mapping {
-            solid_volume: vec![0.0, 0.25, 0.7, 2.0],
-            ..Mapping::new()
-        };
-        let mut eps = [0.0; 4];
-        let clipped = mapping.void_fraction(&[1.0, 0.5, 1.0, 1.0], 0.35, &mut eps);
-        assert_eq!(clipped, 2);
-        assert_eq!(eps, [1.0, 0.5, 0.35, 0.35]);
     }
 
     /// Every model, many random particles (radius 0.1 to 3 cell sizes, some near or across

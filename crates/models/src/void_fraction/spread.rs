@@ -124,6 +124,7 @@ impl SpreadMapper {
         out: &mut Mapping,
     ) -> Result<()> {
         out.reset(topo.n_cells(), particles.len());
+        out.set_neighbours(topo);
         out.skipped = found.iter().filter(|f| !**f).count();
         let (positions, centre_volumes, owners) = agreed(topo, ranks, particles)?;
         let at = Placed {
