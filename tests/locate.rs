@@ -15,7 +15,11 @@
 //! and eps_f compared bit for bit (`to_bits`), and their hash against recorded values, so a
 //! change of the models' arithmetic fails here too: up to the kernel (centre, divided,
 //! porousSphere, bigParticle, kernel) the value of the models' code of main e52dbdb, before
-//! the walk; with overlap (added on main since), the value of main d093bd8.
+//! the walk; with overlap (added on main since), the value of main d093bd8; both recorded
+//! again since the clip at alphaMin passes the excess solid to the neighbouring cells
+//! (crates/models/src/void_fraction/keep.rs: at SR 1 the 2000 particles fill cells beyond
+//! 1 - alphaMin, so their weights, solid volumes and eps_f changed; the two locators still
+//! agree bit for bit).
 
 mod common;
 
@@ -76,12 +80,12 @@ fn check(text: &str, kernel: &str, overlap: &str) {
 fn walk_equals_find_cell_on_graded_warped_mesh() {
     let tmp = tempfile::tempdir().unwrap();
     let text = verify(&tmp.path().join("graded"), "4 0.25 2", "", "warp", "12");
-    check(&text, "e972fa95e3d97502", "091f2a7872cb7645");
+    check(&text, "af0777d325e7d9b9", "f22ed7e5ab6cdf60");
 }
 
 #[test]
 fn walk_equals_find_cell_across_cyclic_patches() {
     let tmp = tempfile::tempdir().unwrap();
     let text = verify(&tmp.path().join("cyclic"), "1 2 0.5", "cyclic", "", "10");
-    check(&text, "a925387a72c48238", "c24f06c71b1b4efe");
+    check(&text, "1d530b1f1adcf057", "933ccb895e438062");
 }

@@ -10,8 +10,10 @@
 //!   its cell).
 //! - With `preflightCheck warn` the refused run goes on, and the run-time guard stops it
 //!   (exit 1) once the grain moves faster than any physical bound, instead of ending "done".
-//! - A grain larger than its cell (SR 0.3, centre model) is refused: its volume would be
-//!   clipped at alphaMin.
+//! - A grain larger than its cell (SR 0.3, centre model) is refused: the part of its volume
+//!   above 1 - alphaMin would be passed to the cells around it, whose eps_f then jumps as the
+//!   grain moves (many grains at SR 0.625 and 0.5 failed: stabilityPourSRLimit).
+//! - The centre model below SR 2 for moving grains in a closed box is refused; at SR 2 not.
 
 mod common;
 
@@ -157,25 +159,34 @@ fn check_refused(cfd: &std::path::Path, refusal: &str) -> String {
     text
 }
 
-/// The centre model below SR 2.5 for moving grains in a closed box (the pouring template with
-/// grains of 5 mm on cells of 10 mm: SR 2) is refused, naming the porous sphere; the template
-/// itself (SR 2.5) is not (`no_shipped_tutorial_is_refused`).
+/// The centre model below SR 2 for moving grains in a closed box (the pouring template with
+/// grains of 6 mm on cells of 10 mm: SR 1.67) is refused, naming the porous sphere; with
+/// grains of 5 mm (SR 2, which ran: stabilityPourSRLimit) it is not, nor is the template
+/// itself (SR 2.5, `no_shipped_tutorial_is_refused`).
 #[test]
-fn centre_below_sr_2_5_in_a_closed_box_is_refused() {
+fn centre_below_sr_2_in_a_closed_box_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
-    let dir = tmp.path().join("pour");
-    copy_dir(&repo("tutorials/studies/stabilityPour"), &dir);
-    edit(
-        &dir,
-        "DEM/in.liggghts_run",
-        "variable        dp equal 0.004",
-        "variable        dp equal 0.005",
-    );
-    let cfd = dir.join("CFD");
-    run_ok(&cfd, "blockMesh", &[]);
-    std::fs::copy(cfd.join("0/alpha.water.orig"), cfd.join("0/alpha.water")).unwrap();
-    let text = check_refused(&cfd, "REFUSED (mapping): SR 2.00 < 2.5");
-    assert!(text.contains("closed box"), "{text}");
+    for (dp, refused) in [("0.006", true), ("0.005", false)] {
+        let dir = tmp.path().join(format!("pour{dp}"));
+        copy_dir(&repo("tutorials/studies/stabilityPour"), &dir);
+        edit(
+            &dir,
+            "DEM/in.liggghts_run",
+            "variable        dp equal 0.004",
+            &format!("variable        dp equal {dp}"),
+        );
+        let cfd = dir.join("CFD");
+        run_ok(&cfd, "blockMesh", &[]);
+        std::fs::copy(cfd.join("0/alpha.water.orig"), cfd.join("0/alpha.water")).unwrap();
+        if refused {
+            let text = check_refused(&cfd, "REFUSED (mapping): SR 1.67 < 2");
+            assert!(text.contains("closed box"), "{text}");
+        } else {
+            let out = run_in(&cfd, &solver(), &["check"]);
+            let text = String::from_utf8_lossy(&out.stdout);
+            assert_eq!(out.status.code(), Some(0), "SR 2 is not refused:\n{text}");
+        }
+    }
 }
 
 /// Every shipped coupled case: copied, meshed, checked; none refused.

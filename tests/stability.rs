@@ -7,7 +7,10 @@
 //!   guard must stop (failed, not ran).
 //! - The dense pouring (tutorials/studies/stabilityPour), 0.04 s each: 216 grains entering
 //!   the water at 10 m/s across two cyclic pairs (ran), and at 2.6 DEM steps per contact
-//!   (refused; run anyway, the guard stops it at 0.033 s: failed).
+//!   (refused; run anyway, the guard stops it at 0.033 s: failed), and poured onto a packed
+//!   bed at alphaMin 0.4 with the centre model, whose first mapping fills 7 cells beyond
+//!   1 - alphaMin (ran: the clip passes their excess to the neighbouring cells; refused while
+//!   it dropped it).
 
 mod common;
 
@@ -281,7 +284,7 @@ fn corner_variants_of_the_stability_map() {
 }
 
 /// A pouring corner: label, vz, couplingInterval, DEM step, sides (wall or cyclic),
-/// preflightCheck, the class.
+/// preflightCheck, the class, the layers of the packed bed under the block, alphaMin.
 type PouringCorner = (
     &'static str,
     f64,
@@ -290,6 +293,8 @@ type PouringCorner = (
     &'static str,
     &'static str,
     &'static str,
+    u32,
+    f64,
 );
 
 const POURING: &[PouringCorner] = &[
@@ -301,6 +306,8 @@ const POURING: &[PouringCorner] = &[
         "cyclic",
         "refuse",
         "ran",
+        0,
+        0.3,
     ),
     (
         "2.6 DEM steps per contact",
@@ -310,6 +317,8 @@ const POURING: &[PouringCorner] = &[
         "wall",
         "refuse",
         "refused",
+        0,
+        0.3,
     ),
     (
         "2.6 DEM steps per contact run anyway",
@@ -319,6 +328,22 @@ const POURING: &[PouringCorner] = &[
         "wall",
         "warn",
         "failed",
+        0,
+        0.3,
+    ),
+    // the block poured onto an fcc bed whose first mapping fills 7 cells beyond 1 - alphaMin
+    // (centre): refused while the clip dropped the excess (stabilityPourAlphaMinLimit: failed,
+    // alpha 1.000013), ran since the clip passes it to the neighbouring cells
+    (
+        "alphaMin 0.4 on a packed bed (centre)",
+        -1.0,
+        50,
+        2e-5,
+        "wall",
+        "refuse",
+        "ran",
+        4,
+        0.4,
     ),
 ];
 
@@ -328,8 +353,14 @@ fn corner_variants_of_the_pouring_map() {
         |f: &dyn Fn(&PouringCorner) -> String| POURING.iter().map(f).collect::<Vec<_>>().join(", ");
     let cyclic = |c: &PouringCorner| c.4 == "cyclic";
     let pick = |yes: &str, no: &str| list(&|c| if cyclic(c) { yes.into() } else { no.into() });
-    let blocks: [(&str, &str, String); 9] = [
+    let blocks: [(&str, &str, String); 11] = [
         ("vz", "\"liggghts:vz\"", list(&|c| format!("{:?}", c.1))),
+        ("nbed", "\"liggghts:nbed\"", list(&|c| c.7.to_string())),
+        (
+            "alphaMin",
+            "\"constant/couplingProperties/centreProps/alphaMin\"",
+            list(&|c| format!("{:?}", c.8)),
+        ),
         (
             "couplingInterval",
             "\"constant/couplingProperties/couplingInterval\", \"liggghts:couple_every\"",

@@ -56,7 +56,12 @@ pub fn refusal(clip: Clipping, alpha_min: f64, model: &str, open: bool) -> Optio
         FILE,
         &format!("{model}Props/alphaMin"),
         format!(
-            "refused by the preflight check: the grains' first mapping has no room for {:.3e}              m3 of their {:.3e} m3 at alphaMin {alpha_min} (every cell around the full ones is              full) in a closed box (no patch imposes the pressure): the volume the clip drops              changes as the grains move, a closed incompressible box cannot follow, and alpha              leaves [0, 1] (stabilityPourAlphaMinLimit, with the clip dropping every excess: 6              of the 7 variants that clipped failed, alpha up to 1.015)",
+            "refused by the preflight check: the grains' first mapping has no room for {:.3e} \
+             m3 of their {:.3e} m3 at alphaMin {alpha_min} (every cell around the full ones is \
+             full) in a closed box (no patch imposes the pressure): the volume the clip drops \
+             changes as the grains move, a closed incompressible box cannot follow, and alpha \
+             leaves [0, 1] (stabilityPourAlphaMinLimit, with the clip dropping every excess: 6 \
+             of the 7 variants that clipped failed, alpha up to 1.015)",
             clip.dropped, clip.solid
         ),
         "set a lower alphaMin, or give the grains more room (a larger box, fewer grains)"

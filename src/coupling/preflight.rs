@@ -50,17 +50,22 @@ pub const CONTACT_STEPS_WARN: f64 = 40.0;
 /// (srSweep: water within 0.5 % of SR 5 from SR 3; docs/tradeoffs.md).
 ///
 /// The mapping refusal (one grain filling more than 1 - alphaMin of a cell) is measured by
-/// stabilitySRLimit (docs/stability.md): at SR 0.5, run anyway, centre kept 17 % of the
-/// grain's volume on the mesh, divided and kernel pushed alpha to 1.0004 and 1.0008.
+/// stabilityPourSRLimit (docs/stability.md): with the clip that keeps the volume (the solid
+/// above 1 - alphaMin passed to the neighbouring cells), 216 grains poured into a closed tank
+/// with the centre model failed at SR 0.625 and 0.5 (alpha 1 + 1.7e-5 and -4.2e-5). Before
+/// that clip, stabilitySRLimit's single grain at SR 0.5 kept 17 % of its volume (centre) or
+/// pushed alpha to 1.0004 and 1.0008 (divided, kernel); with it, all three ran.
 pub const SR_WARN: f64 = 3.0;
 /// SR below which `voidFractionModel centre` is refused for moving grains (more than one) in
-/// a closed box: a cell collecting grain centres beyond 1 - alphaMin is clipped, the volume
-/// the clip drops changes as the grains move, which a closed incompressible box cannot
-/// follow (src/coupling/clipping.rs). Measured (stabilityPourSRLimit, docs/stability.md): 216
-/// grains poured into a closed tank failed with centre at SR 2, 1.67, 1.25 and 1 (alpha up
-/// to 1.011, clipping from 0.03 s on) and ran at SR 2.5, 3.3 and 5; the porous sphere
-/// (a = 4) ran at every SR from 0.5 to 5.
-pub const CENTRE_CLOSED_SR: f64 = 2.5;
+/// a closed box: cells collecting grain centres fill beyond 1 - alphaMin. Measured
+/// (stabilityPourSRLimit, docs/stability.md): 216 grains poured into a closed tank with
+/// centre, when the clip dropped the excess, failed at SR 2, 1.67, 1.25 and 1 (alpha up to
+/// 1.011: the dropped volume changed as the grains moved, src/coupling/clipping.rs); with the
+/// clip that passes the excess to the neighbouring cells (the solid volume kept), they ran at
+/// SR 2.5, 2 and 1 and failed at 1.67 and 1.25 by a little more than the 1e-6 bound (alpha
+/// 1 + 1.0e-6, 1 + 1.1e-6 and -1.0e-6); the porous sphere (a = 4) ran at every SR from 0.5
+/// to 5.
+pub const CENTRE_CLOSED_SR: f64 = 2.0;
 
 /// One grain type of the DEM script.
 #[derive(Debug, Clone, PartialEq)]
@@ -613,7 +618,7 @@ pub fn assess(
                 if fill > room {
                     Verdict::Refuse(
                         format!(
-                            "one grain fills {:.3} of the smallest cell with voidFractionModel {}, above 1 - alphaMin = {room:.3}: its volume is clipped away",
+                            "one grain fills {:.3} of the smallest cell with voidFractionModel {}, above 1 - alphaMin = {room:.3}: the part above is passed to the cells around it, whose eps_f then jumps as the grain moves (stabilityPourSRLimit: 216 grains with centre at SR 0.625 and 0.5 failed, alpha 1 + 1.7e-5 and -4.2e-5)",
                             fill, props.void_fraction_name
                         ),
                         format!(
@@ -630,10 +635,10 @@ pub fn assess(
                 {
                     Verdict::Refuse(
                         format!(
-                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres are clipped at alphaMin, the clipped volume changes as the grains move, which the closed box cannot follow, and alpha leaves [0, 1] (stabilityPourSRLimit: 216 grains poured into a closed tank failed at SR 2, 1.67, 1.25 and 1, ran at 2.5)",
+                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres fill up to alphaMin, their excess goes to the cells around, eps_f jumps as the grains move, and alpha leaves [0, 1] (stabilityPourSRLimit: 216 grains poured into a closed tank failed at SR 1.67 and 1.25, alpha 1 + 1.1e-6, ran at 2.5 and 2)",
                             sr.0
                         ),
-                        "use `voidFractionModel porousSphere;` with `porousSphereProps { a 4; }` (stabilityPourSR: ran at every SR from 0.5 to 5), or cells of SR 2.5 or more".to_string(),
+                        "use `voidFractionModel porousSphere;` with `porousSphereProps { a 4; }` (stabilityPourSR: ran at every SR from 0.5 to 5), or cells of SR 2 or more".to_string(),
                     )
                 } else if sr.0 < SR_WARN * (1.0 - 1e-9) && !matches!(props.void_fraction_name.as_str(), "porousSphere" | "bigParticle") {
                     Verdict::Warn(format!(
