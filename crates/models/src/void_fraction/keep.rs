@@ -203,7 +203,7 @@ fn room_signed(solid: &[f64], volumes: &[f64], eps_min: f64, c: usize) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::super::test_mesh::{BoxMesh, Rng};
+    use super::super::test_mesh::{assert_sound_weights, BoxMesh, Rng};
     use super::super::{
         new_model, Mapping, MeshTopology, Particle, VoidFractionProps, MODEL_NAMES,
     };
@@ -241,16 +241,9 @@ mod tests {
             for &(c, f) in w {
                 from_weights[c] += p.volume() * f;
             }
-            if w.is_empty() {
-                continue;
+            if !w.is_empty() {
+                assert_sound_weights(what, w);
             }
-            let sum: f64 = w.iter().map(|&(_, f)| f).sum();
-            assert!((sum - 1.0).abs() <= 1e-12, "{what}: weights sum to {sum}");
-            assert!(w.iter().all(|&(_, f)| f > 0.0), "{what}: a weight <= 0");
-            let mut cells: Vec<usize> = w.iter().map(|&(c, _)| c).collect();
-            cells.sort_unstable();
-            cells.dedup();
-            assert_eq!(cells.len(), w.len(), "{what}: a cell listed twice");
         }
         let scale = volumes.iter().fold(0.0, |a: f64, &v| a.max(v));
         for (c, (a, b)) in from_weights.iter().zip(&m.solid_volume).enumerate() {
@@ -275,18 +268,39 @@ mod tests {
             .collect()
     }
 
+    /// A cube of n^3 cells of 0.1 and `count` grains of radius `r` at random (seed `seed`)
+    /// in its corner [0, hi]^3.
+    fn cube(
+        n: usize,
+        seed: u64,
+        count: usize,
+        r: f64,
+        hi: f64,
+    ) -> (BoxMesh, MeshTopology, Vec<Particle>) {
+        let side = 0.1 * n as f64;
+        let mesh = BoxMesh::uniform([n; 3], [0.0; 3], [side; 3]);
+        let topo = mesh.topology();
+        let mut rng = Rng::new(seed);
+        let particles = grains(&mesh, &mut rng, count, r, [0.0; 3], [hi; 3]);
+        (mesh, topo, particles)
+    }
+
+    /// 60 grains of radius 0.03 at random in the corner [0, 0.2]^3 of a 6^3 box of cells of
+    /// 0.1, mapped by the centre model: the topology, the grains, the mapping.
+    fn centre_pile() -> (MeshTopology, Vec<Particle>, Mapping) {
+        let (mesh, topo, particles) = cube(6, 11, 60, 0.03, 0.2);
+        let mut model = new_model("centre", &VoidFractionProps::default()).unwrap();
+        let mut m = Mapping::new();
+        model.map(&topo, &mesh, &particles, &mut m);
+        (topo, particles, m)
+    }
+
     /// 60 grains piled by the centre model into the 8 cells of one corner of a 6^3 box (solid
     /// fraction up to 2.5 there): every cell keeps eps_min or more, the volume is kept, and
     /// the particles' weights follow it into the cells that took it.
     #[test]
     fn a_pile_passes_its_excess_to_the_neighbours() {
-        let mesh = BoxMesh::uniform([6, 6, 6], [0.0; 3], [0.6; 3]);
-        let topo = mesh.topology();
-        let mut rng = Rng::new(11);
-        let particles = grains(&mesh, &mut rng, 60, 0.03, [0.0; 3], [0.2; 3]);
-        let mut model = new_model("centre", &VoidFractionProps::default()).unwrap();
-        let mut m = Mapping::new();
-        model.map(&topo, &mesh, &particles, &mut m);
+        let (topo, particles, mut m) = centre_pile();
         let mut eps = vec![0.0; topo.n_cells()];
         let clipped = m.void_fraction(&topo.volumes, 0.3, &mut eps);
         assert!(clipped >= 4, "{clipped} full cells");
@@ -302,13 +316,7 @@ mod tests {
     /// clip before this fix) breaks the volume check, so the check above can fail.
     #[test]
     fn dropping_the_excess_is_caught() {
-        let mesh = BoxMesh::uniform([6, 6, 6], [0.0; 3], [0.6; 3]);
-        let topo = mesh.topology();
-        let mut rng = Rng::new(11);
-        let particles = grains(&mesh, &mut rng, 60, 0.03, [0.0; 3], [0.2; 3]);
-        let mut model = new_model("centre", &VoidFractionProps::default()).unwrap();
-        let mut m = Mapping::new();
-        model.map(&topo, &mesh, &particles, &mut m);
+        let (topo, particles, mut m) = centre_pile();
         m.neighbourhood = Default::default();
         let total = m.total_solid_volume();
         let mut eps = vec![0.0; topo.n_cells()];
@@ -377,10 +385,7 @@ mod tests {
     /// weights are those of the plain formula, bit for bit.
     #[test]
     fn without_a_full_cell_nothing_changes() {
-        let mesh = BoxMesh::uniform([5, 5, 5], [0.0; 3], [0.5; 3]);
-        let topo = mesh.topology();
-        let mut rng = Rng::new(3);
-        let particles = grains(&mesh, &mut rng, 30, 0.02, [0.0; 3], [0.5; 3]);
+        let (mesh, topo, particles) = cube(5, 3, 30, 0.02, 0.5);
         for name in MODEL_NAMES {
             let mut model = new_model(name, &VoidFractionProps::default()).unwrap();
             let mut m = Mapping::new();
@@ -399,10 +404,7 @@ mod tests {
     /// left over is dropped, counted in `dropped_volume`.
     #[test]
     fn a_mesh_without_room_drops_the_rest() {
-        let mesh = BoxMesh::uniform([3, 3, 3], [0.0; 3], [0.3; 3]);
-        let topo = mesh.topology();
-        let mut rng = Rng::new(5);
-        let particles = grains(&mesh, &mut rng, 250, 0.03, [0.0; 3], [0.3; 3]);
+        let (mesh, topo, particles) = cube(3, 5, 250, 0.03, 0.3);
         let total: f64 = particles.iter().map(Particle::volume).sum();
         let room = 0.7 * topo.volumes.iter().sum::<f64>();
         assert!(total > room, "{total} fits in {room}");

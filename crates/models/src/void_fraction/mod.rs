@@ -537,7 +537,7 @@ fn add_weight<K: PartialEq + Copy>(weights: &mut Vec<(K, f64)>, c: K, w: f64) ->
 
 #[cfg(test)]
 mod tests {
-    use super::test_mesh::{BoxMesh, Rng};
+    use super::test_mesh::{assert_sound_weights, BoxMesh, Rng};
     use super::*;
 
     #[test]
@@ -759,16 +759,9 @@ mod tests {
             );
             for (p, w) in particles.iter().zip(&out.weights) {
                 assert_eq!(w.is_empty(), p.cell.is_none(), "{name}");
-                if w.is_empty() {
-                    continue;
+                if !w.is_empty() {
+                    assert_sound_weights(name, w);
                 }
-                let sum: f64 = w.iter().map(|&(_, f)| f).sum();
-                assert!((sum - 1.0).abs() <= 1e-12, "{name}: weights sum to {sum}");
-                assert!(w.iter().all(|&(_, f)| f > 0.0), "{name}");
-                let mut cells: Vec<usize> = w.iter().map(|&(c, _)| c).collect();
-                cells.sort_unstable();
-                cells.dedup();
-                assert_eq!(cells.len(), w.len(), "{name}: a cell listed twice");
             }
         }
     }

@@ -245,3 +245,14 @@ fn every_cell_overlap_sums_to_the_sphere() {
     let exact = 4.0 / 3.0 * std::f64::consts::PI * r.powi(3);
     assert!((total - exact).abs() < 1e-4 * exact, "{total} vs {exact}");
 }
+
+/// A located particle's weights: positive, each cell once, summing to 1 (1e-12).
+pub fn assert_sound_weights(what: &str, w: &[(usize, f64)]) {
+    let sum: f64 = w.iter().map(|&(_, f)| f).sum();
+    assert!((sum - 1.0).abs() <= 1e-12, "{what}: weights sum to {sum}");
+    assert!(w.iter().all(|&(_, f)| f > 0.0), "{what}: a weight <= 0");
+    let mut cells: Vec<usize> = w.iter().map(|&(c, _)| c).collect();
+    cells.sort_unstable();
+    cells.dedup();
+    assert_eq!(cells.len(), w.len(), "{what}: a cell listed twice");
+}
