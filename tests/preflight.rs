@@ -14,6 +14,7 @@
 //!   above 1 - alphaMin would be passed to the cells around it, whose eps_f then jumps as the
 //!   grain moves (many grains at SR 0.625 and 0.5 failed: stabilityPourSRLimit).
 //! - The centre model below SR 2 for moving grains in a closed box is refused; at SR 2 not.
+//! - With CFD sub-steps the explicit drag is judged on the coupling time, not deltaT.
 
 mod common;
 
@@ -63,6 +64,30 @@ fn sand_grain(dir: &Path, force_fix: &str) -> PathBuf {
             ),
         ],
     )
+}
+
+/// With CFD sub-steps (deltaT a quarter of couplingInterval x the DEM step), the explicit
+/// DEM drag is held for the whole coupling, not one CFD step: the same grain is refused on
+/// the coupling time (2.8 tau_p), though deltaT alone is 0.7 tau_p.
+#[test]
+fn explicit_dem_drag_is_judged_on_the_coupling_time_with_sub_steps() {
+    let tmp = tempfile::tempdir().unwrap();
+    let cfd = sand_grain(tmp.path(), "couple/cfd/force");
+    edit(
+        &cfd,
+        "system/controlDict",
+        "deltaT          0.001;",
+        "deltaT          0.00025;",
+    );
+    let check = run_in(&cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&check.stdout);
+    println!("{text}");
+    assert_eq!(check.status.code(), Some(2), "check refuses: exit 2");
+    assert!(text.contains("REFUSED (drag)"), "{text}");
+    assert!(
+        text.contains("the coupling time (4 CFD steps of deltaT)"),
+        "{text}"
+    );
 }
 
 #[test]

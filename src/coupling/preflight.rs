@@ -339,7 +339,7 @@ pub struct Row {
     pub tau_stokes: f64,
     /// The drag law's response time m / K at the terminal velocity, s.
     pub tau: f64,
-    /// tau / deltaT.
+    /// tau / the coupling time (deltaT without sub-steps).
     pub stokes_number: f64,
     /// rho_p / rho_f.
     pub density_ratio: f64,
@@ -374,6 +374,11 @@ pub struct Scene {
     pub phases: Vec<Phase>,
     /// The CFD step.
     pub delta_t: f64,
+    /// How long the DEM holds the fluid force on a grain: one coupling, couplingInterval x
+    /// the DEM step, which is `steps` CFD steps (CFDEMcoupling's sub-steps).
+    pub coupling_time: f64,
+    /// CFD steps per coupling (1 without sub-steps).
+    pub steps: usize,
     /// The DEM script, as named in the messages.
     pub script: String,
     /// |g|.
@@ -453,11 +458,20 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         mesh.comms.reduced(h.1, Op::Max)?,
     );
     let closed = !super::clipping::open(case)?;
+    let delta_t = case.time()?.delta_t;
+    // a whole number of CFD steps per coupling (the cycle refuses any other)
+    let steps = dem
+        .timestep
+        .map(|d| (d * props.coupling_interval as f64 / delta_t).round())
+        .filter(|n| *n >= 2.0)
+        .map_or(1, |n| n as usize);
     Ok(Scene {
         closed,
         dem,
         phases,
-        delta_t: case.time()?.delta_t,
+        delta_t,
+        coupling_time: steps as f64 * delta_t,
+        steps,
         script: props.liggghts_script.display().to_string(),
         g,
         height,
@@ -576,7 +590,13 @@ pub fn assess(
                 )
             };
             let mut verdicts = Vec::new();
-            let ratio = scene.delta_t / tau;
+            let ratio = scene.coupling_time / tau;
+            // the step the explicit drag is held over, as the messages name it
+            let held = if scene.steps > 1 {
+                format!("the coupling time ({} CFD steps of deltaT)", scene.steps)
+            } else {
+                "deltaT".to_string()
+            };
             let check = |name, file: &str, key, verdict| Check {
                 name,
                 file: file.to_string(),
@@ -592,18 +612,19 @@ pub fn assess(
                 } else if ratio >= EXPLICIT_DRAG_REFUSE {
                     Verdict::Refuse(
                         format!(
-                            "deltaT = {:.3} tau_p: the explicit DEM drag of `couple/cfd/force` grows the grain's slip by |1 - deltaT/tau_p| = {:.2} per CFD step (unstable from deltaT = 2 tau_p)",
+                            "{held} = {:.3} tau_p: the explicit DEM drag of `couple/cfd/force` grows the grain's slip by |1 - {held}/tau_p| = {:.2} per coupling (unstable from {held} = 2 tau_p)",
                             ratio,
                             (1.0 - ratio).abs()
                         ),
                         format!(
-                            "use `fix ... couple/cfd/force/implicit` in the DEM script (implicit drag in every DEM step), or deltaT below {:.3e} s",
+                            "use `fix ... couple/cfd/force/implicit` in the DEM script (implicit drag in every DEM step), or {} below {:.3e} s",
+                            if scene.steps > 1 { "couplingInterval x the DEM timestep" } else { "deltaT" },
                             EXPLICIT_DRAG_WARN * tau
                         ),
                     )
                 } else if ratio >= EXPLICIT_DRAG_WARN {
                     Verdict::Warn(format!(
-                        "deltaT = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step): the settling velocity was +0.19 % off at deltaT = tau_p, +0.28 % at 1.5 tau_p, +31 % at 1.9 tau_p (stabilityDrag); `couple/cfd/force/implicit` avoids it",
+                        "{held} = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step): the settling velocity was +0.19 % off at deltaT = tau_p, +0.28 % at 1.5 tau_p, +31 % at 1.9 tau_p (stabilityDrag); `couple/cfd/force/implicit` avoids it",
                         1.0 - ratio
                     ))
                 } else {
@@ -678,7 +699,7 @@ pub fn assess(
                 re: phase.rho * v_t * grain.diameter / phase.mu,
                 tau_stokes,
                 tau,
-                stokes_number: tau / scene.delta_t,
+                stokes_number: tau / scene.coupling_time,
                 density_ratio: grain.density / phase.rho,
                 contact_steps,
                 fill,
