@@ -556,6 +556,12 @@ impl Coupling {
                     v,
                     rho: f.rho,
                     mu: f.mu,
+                    eps: f.eps,
+                    displaced_volume: if self.props.use_ddt_voidfraction {
+                        4.0 / 3.0 * std::f64::consts::PI * self.particles.radius[i].powi(3)
+                    } else {
+                        0.0
+                    },
                 };
                 if let Some(k) = &kernel {
                     u_s = model.disturbance(&sample, k);

@@ -18,7 +18,9 @@
 //! against `v_p - u_s`, so that the fluid loses exactly the drag the particle gains.
 
 mod cell_average;
+mod displacement;
 mod lattice;
+mod lattice_potential;
 mod undisturbed;
 
 pub use cell_average::CellAverage;
@@ -47,7 +49,14 @@ pub struct Kernel {
     /// a 2^3 block); empty for a kernel of more than [`PAIRWISE_CELLS`] cells, which responds
     /// as one cell.
     pairs: Vec<([f64; 3], f64)>,
+    /// The kernel cells: centres (periodic images next to the particle) and weights.
+    cells: Vec<([f64; 3], f64)>,
 }
+
+/// Modes whose centres lie within this many kernel sizes of each other are seen through one
+/// evaluation of the response ([`Kernel::amplitudes_per_mode`]); the response changes by
+/// about this fraction of a pair's over such a distance.
+pub const SAME_CENTRE: f64 = 0.01;
 
 /// Largest kernel (cells) whose response is summed pair by pair; larger kernels respond as
 /// one cell of their participation volume (see [`Kernel::new`]).
@@ -194,6 +203,7 @@ impl Kernel {
                 volume,
                 centre,
                 pairs: Vec::new(),
+                cells,
             };
         }
         let volume: f64 = weights.iter().map(|&(c, w)| w * topo.volumes[c]).sum();
@@ -203,6 +213,7 @@ impl Kernel {
             volume,
             centre,
             pairs: pair_offsets(&cells, 1e-9 * length2.sqrt()),
+            cells,
         }
     }
 
@@ -224,17 +235,33 @@ impl Kernel {
     }
 
     /// [`Kernel::amplitudes`] with a shift of its own for each mode: mode k's tensor at
-    /// `shifts[k]` (the same arithmetic, mode by mode).
+    /// `shifts[k]`. Consecutive modes whose shifts lie within [`SAME_CENTRE`] kernel sizes of
+    /// the first of them share its evaluation (a packet opened over a short time, relative
+    /// to the modes' time constants, has all its modes' centres within a small fraction of a
+    /// cell: every mode in water at a cell Reynolds number of 100, the slow ten in a viscous
+    /// oil); the others are evaluated mode by mode.
     pub fn amplitudes_per_mode(&self, shifts: &[[f64; 3]; 13]) -> [Tensor; 13] {
         let h = self.length2.sqrt();
+        let tol = SAME_CENTRE * h;
         let mut out = [[0.0; 6]; 13];
-        for (k, (t, shift)) in out.iter_mut().zip(shifts).enumerate() {
-            if self.pairs.is_empty() {
-                add_pair_mode(t, k, 1.0, *shift, h);
+        let mut k = 0;
+        while k < 13 {
+            let end = (k + 1..13)
+                .find(|&j| dist(shifts[j], shifts[k]) > tol)
+                .unwrap_or(13);
+            if end - k > 1 {
+                let all = self.amplitudes(shifts[k]);
+                out[k..end].copy_from_slice(&all[k..end]);
+            } else {
+                let t = &mut out[k];
+                if self.pairs.is_empty() {
+                    add_pair_mode(t, k, 1.0, shifts[k], h);
+                }
+                for (d, w) in &self.pairs {
+                    add_pair_mode(t, k, *w, [0, 1, 2].map(|i| d[i] + shifts[k][i]), h);
+                }
             }
-            for (d, w) in &self.pairs {
-                add_pair_mode(t, k, *w, [0, 1, 2].map(|i| d[i] + shift[i]), h);
-            }
+            k = end;
         }
         out
     }
@@ -317,6 +344,11 @@ pub struct Sample {
     pub rho: f64,
     /// Dynamic viscosity, Pa s.
     pub mu: f64,
+    /// The kernel-averaged eps_f.
+    pub eps: f64,
+    /// The particle's volume whose change of cells the fluid's continuity sees (`V_p` with
+    /// `useDDTvoidfraction on`, 0 with it off), m3.
+    pub displaced_volume: f64,
 }
 
 /// A fluidVelocityModel: the self-induced disturbance `u_s` of each particle's kernel

@@ -23,6 +23,7 @@
 
 use std::collections::HashMap;
 
+use super::displacement::Displacement;
 use super::lattice::BETA;
 use super::{apply, FluidVelocityModel, Kernel, Sample};
 
@@ -57,6 +58,7 @@ const MAX_PACKETS: usize = 32;
 #[derive(Debug, Default)]
 pub struct Undisturbed {
     history: HashMap<i32, Vec<Packet>>,
+    displacement: Displacement,
     limited: usize,
 }
 
@@ -73,7 +75,8 @@ impl FluidVelocityModel for Undisturbed {
         let Some(packets) = self.history.get(&s.id) else {
             return [0.0; 3];
         };
-        let mut u = [0.0; 3];
+        // the return flow of the fluid it displaced in the last step, taken out
+        let mut u = self.displacement.velocity(s.id, k, s.eps).map(|c| -c);
         let near2 = NEAR * NEAR * k.length2;
         for p in packets {
             let shift = |x: &[f64; 3]| -> [f64; 3] { std::array::from_fn(|d| k.centre[d] - x[d]) };
@@ -135,6 +138,9 @@ impl FluidVelocityModel for Undisturbed {
             });
         }
         let p = packets.last_mut().expect("a packet was pushed above");
+        if s.displaced_volume > 0.0 {
+            self.displacement.record(s.id, k, s.displaced_volume, dt);
+        }
         let magnitude = norm(drag);
         for (i, (e, beta)) in decay.iter().zip(&BETA).enumerate() {
             let gain = beta * k.length2 / nu * (1.0 - e) / (s.rho * k.volume);
@@ -156,6 +162,7 @@ impl FluidVelocityModel for Undisturbed {
         for id in ids {
             self.history.remove(id);
         }
+        self.displacement.forget(ids);
     }
 
     fn take_limited(&mut self) -> usize {
@@ -210,6 +217,8 @@ mod tests {
             v,
             rho: 1000.0,
             mu: 1e-3,
+            eps: 1.0,
+            displaced_volume: 0.0,
         }
     }
 
