@@ -2,22 +2,29 @@
 //!
 //! With `useDDTvoidfraction on` the pressure equation has the source d(eps_f)/dt: a grain
 //! that moves from one set of cells to another pushes their fluid out ahead of it and draws
-//! it in behind. The flux of that step is the potential flow of the source: with the mapped
-//! solid volume `s_c = V_p w_c` of the particle's kernel, `S_c = (s_c^n - s_c^(n-1)) / dt`
-//! (Euler), the compact face Laplacian of the pressure equation gives the flux potential
-//! `phi_c = sum_c' G(c - c') S_c' / h` (G the lattice Green's function of the 7-point
-//! Laplacian, [`super::lattice_potential`]) and the cell velocity (its central gradient, as
-//! the flux reconstruction gives it on a uniform mesh) `U_c = -sum_c' R(c - c') S_c' / h^2`,
-//! `R(d) = (G(d + e) - G(d - e)) / 2`. In the continuum, a uniformly dense ball of solid
-//! fraction s moving at v has `U = -s v / 3` inside it: the fluid moves back through the
-//! particle at a third of its solid fraction times its speed. The drag law must not see this
-//! return flow (the particle's own), so the model removes it from the kernel velocity.
+//! it in behind. With the mapped solid volume `s_c = V_p w_c` of the particle's kernel the
+//! source of a step is `S = (s^n - s^(n-1)) / dt` (Euler, as the VOF step requires). The
+//! face fluxes of that step are its potential flow through the compact face Laplacian
+//! (symbol `lambda(k) = sum_d (2 - 2 cos k_d)`), but the cell velocities that the drag sees
+//! are not: PISO corrects them with the reconstructed face correction, and each next step's
+//! predictor starts from them, interpolated back to the faces. In Fourier space (h = 1,
+//! ddtCorr's coupling coefficient c < 1) the cell velocity's potential `P` then obeys
+//! `P^n = P^(n-1) + (S^n - (1 - c) mu P^(n-1) - c S^(n-1)) / lambda`, with
+//! `mu(k) = sum_d sin^2 k_d` the central divergence of the central gradient. For a source
+//! that changes slowly over the steps (a grain crossing a cell in many steps), and for the
+//! time integral of any source history, this settles at `P = S / mu`, whatever c: the cell
+//! velocity carries the potential of the *wide* Laplacian, `U = -sum_c' R(c - c') S_c' / h^2`,
+//! `R` the central gradient of its Green's function (`G_w(d) = 4 G(d / 2)` on the even
+//! sublattice, G the 7-point Laplacian's, [`super::lattice_potential`]). A centre-mapped
+//! grain that moves up one cell sees `-V_p / (3 h^2 dt)`, exactly the continuum's `-s v / 3`
+//! inside a uniformly dense ball of solid fraction `s` moving at `v`: the fluid moves back
+//! through the particle at a third of its solid fraction times its speed. The drag law must
+//! not see this return flow (the particle's own), so the model removes it.
 //!
-//! The velocity field solved in a step holds the displacement of that step's eps_f change;
-//! the next step's projection takes it out again (a potential flow carries no momentum of
-//! its own). So the drag of step n sees the displacement of the mapping change of step n-1
-//! in its kernel cells: `Σ_c w_c^n U_c[s^(n-1) - s^(n-2)] / eps_f`.
-//! Derivation and checks: docs/coupling.md, step 7.
+//! The drag of step n sees the velocity solved in step n-1, which holds the displacement of
+//! the mapping change of step n-1, in its kernel cells: `Σ_c w_c^n U_c[s^(n-1) - s^(n-2)] /
+//! eps_f`. (The compact Laplacian's potential, the flux's own, accounts for 0.25-0.4 of the
+//! measured effect in srSweep's water; the wide one for all of it: docs/coupling.md, step 7.)
 
 use std::collections::HashMap;
 
@@ -112,14 +119,22 @@ fn green(d: [i64; 3]) -> f64 {
     }
 }
 
-/// `R(d) = (G(d + e_i) - G(d - e_i)) / 2` at an integer offset.
+/// `R(d)` at an integer offset: the central gradient `(G_w(d + e_i) - G_w(d - e_i)) / 2` of
+/// the Green's function of the wide Laplacian (the central divergence of the central
+/// gradient, symbol `sum_d sin^2 k_d = lambda(2k) / 4`), `G_w(d) = 4 G(d / 2)` where every
+/// component of d is even and 0 elsewhere: `2 (G((d + e_i) / 2) - G((d - e_i) / 2))` where
+/// `d + e_i` is even, else 0.
 fn gradient_at(d: [i64; 3]) -> [f64; 3] {
     std::array::from_fn(|i| {
         let mut p = d;
         let mut m = d;
         p[i] += 1;
         m[i] -= 1;
-        0.5 * (green(p) - green(m))
+        if p.iter().all(|c| c % 2 == 0) {
+            2.0 * (green(p.map(|c| c / 2)) - green(m.map(|c| c / 2)))
+        } else {
+            0.0
+        }
     })
 }
 
@@ -200,7 +215,8 @@ mod tests {
     }
 
     /// The centre model: a grain that moved up by one cell sees the fluid it displaced flow
-    /// down through its new cell at `V_p (G(0) - G(2 e)) / (2 h^2 dt)`; nothing across.
+    /// down through its new cell at `V_p / (3 h^2 dt)` (the continuum's `s v / 3`); nothing
+    /// across.
     #[test]
     fn a_grain_that_changes_cell_sees_its_return_flow() {
         let h = 0.01;
@@ -215,8 +231,9 @@ mod tests {
         assert_eq!(m.velocity(1, &above, 1.0), [0.0; 3]);
         m.record(1, &above, vp, dt);
         let u = m.velocity(1, &above, 1.0);
-        let expect = -vp * (green([0, 0, 0]) - green([0, 0, 2])) / (2.0 * h * h * dt);
-        assert!((u[2] / expect - 1.0).abs() < 1e-12, "{u:?} {expect}");
+        let expect = -vp / (3.0 * h * h * dt);
+        // (the table's G(0, 0, 1) - G(0, 0, 0) is -1/6 to its integration's 2e-8)
+        assert!((u[2] / expect - 1.0).abs() < 1e-6, "{u:?} {expect}");
         assert!(u[0].abs() < 1e-12 * expect.abs() && u[1].abs() < 1e-12 * expect.abs());
         // at half the eps_f, twice the interstitial speed
         let u2 = m.velocity(1, &above, 0.5);
@@ -231,10 +248,9 @@ mod tests {
 
     /// A ball (radius 1.9 cells, cell weights by the share of 5^3 sample points inside it,
     /// as the divided model weighs), solid fraction 0.1, moved by 0.2 cells: the return flow
-    /// in it is 0.6543 of the continuum's `-s v / 3` (the lattice value from an independent
-    /// FFT of the same source on a 96^3 periodic lattice; 0.795 at radius 3, 0.871 at 5,
-    /// 0.913 at 8: the central gradient of the compact Laplacian's potential attenuates the
-    /// ball's sharp edge), within 0.5 %.
+    /// in it is 0.8500 of the continuum's `-s v / 3` (the lattice value, from an independent
+    /// FFT of the same source with the symbol `sum_d sin^2 k_d` on a 96^3 periodic lattice:
+    /// the central gradient attenuates the ball's sharp edge), within 0.5 %.
     #[test]
     fn a_moving_ball_sees_a_third_of_its_solid_fraction() {
         let h = 1.0;
@@ -269,7 +285,7 @@ mod tests {
         let k = kernel_at(&topo, &new);
         m.record(1, &k, solid, dt);
         let u = m.velocity(1, &k, 1.0);
-        let lattice = 0.6543 * (-0.1 / 3.0 * 0.2);
+        let lattice = 0.8500 * (-0.1 / 3.0 * 0.2);
         assert!((u[2] / lattice - 1.0).abs() < 5e-3, "{u:?} {lattice}");
         assert!(u[0].abs() < 1e-12 && u[1].abs() < 1e-12, "{u:?}");
     }
