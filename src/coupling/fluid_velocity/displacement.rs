@@ -274,7 +274,10 @@ mod tests {
                 .filter(|&(_, f)| f > 0.0)
                 .collect();
             let total: f64 = cells.iter().map(|c| c.1).sum();
-            (cells.into_iter().map(|(c, f)| (c, f / total)).collect(), total)
+            (
+                cells.into_iter().map(|(c, f)| (c, f / total)).collect(),
+                total,
+            )
         };
         let ((old, _), (new, total)) = (ball(8.0), ball(8.2));
         assert!(new.len() <= PAIRWISE_CELLS, "{}", new.len());

@@ -525,6 +525,42 @@ mod tests {
         }
     }
 
+    /// Modes whose centres lie within SAME_CENTRE kernel sizes share one evaluation: against
+    /// the mode-by-mode evaluation, a packet whose modes' centres spread over half a cell
+    /// (13 distinct, none shared) is the same to rounding, and one whose centres spread over 0.05 cell
+    /// (shared in groups) differs by at most 1 % of the largest mode amplitude.
+    #[test]
+    fn modes_with_one_centre_share_an_evaluation() {
+        let h = 0.01;
+        let topo = lattice(3, h);
+        let w: Vec<(usize, f64)> = [0, 1, 3, 4, 9, 10, 12, 13]
+            .iter()
+            .map(|&c| (c, 0.125))
+            .collect();
+        let k = Kernel::new(&topo, [0.01, 0.01, 0.01], &w);
+        for (spread, tol) in [(0.5, 1e-14), (0.05, 1e-2)] {
+            let shifts: [[f64; 3]; 13] =
+                std::array::from_fn(|m| [0.002, 0.0, -spread * h * m as f64 / 12.0]);
+            let grouped = k.amplitudes_per_mode(&shifts);
+            let scale = grouped.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (m, t) in grouped.iter().enumerate() {
+                let mut exact = [0.0; 6];
+                for (d, wd) in &k.pairs {
+                    add_pair_mode(
+                        &mut exact,
+                        m,
+                        *wd,
+                        [0, 1, 2].map(|i| d[i] + shifts[m][i]),
+                        h,
+                    );
+                }
+                for (a, b) in t.iter().zip(&exact) {
+                    assert!((a - b).abs() <= tol * scale, "mode {m}: {a} {b} {scale}");
+                }
+            }
+        }
+    }
+
     /// Far from a kernel the steady response is the Stokeslet's: along the offset
     /// (A + B) 1.5 times the shell average (A + B / 3), across it (A) 0.75 times, and no
     /// cross term along the axes; the mean over directions stays the shell average.
