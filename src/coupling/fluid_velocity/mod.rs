@@ -10,7 +10,7 @@
 //! | name | file | velocity at the particle |
 //! |---|---|---|
 //! | `cellAverage` | `cell_average.rs` | the kernel-weighted cell velocity (CFDEMcoupling's behaviour) |
-//! | `undisturbed` | `undisturbed.rs` | the cell velocity plus the particle's own self-induced disturbance, estimated from its force history (docs/coupling.md, "The undisturbed fluid velocity") |
+//! | `undisturbed` | `undisturbed.rs` | the cell velocity plus the particle's own self-induced disturbance, estimated from its force history, and minus the return flow of the fluid it displaced (`displacement.rs`) (docs/coupling.md, "The undisturbed fluid velocity") |
 //!
 //! A model sees each particle through its [`Kernel`] (where and how its force enters the
 //! fluid) and returns the self-induced disturbance `u_s` of the kernel-weighted cell velocity;

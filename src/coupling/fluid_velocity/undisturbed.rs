@@ -11,7 +11,9 @@
 //! through the lattice's response tensor at `D` (`A delta + B e e`, the Stokeslet's form:
 //! along the force 1.5 times the shell average far away), so a particle that slips away from
 //! its wake leaves its disturbance behind (the finite-Re_p, Oseen-like part) but still feels
-//! the part of it that lies along its path.
+//! the part of it that lies along its path. With `useDDTvoidfraction on`, the return flow
+//! of the fluid the particle displaced in the last step ([`super::displacement`]) is taken
+//! out as well.
 //! Derivation, constants and their checks: docs/coupling.md.
 //!
 //! Bound: a self-induced disturbance can at most approach the particle's slip against the
