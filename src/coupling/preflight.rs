@@ -50,17 +50,22 @@ pub const CONTACT_STEPS_WARN: f64 = 40.0;
 /// (srSweep: water within 0.5 % of SR 5 from SR 3; docs/tradeoffs.md).
 ///
 /// The mapping refusal (one grain filling more than 1 - alphaMin of a cell) is measured by
-/// stabilitySRLimit (docs/stability.md): at SR 0.5, run anyway, centre kept 17 % of the
-/// grain's volume on the mesh, divided and kernel pushed alpha to 1.0004 and 1.0008.
+/// stabilityPourSRLimit (docs/stability.md): with the clip that keeps the volume (the solid
+/// above 1 - alphaMin passed to the neighbouring cells), 216 grains poured into a closed tank
+/// with the centre model failed at SR 0.625 and 0.5 (alpha 1 + 1.7e-5 and -4.2e-5). Before
+/// that clip, stabilitySRLimit's single grain at SR 0.5 kept 17 % of its volume (centre) or
+/// pushed alpha to 1.0004 and 1.0008 (divided, kernel); with it, all three ran.
 pub const SR_WARN: f64 = 3.0;
 /// SR below which `voidFractionModel centre` is refused for moving grains (more than one) in
-/// a closed box: a cell collecting grain centres beyond 1 - alphaMin is clipped, the volume
-/// the clip drops changes as the grains move, which a closed incompressible box cannot
-/// follow (src/coupling/clipping.rs). Measured (stabilityPourSRLimit, docs/stability.md): 216
-/// grains poured into a closed tank failed with centre at SR 2, 1.67, 1.25 and 1 (alpha up
-/// to 1.011, clipping from 0.03 s on) and ran at SR 2.5, 3.3 and 5; the porous sphere
-/// (a = 4) ran at every SR from 0.5 to 5.
-pub const CENTRE_CLOSED_SR: f64 = 2.5;
+/// a closed box: cells collecting grain centres fill beyond 1 - alphaMin. Measured
+/// (stabilityPourSRLimit, docs/stability.md): 216 grains poured into a closed tank with
+/// centre, when the clip dropped the excess, failed at SR 2, 1.67, 1.25 and 1 (alpha up to
+/// 1.011: the dropped volume changed as the grains moved, src/coupling/clipping.rs); with the
+/// clip that passes the excess to the neighbouring cells (the solid volume kept), they ran at
+/// SR 2.5, 2 and 1 and failed at 1.67 and 1.25 by a little more than the 1e-6 bound (alpha
+/// 1 + 1.0e-6, 1 + 1.1e-6 and -1.0e-6); the porous sphere (a = 4) ran at every SR from 0.5
+/// to 5.
+pub const CENTRE_CLOSED_SR: f64 = 2.0;
 
 /// One grain type of the DEM script.
 #[derive(Debug, Clone, PartialEq)]
@@ -334,7 +339,7 @@ pub struct Row {
     pub tau_stokes: f64,
     /// The drag law's response time m / K at the terminal velocity, s.
     pub tau: f64,
-    /// tau / deltaT.
+    /// tau / the coupling time (deltaT without sub-steps).
     pub stokes_number: f64,
     /// rho_p / rho_f.
     pub density_ratio: f64,
@@ -369,6 +374,11 @@ pub struct Scene {
     pub phases: Vec<Phase>,
     /// The CFD step.
     pub delta_t: f64,
+    /// How long the DEM holds the fluid force on a grain: one coupling, couplingInterval x
+    /// the DEM step, which is `steps` CFD steps (CFDEMcoupling's sub-steps).
+    pub coupling_time: f64,
+    /// CFD steps per coupling (1 without sub-steps).
+    pub steps: usize,
     /// The DEM script, as named in the messages.
     pub script: String,
     /// |g|.
@@ -448,11 +458,20 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         mesh.comms.reduced(h.1, Op::Max)?,
     );
     let closed = !super::clipping::open(case)?;
+    let delta_t = case.time()?.delta_t;
+    // a whole number of CFD steps per coupling (the cycle refuses any other)
+    let steps = dem
+        .timestep
+        .map(|d| (d * props.coupling_interval as f64 / delta_t).round())
+        .filter(|n| *n >= 2.0)
+        .map_or(1, |n| n as usize);
     Ok(Scene {
         closed,
         dem,
         phases,
-        delta_t: case.time()?.delta_t,
+        delta_t,
+        coupling_time: steps as f64 * delta_t,
+        steps,
         script: props.liggghts_script.display().to_string(),
         g,
         height,
@@ -571,7 +590,13 @@ pub fn assess(
                 )
             };
             let mut verdicts = Vec::new();
-            let ratio = scene.delta_t / tau;
+            let ratio = scene.coupling_time / tau;
+            // the step the explicit drag is held over, as the messages name it
+            let held = if scene.steps > 1 {
+                format!("the coupling time ({} CFD steps of deltaT)", scene.steps)
+            } else {
+                "deltaT".to_string()
+            };
             let check = |name, file: &str, key, verdict| Check {
                 name,
                 file: file.to_string(),
@@ -587,18 +612,19 @@ pub fn assess(
                 } else if ratio >= EXPLICIT_DRAG_REFUSE {
                     Verdict::Refuse(
                         format!(
-                            "deltaT = {:.3} tau_p: the explicit DEM drag of `couple/cfd/force` grows the grain's slip by |1 - deltaT/tau_p| = {:.2} per CFD step (unstable from deltaT = 2 tau_p)",
+                            "{held} = {:.3} tau_p: the explicit DEM drag of `couple/cfd/force` grows the grain's slip by |1 - {held}/tau_p| = {:.2} per coupling (unstable from {held} = 2 tau_p)",
                             ratio,
                             (1.0 - ratio).abs()
                         ),
                         format!(
-                            "use `fix ... couple/cfd/force/implicit` in the DEM script (implicit drag in every DEM step), or deltaT below {:.3e} s",
+                            "use `fix ... couple/cfd/force/implicit` in the DEM script (implicit drag in every DEM step), or {} below {:.3e} s",
+                            if scene.steps > 1 { "couplingInterval x the DEM timestep" } else { "deltaT" },
                             EXPLICIT_DRAG_WARN * tau
                         ),
                     )
                 } else if ratio >= EXPLICIT_DRAG_WARN {
                     Verdict::Warn(format!(
-                        "deltaT = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step): the settling velocity was +0.19 % off at deltaT = tau_p, +0.28 % at 1.5 tau_p, +31 % at 1.9 tau_p (stabilityDrag); `couple/cfd/force/implicit` avoids it",
+                        "{held} = {ratio:.3} tau_p: the explicit DEM drag overshoots (slip factor {:.2} per step): the settling velocity was +0.19 % off at deltaT = tau_p, +0.28 % at 1.5 tau_p, +31 % at 1.9 tau_p (stabilityDrag); `couple/cfd/force/implicit` avoids it",
                         1.0 - ratio
                     ))
                 } else {
@@ -613,7 +639,7 @@ pub fn assess(
                 if fill > room {
                     Verdict::Refuse(
                         format!(
-                            "one grain fills {:.3} of the smallest cell with voidFractionModel {}, above 1 - alphaMin = {room:.3}: its volume is clipped away",
+                            "one grain fills {:.3} of the smallest cell with voidFractionModel {}, above 1 - alphaMin = {room:.3}: the part above is passed to the cells around it, whose eps_f then jumps as the grain moves (stabilityPourSRLimit: 216 grains with centre at SR 0.625 and 0.5 failed, alpha 1 + 1.7e-5 and -4.2e-5)",
                             fill, props.void_fraction_name
                         ),
                         format!(
@@ -630,10 +656,10 @@ pub fn assess(
                 {
                     Verdict::Refuse(
                         format!(
-                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres are clipped at alphaMin, the clipped volume changes as the grains move, which the closed box cannot follow, and alpha leaves [0, 1] (stabilityPourSRLimit: 216 grains poured into a closed tank failed at SR 2, 1.67, 1.25 and 1, ran at 2.5)",
+                            "SR {:.2} < {CENTRE_CLOSED_SR} with voidFractionModel centre, moving grains and a closed box (no patch imposes the pressure): cells collecting grain centres fill up to alphaMin, their excess goes to the cells around, eps_f jumps as the grains move, and alpha leaves [0, 1] (stabilityPourSRLimit: 216 grains poured into a closed tank failed at SR 1.67 and 1.25, alpha 1 + 1.1e-6, ran at 2.5 and 2)",
                             sr.0
                         ),
-                        "use `voidFractionModel porousSphere;` with `porousSphereProps { a 4; }` (stabilityPourSR: ran at every SR from 0.5 to 5), or cells of SR 2.5 or more".to_string(),
+                        "use `voidFractionModel porousSphere;` with `porousSphereProps { a 4; }` (stabilityPourSR: ran at every SR from 0.5 to 5), or cells of SR 2 or more".to_string(),
                     )
                 } else if sr.0 < SR_WARN * (1.0 - 1e-9) && !matches!(props.void_fraction_name.as_str(), "porousSphere" | "bigParticle") {
                     Verdict::Warn(format!(
@@ -673,7 +699,7 @@ pub fn assess(
                 re: phase.rho * v_t * grain.diameter / phase.mu,
                 tau_stokes,
                 tau,
-                stokes_number: tau / scene.delta_t,
+                stokes_number: tau / scene.coupling_time,
                 density_ratio: grain.density / phase.rho,
                 contact_steps,
                 fill,
