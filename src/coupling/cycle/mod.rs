@@ -421,14 +421,18 @@ impl Coupling {
             self.props.alpha_min,
             &mut self.eps_mapped,
         );
-        let clipped =
-            case.mesh()
-                .comms
-                .reduced(clipped as f64, crate::foam::parallel::Op::Sum)? as usize;
+        let comms = &case.mesh().comms;
+        let clipped = comms.reduced(clipped as f64, crate::foam::parallel::Op::Sum)? as usize;
+        let dropped = comms.reduced(self.mapping.dropped_volume, crate::foam::parallel::Op::Sum)?;
         if clipped > 0 {
             println!(
-                "voidfraction: {clipped} cells clipped at alphaMin {}",
-                self.props.alpha_min
+                "voidfraction: {clipped} cells clipped at alphaMin {}, their solid passed to the cells around{}",
+                self.props.alpha_min,
+                if dropped > 0.0 {
+                    format!(", {dropped:e} m3 of it dropped (no room left)")
+                } else {
+                    String::new()
+                }
             );
         }
         if self.props.mom_couple != MomCouple::Off {
