@@ -223,6 +223,19 @@ fn parallel_overlap_matches_serial() {
     np2_matches_np1("overlap", &[], 1e-13, &[]);
 }
 
+/// fluidVelocityModel undisturbed on the divided model: every rank gathers each grain's
+/// whole kernel (its cells on every rank: `exchange::gather_kernel_cells`) and keeps every
+/// grain's disturbance history alike, so the drag is the serial one but for the order of
+/// the kernel's cells in its sums: the same bars as the centre model's.
+#[test]
+fn parallel_undisturbed_matches_serial() {
+    let on = (
+        "momCoupleModel      implicit;",
+        "momCoupleModel      implicit;\nfluidVelocityModel undisturbed;",
+    );
+    np2_matches_np1("divided", &[], 1e-14, &[on]);
+}
+
 /// pouringSmall prepared to 0.1 s with `model`, the `extra` force models and the `edits`
 /// (text, replacement) of constant/couplingProperties, run on 1 and 2 ranks and compared
 /// with the bars of the module documentation (`eps_bar`: voidfraction's).
@@ -426,28 +439,6 @@ fn refused(np: usize, edit: impl FnOnce(&Path, &Path), expect: &[&str]) {
 /// An edit of the DEM script for [`refused`].
 fn in_dem_script(from: &'static str, to: &'static str) -> impl FnOnce(&Path, &Path) {
     move |root, _| edit(root, "DEM/in.liggghts_run", from, to)
-}
-
-#[test]
-fn parallel_refuses_the_undisturbed_fluid_velocity() {
-    let undisturbed = |_: &Path, cfd: &Path| {
-        edit(
-            cfd,
-            "constant/couplingProperties",
-            "momCoupleModel      implicit;",
-            "momCoupleModel      implicit;\nfluidVelocityModel undisturbed;",
-        );
-    };
-    refused(
-        2,
-        undisturbed,
-        &[
-            "constant/couplingProperties",
-            "fluidVelocityModel",
-            "`-parallel`: fluidVelocityModel undisturbed",
-            "fix: set `fluidVelocityModel cellAverage;`",
-        ],
-    );
 }
 
 #[test]

@@ -37,6 +37,7 @@
 use std::path::PathBuf;
 
 use super::dem::ParticleData;
+use super::fluid_velocity::{kernel_cells, KernelCell};
 use super::forces::FluidAtParticle;
 use super::properties::{CouplingProperties, FILE};
 use super::void_fraction::{MeshTopology, Particle, Ranks, SpreadMapper};
@@ -199,6 +200,49 @@ pub fn sum_fluid(fluid: &mut [FluidAtParticle]) -> Result<()> {
     Ok(())
 }
 
+/// Every particle's kernel cells from every rank that holds some, on every rank, in rank
+/// order (each rank's cells as its mapping lists them), so that every rank builds the same
+/// kernels and keeps the same disturbance history of every particle (fluidVelocityModel
+/// undisturbed): `weights[i]` are particle i's weights over this rank's cells. Collective.
+pub fn gather_kernel_cells(
+    topo: &MeshTopology,
+    positions: &[[f64; 3]],
+    weights: &[Vec<(usize, f64)>],
+) -> Result<Vec<Vec<KernelCell>>> {
+    const PER_CELL: usize = 5;
+    let mut local = Vec::new();
+    for (i, (x, w)) in positions.iter().zip(weights).enumerate() {
+        if w.is_empty() {
+            continue;
+        }
+        local.extend_from_slice(&[i as f64, w.len() as f64]);
+        for c in kernel_cells(topo, *x, w) {
+            local.extend_from_slice(&c.centre);
+            local.extend_from_slice(&[c.weight, c.volume]);
+        }
+    }
+    let all = allgather(&local)?;
+    let mut out = vec![Vec::new(); positions.len()];
+    let mut k = 0;
+    while k + 2 <= all.len() {
+        let (i, n) = (all[k] as usize, all[k + 1] as usize);
+        k += 2;
+        let cells = all.get(k..k + PER_CELL * n).ok_or_else(|| {
+            Error::Usage("fluidVelocityModel: the gathered kernel cells are truncated (an exchange between the ranks failed)".into())
+        })?;
+        let list = out.get_mut(i).ok_or_else(|| {
+            Error::Usage("fluidVelocityModel: a gathered kernel names an unknown particle (an exchange between the ranks failed)".into())
+        })?;
+        list.extend(cells.chunks_exact(PER_CELL).map(|c| KernelCell {
+            centre: [c[0], c[1], c[2]],
+            weight: c[3],
+            volume: c[4],
+        }));
+        k += PER_CELL * n;
+    }
+    Ok(out)
+}
+
 /// OpenFOAM's ranks for the void fraction models' parallel mapping.
 struct FoamRanks;
 
@@ -293,17 +337,6 @@ pub fn refuse_unsupported(props: &CouplingProperties) -> Result<()> {
                  which the parallel exchange does not do for this model yet"
             ),
             "select voidFractionModel centre, divided, porousSphere, kernel or overlap, or run without -parallel (on the undecomposed case)",
-        );
-    }
-    if props.fluid_velocity.corrects() {
-        return refuse(
-            "fluidVelocityModel",
-            format!(
-                "fluidVelocityModel {} keeps a history per particle on the rank that maps it, \
-                 which changes when the particle crosses a subdomain boundary",
-                props.fluid_velocity.name()
-            ),
-            "set `fluidVelocityModel cellAverage;`, or run without -parallel",
         );
     }
     Ok(())

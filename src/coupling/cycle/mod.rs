@@ -575,6 +575,17 @@ impl Coupling {
             self.particle_fluid.push(f);
         }
         super::exchange::sum_fluid(&mut self.particle_fluid)?;
+        // a parallel run: every particle's whole kernel, from the ranks that hold its cells
+        let gathered = if crate::foam::parallel::par_run() && self.props.fluid_velocity.corrects() {
+            let positions: Vec<[f64; 3]> = self.located[..np].iter().map(|p| p.position).collect();
+            Some(super::exchange::gather_kernel_cells(
+                &self.topo,
+                &positions,
+                &self.mapping.weights[..np],
+            )?)
+        } else {
+            None
+        };
         let model = &mut self.props.fluid_velocity;
         for i in 0..np {
             let w = &self.mapping.weights[i];
@@ -586,9 +597,10 @@ impl Coupling {
             } else {
                 // The disturbance model: u_s from the particle's history, then the drag at
                 // u_cell + u_s, recorded for the next steps.
-                let kernel = model
-                    .corrects()
-                    .then(|| Kernel::new(&self.topo, self.located[i].position, w));
+                let kernel = model.corrects().then(|| match &gathered {
+                    Some(cells) => Kernel::from_cells(&cells[i]),
+                    None => Kernel::new(&self.topo, self.located[i].position, w),
+                });
                 let sample = Sample {
                     id: self.particles.id[i],
                     u_cell: f.u,

@@ -183,18 +183,21 @@ impl Kernel {
     /// forced ball of that volume (radius R), `F / (5 pi mu R)`: the ball-averaged Stokeslet
     /// (6/5 of a uniformly charged ball's mean potential times the 2/3 of the projection).
     pub fn new(topo: &MeshTopology, x: [f64; 3], weights: &[(usize, f64)]) -> Kernel {
-        let cells: Vec<([f64; 3], f64)> = weights
-            .iter()
-            .map(|&(c, w)| (nearest_image(topo.centres[c], x, &topo.translations), w))
-            .collect();
+        Kernel::from_cells(&kernel_cells(topo, x, weights))
+    }
+
+    /// [`Kernel::new`] from the kernel's cells as [`kernel_cells`] lists them (a parallel
+    /// run gathers them from every rank that holds some).
+    pub fn from_cells(cells: &[KernelCell]) -> Kernel {
         let mut centre = [0.0; 3];
-        for (xc, w) in &cells {
+        for c in cells {
             for d in 0..3 {
-                centre[d] += w * xc[d];
+                centre[d] += c.weight * c.centre[d];
             }
         }
-        if weights.len() > PAIRWISE_CELLS {
-            let inv: f64 = weights.iter().map(|&(c, w)| w * w / topo.volumes[c]).sum();
+        let positions: Vec<([f64; 3], f64)> = cells.iter().map(|c| (c.centre, c.weight)).collect();
+        if cells.len() > PAIRWISE_CELLS {
+            let inv: f64 = cells.iter().map(|c| c.weight * c.weight / c.volume).sum();
             let volume = 1.0 / inv;
             let r = (3.0 * volume / (4.0 * std::f64::consts::PI)).cbrt();
             let steady = 1.0 / (5.0 * std::f64::consts::PI * r);
@@ -203,17 +206,17 @@ impl Kernel {
                 volume,
                 centre,
                 pairs: Vec::new(),
-                cells,
+                cells: positions,
             };
         }
-        let volume: f64 = weights.iter().map(|&(c, w)| w * topo.volumes[c]).sum();
+        let volume: f64 = cells.iter().map(|c| c.weight * c.volume).sum();
         let length2 = volume.powf(2.0 / 3.0);
         Kernel {
             length2,
             volume,
             centre,
-            pairs: pair_offsets(&cells, 1e-9 * length2.sqrt()),
-            cells,
+            pairs: pair_offsets(&positions, 1e-9 * length2.sqrt()),
+            cells: positions,
         }
     }
 
@@ -314,6 +317,30 @@ fn norm(a: [f64; 3]) -> f64 {
 
 fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
     ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// One cell of a particle's kernel: its centre (the periodic image next to the particle),
+/// the particle's weight in it and its volume.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KernelCell {
+    /// Cell centre, m.
+    pub centre: [f64; 3],
+    /// The particle's weight in the cell.
+    pub weight: f64,
+    /// Cell volume, m3.
+    pub volume: f64,
+}
+
+/// The kernel cells of a particle at `x` mapped with `weights` (cell, weight) on `topo`.
+pub fn kernel_cells(topo: &MeshTopology, x: [f64; 3], weights: &[(usize, f64)]) -> Vec<KernelCell> {
+    weights
+        .iter()
+        .map(|&(c, w)| KernelCell {
+            centre: nearest_image(topo.centres[c], x, &topo.translations),
+            weight: w,
+            volume: topo.volumes[c],
+        })
+        .collect()
 }
 
 /// `p`, or its image under one of `translations`, whichever is nearest to `x`.
