@@ -27,16 +27,15 @@ DICT
 }
 
 mpi=(mpirun --allow-run-as-root -np 2)
+par_solver=""
+on_two_ranks() { "${mpi[@]}" "$par_solver" -parallel; }
 
 run_np() { # CASE SOLVER NP -> wall seconds
     fresh_copy "$work/$1"
     if [ "$3" = 2 ]; then
         decompose "$work/run"
-        local t0 t1
-        t0=$(date +%s.%N)
-        (cd "$work/run" && "${mpi[@]}" "$2" -parallel > log 2>&1)
-        t1=$(date +%s.%N)
-        awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }'
+        par_solver="$2"
+        seconds "$work/run" on_two_ranks
     else
         seconds "$work/run" "$2"
     fi

@@ -81,16 +81,29 @@ impl Displacement {
     /// Records the mapping `k` of particle `id` (volume `solid`, m3) that the fluid sees in
     /// the step `dt` about to be solved.
     pub fn record(&mut self, id: i32, k: &Kernel, solid: f64, dt: f64) {
-        let m = Mapped {
-            cells: k.cells.clone(),
-            centre: k.centre,
-            solid,
-            dt,
+        let fill = |m: &mut Mapped| {
+            m.cells.clear();
+            m.cells.extend_from_slice(&k.cells);
+            (m.centre, m.solid, m.dt) = (k.centre, solid, dt);
         };
-        self.last
-            .entry(id)
-            .and_modify(|(new, old)| *old = Some(std::mem::replace(new, m.clone())))
-            .or_insert((m, None));
+        match self.last.get_mut(&id) {
+            Some((new, old)) => {
+                // the oldest mapping's storage takes the newest (no allocation per step)
+                let mut m = old.take().unwrap_or_else(|| new.clone());
+                fill(&mut m);
+                *old = Some(std::mem::replace(new, m));
+            }
+            None => {
+                let mut m = Mapped {
+                    cells: Vec::new(),
+                    centre: k.centre,
+                    solid,
+                    dt,
+                };
+                fill(&mut m);
+                self.last.insert(id, (m, None));
+            }
+        }
     }
 
     /// Drops the mappings of particles that left.
