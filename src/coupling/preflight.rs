@@ -153,10 +153,10 @@ pub fn scene_of(commands: &[Command], shown: &str, data_dir: &Path) -> Result<De
             }
             "create_atoms" => {
                 if w(2) == "single" {
-                    scene.count += 1;
+                    scene.count = scene.count.saturating_add(1);
                 } else {
                     scene.packed = true;
-                    scene.count += MANY;
+                    scene.count = scene.count.saturating_add(MANY);
                 }
             }
             "fix" => match w(3) {
@@ -186,7 +186,8 @@ pub fn scene_of(commands: &[Command], shown: &str, data_dir: &Path) -> Result<De
                 "couple/cfd/force/implicit" => scene.implicit_drag = true,
                 style if style.starts_with("nve") => scene.moving = true,
                 style if style.starts_with("insert/") => {
-                    scene.count += c.number_after("nparticles").map_or(MANY, |n| n as usize);
+                    let n = c.number_after("nparticles").map_or(MANY, |n| n as usize);
+                    scene.count = scene.count.saturating_add(n);
                     if c.after("vel") != Some("constant") {
                         continue;
                     }
@@ -538,6 +539,7 @@ pub fn assess(
                 position: topo.centres[c],
                 radius: 0.5 * grain.diameter,
                 cell: Some(c),
+                key: 0,
             };
             let mut m = Mapping::new();
             props.void_fraction.map(topo, locator, &[p], &mut m);
@@ -772,5 +774,19 @@ impl Report {
                 _ => None,
             })
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    /// The particle count saturates: two insertions of 1e300 particles (a fuzzed script: the
+    /// sum overflowed and panicked with overflow checks on) count as usize::MAX.
+    #[test]
+    fn huge_insertions_saturate_the_count() {
+        let text = "fix ins1 all insert/rate/region seed 1 nparticles 1e300 region r\n\
+                    fix ins2 all insert/rate/region seed 1 nparticles 1e300 region r\n";
+        let commands = super::super::dem_script::parse(text);
+        let scene = super::scene_of(&commands, "in", std::path::Path::new("/nonexistent")).unwrap();
+        assert_eq!(scene.count, usize::MAX);
     }
 }
