@@ -326,7 +326,7 @@ impl CellLocator for WalkLocator<'_> {
 }
 
 /// The cell of each particle centre `x[i]` (searched from `hint(i)`) into `out` (cleared),
-/// with its radius; on a periodic mesh (`translations` not empty) a centre beyond a cyclic
+/// with its radius and its place `i` as its key (a caller with particle ids sets them); on a periodic mesh (`translations` not empty) a centre beyond a cyclic
 /// patch is taken at its periodic image inside the mesh ([`locate_periodic`]).
 pub fn locate_particles(
     locator: &dyn CellLocator,
@@ -347,6 +347,7 @@ pub fn locate_particles(
             position: found.map_or(p, |(_, q)| q),
             radius: r,
             cell: found.map(|(c, _)| c),
+            key: i as u64,
         });
     }
 }

@@ -389,7 +389,8 @@ impl Coupling {
             hint,
             &mut self.located,
         );
-        for (id, q) in p.id.iter().zip(&self.located) {
+        for (id, q) in p.id.iter().zip(&mut self.located) {
+            q.key = *id as u64;
             if let Some(c) = q.cell {
                 self.last_cell.insert(*id, c);
             }

@@ -1,6 +1,7 @@
 //! The flood fill of the models that weigh cells by their centres.
 
 use super::MeshTopology;
+use std::collections::HashMap;
 
 /// A breadth-first flood fill over the cells around a particle, shared by the models that
 /// weigh cells by their centres (porous sphere, B-spline): from the particle's cell over face
@@ -43,12 +44,14 @@ impl FloodFill {
         weight: impl FnMut(usize, [f64; 3]) -> Option<f64>,
     ) -> bool {
         let (capped, total) = self.collect(topo, &[(cell, [0.0; 3])], max_cells, weights, weight);
-        if weights.is_empty() {
-            weights.push((cell, 1.0));
-        } else {
-            weights.iter_mut().for_each(|(_, w)| *w /= total);
-        }
+        normalise(weights, cell, total);
         capped
+    }
+
+    /// The cells the last [`collect`](Self::collect) visited: those it took and those it
+    /// tried and left (all of them evaluated unless it stopped at its cap).
+    fn visited(&self) -> impl Iterator<Item = usize> + '_ {
+        self.queue.iter().map(|&(c, _)| c)
     }
 
     /// The raw weights of the cells reached from `seeds` (cells and the shifts of their
@@ -109,6 +112,16 @@ impl FloodFill {
     }
 }
 
+/// Divides the raw weights of a fill by their sum `total`, or gives the whole volume to
+/// `cell` when no cell was taken.
+fn normalise(weights: &mut Vec<(usize, f64)>, cell: usize, total: f64) {
+    if weights.is_empty() {
+        weights.push((cell, 1.0));
+    } else {
+        weights.iter_mut().for_each(|(_, w)| *w /= total);
+    }
+}
+
 /// The shifts of a cell centre's periodic images: 0 and the distinct sums of up to three of
 /// `translations` (both directions of each cyclic pair are in the list).
 pub(crate) fn image_shifts(translations: &[[f64; 3]]) -> Vec<[f64; 3]> {
@@ -145,6 +158,95 @@ pub(crate) struct ImageFill {
     fill: FloodFill,
     /// The periodic image shifts (zero first) and the translations they were built from.
     images: (Vec<[f64; 3]>, Vec<[f64; 3]>),
+    /// [`fill_again`](Self::fill_again)'s memos.
+    memos: Memos,
+    /// The fills reused (unit tests).
+    #[cfg(test)]
+    reused: usize,
+}
+
+/// A fill remembered for the particle of one key: valid for a particle whose centre is in
+/// the same cell, with the same scale (bit for bit), and within `reach` of `p` along every
+/// axis. Within that reach no cell the fill visited can change between weighing something
+/// and nothing, so a new fill would visit the same cells in the same order and take the same
+/// ones: only their weights need computing again.
+#[derive(Debug, Clone, Copy)]
+struct Memo {
+    /// The particle's key.
+    key: u64,
+    /// The fill's start cell (the particle's cell); `usize::MAX` for no memo.
+    cell: usize,
+    /// The particle's scale.
+    scale: f64,
+    /// The centre the fill was made for.
+    p: [f64; 3],
+    /// How far the centre may move along each axis (see [`ImageFill::fill_again`]).
+    reach: f64,
+    /// The cells taken, in the fill's order: `cells[start..start + len]` of its mapping's
+    /// [`Memos`].
+    start: usize,
+    /// See `start`.
+    len: usize,
+}
+
+impl Memo {
+    /// No memo.
+    const NONE: Memo = Memo {
+        key: 0,
+        cell: usize::MAX,
+        scale: 0.0,
+        p: [0.0; 3],
+        reach: 0.0,
+        start: 0,
+        len: 0,
+    };
+}
+
+/// The memos of the current mapping and of the last one, each in the order of its fills
+/// (the particles' order: read in sequence while the order stays, found by key when the list
+/// was reordered) with their cells in one array, and the cell count of the mesh they were
+/// made on.
+#[derive(Debug, Clone, Default)]
+struct Memos {
+    /// This mapping's memos, one per fill so far, and their cells.
+    now: (Vec<Memo>, Vec<usize>),
+    /// The last mapping's.
+    last: (Vec<Memo>, Vec<usize>),
+    /// The place in `last` of each key, built when a key is not at its place.
+    places: Option<HashMap<u64, usize>>,
+    /// The mesh's cell count.
+    n_cells: usize,
+}
+
+impl Memos {
+    /// Starts a mapping: this mapping's memos become the last.
+    fn begin(&mut self) {
+        std::mem::swap(&mut self.now, &mut self.last);
+        self.now.0.clear();
+        self.now.1.clear();
+        self.places = None;
+    }
+
+    /// Drops every memo.
+    fn clear(&mut self) {
+        self.begin();
+        self.begin();
+    }
+
+    /// The last mapping's memo of `key` ([`Memo::NONE`] if none), looked for first at the
+    /// place of this mapping's next fill.
+    fn find(&mut self, key: u64) -> Memo {
+        let (place, last) = (self.now.0.len(), &self.last.0);
+        let found = match last.get(place) {
+            Some(m) if m.key == key && m.cell != usize::MAX => Some(place),
+            _ => self
+                .places
+                .get_or_insert_with(|| last.iter().enumerate().map(|(i, m)| (m.key, i)).collect())
+                .get(&key)
+                .copied(),
+        };
+        found.map_or(Memo::NONE, |i| last[i])
+    }
 }
 
 impl ImageFill {
@@ -154,6 +256,9 @@ impl ImageFill {
             max_cells: max_cells.max(1),
             fill: FloodFill::default(),
             images: (vec![[0.0; 3]], Vec::new()),
+            memos: Memos::default(),
+            #[cfg(test)]
+            reused: 0,
         }
     }
 
@@ -171,12 +276,142 @@ impl ImageFill {
         weights: &mut Vec<(usize, f64)>,
         mut weight: impl FnMut(usize, &[[f64; 3]]) -> Option<f64>,
     ) -> bool {
-        if self.images.1 != topo.translations {
-            self.images = (image_shifts(&topo.translations), topo.translations.clone());
-        }
+        self.update_images(topo);
         let shifts = &self.images.0;
         self.fill.fill(topo, cell, self.max_cells, weights, |c, _| {
             weight(c, shifts)
         })
+    }
+
+    /// The fills reused so far.
+    #[cfg(test)]
+    pub(crate) fn reused(&self) -> usize {
+        self.reused
+    }
+
+    /// The image shifts of `topo`'s translations (the memos are dropped when they change).
+    fn update_images(&mut self, topo: &MeshTopology) {
+        if self.images.1 != topo.translations {
+            self.images = (image_shifts(&topo.translations), topo.translations.clone());
+            self.memos.clear();
+        }
+    }
+
+    /// Starts a mapping of all particles: the fills of the last one are kept for
+    /// [`fill_again`](Self::fill_again).
+    pub(crate) fn begin(&mut self) {
+        self.memos.begin();
+    }
+
+    /// [`fill`](Self::fill) for the particle of key `key` (see [`super::Particle::key`]),
+    /// centre `p`, scale `scale`, with the same result bit for bit, made cheaper by
+    /// remembering each particle's fill of the last mapping: a particle that moves little
+    /// between two mappings is weighed on the cells it had, without trying the cells around
+    /// them again. `reach(c, shifts)` is how far the centre may move along any axis with cell
+    /// `c` sure to keep weighing something (or nothing), conservatively; negative for no
+    /// reuse.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn fill_again(
+        &mut self,
+        topo: &MeshTopology,
+        key: u64,
+        cell: usize,
+        (p, scale): ([f64; 3], f64),
+        weights: &mut Vec<(usize, f64)>,
+        mut weight: impl FnMut(usize, &[[f64; 3]]) -> Option<f64>,
+        mut reach: impl FnMut(usize, &[[f64; 3]]) -> f64,
+    ) -> bool {
+        self.update_images(topo);
+        if self.memos.n_cells != topo.n_cells() {
+            self.memos.clear();
+            self.memos.n_cells = topo.n_cells();
+        }
+        let mut memo = self.memos.find(key);
+        let capped = self.fill_memo(
+            topo,
+            key,
+            cell,
+            (p, scale),
+            &mut memo,
+            weights,
+            &mut weight,
+            &mut reach,
+        );
+        self.memos.now.0.push(memo);
+        capped
+    }
+
+    /// [`fill_again`](Self::fill_again) with the particle's memo (updated).
+    #[allow(clippy::too_many_arguments)]
+    fn fill_memo(
+        &mut self,
+        topo: &MeshTopology,
+        key: u64,
+        cell: usize,
+        (p, scale): ([f64; 3], f64),
+        memo: &mut Memo,
+        weights: &mut Vec<(usize, f64)>,
+        weight: &mut impl FnMut(usize, &[[f64; 3]]) -> Option<f64>,
+        reach: &mut impl FnMut(usize, &[[f64; 3]]) -> f64,
+    ) -> bool {
+        let shifts = &self.images.0;
+        let (last, now) = (&self.memos.last.1, &mut self.memos.now.1);
+        let start = now.len();
+        if memo.cell == cell
+            && memo.scale.to_bits() == scale.to_bits()
+            && (0..3).all(|i| (p[i] - memo.p[i]).abs() < memo.reach)
+        {
+            let mut total = 0.0;
+            for &c in &last[memo.start..memo.start + memo.len] {
+                match weight(c, shifts) {
+                    Some(w) => {
+                        weights.push((c, w));
+                        now.push(c);
+                        total += w;
+                    }
+                    // not expected within the reach; the fill decides
+                    None => break,
+                }
+            }
+            if weights.len() == memo.len {
+                memo.start = start;
+                normalise(weights, cell, total);
+                #[cfg(test)]
+                {
+                    self.reused += 1;
+                }
+                return false;
+            }
+            weights.clear();
+            now.truncate(start);
+        }
+        let seed = [(cell, [0.0; 3])];
+        let (capped, total) = self
+            .fill
+            .collect(topo, &seed, self.max_cells, weights, |c, _| {
+                weight(c, shifts)
+            });
+        *memo = Memo::NONE;
+        if !capped {
+            let reach = self
+                .fill
+                .visited()
+                .map(|c| reach(c, shifts))
+                .fold(f64::INFINITY, f64::min);
+            if reach > 0.0 {
+                now.extend(weights.iter().map(|&(c, _)| c));
+                *memo = Memo {
+                    key,
+                    cell,
+                    scale,
+                    p,
+                    reach,
+                    start,
+                    len: weights.len(),
+                };
+            }
+        }
+        normalise(weights, cell, total);
+        capped
     }
 }

@@ -33,6 +33,40 @@ impl KernelShape {
         }
     }
 
+    /// The half-width of the support, in widths: the kernel is positive for |t| below it and
+    /// 0 beyond.
+    fn support(self) -> f64 {
+        match self {
+            KernelShape::Tent | KernelShape::SmoothStep => 1.0,
+            KernelShape::Quadratic => 1.5,
+        }
+    }
+
+    /// How far the particle's centre may move along any axis with cell `c` sure to keep
+    /// weighing something, or nothing (the flood fill's memo, [`ImageFill`]): every periodic
+    /// image keeps each coordinate's offset |t| on its side of the support's end, so the
+    /// distance to that end in the axis that decides the image, less 1e-9 widths for the
+    /// rounding of t (negative: no reuse).
+    fn reach(self, at: &Around<'_>, c: usize) -> f64 {
+        let (x, p, w, h) = (at.topo.centres[c], at.p, at.scale, self.support());
+        let mut reach = f64::INFINITY;
+        for s in at.shifts {
+            let t = [0, 1, 2].map(|i| ((x[i] + s[i] - p[i]) / w).abs());
+            let image = if t.iter().all(|&t| t < h) {
+                // inside: until the nearest end
+                t.iter().map(|&t| h - t).fold(f64::INFINITY, f64::min)
+            } else {
+                // outside: until the farthest coordinate beyond the end comes back
+                t.iter()
+                    .filter(|&&t| t >= h)
+                    .map(|&t| t - h)
+                    .fold(0.0, f64::max)
+            };
+            reach = reach.min(image);
+        }
+        (reach - 1e-9) * w
+    }
+
     /// The kernel at `t` (in widths): integral 1, and its integer translates sum to 1 (a
     /// partition of unity).
     pub fn at(self, t: f64) -> f64 {
@@ -111,6 +145,10 @@ impl VoidFractionModel for Kernel {
         "kernel"
     }
 
+    fn start_mapping(&mut self) {
+        self.fill.begin();
+    }
+
     fn spread(&self) -> Option<Spread<'_>> {
         Some(Spread::Cells {
             rule: &self.shape,
@@ -128,9 +166,15 @@ impl VoidFractionModel for Kernel {
     ) -> bool {
         let shape = self.shape;
         let at = Around::serial(topo, particle, &shape, cell);
-        self.fill.fill(topo, cell, weights, |c, shifts| {
-            shape.weight(&Around { shifts, ..at }, c, topo.centres[c])
-        })
+        self.fill.fill_again(
+            topo,
+            particle.key,
+            cell,
+            (at.p, at.scale),
+            weights,
+            |c, shifts| shape.weight(&Around { shifts, ..at }, c, topo.centres[c]),
+            |c, shifts| shape.reach(&Around { shifts, ..at }, c),
+        )
     }
 }
 
@@ -164,8 +208,9 @@ impl CellWeight for KernelShape {
 
 #[cfg(test)]
 mod tests {
+    use super::super::flood_fill::image_shifts;
     use super::super::test_mesh::{unit_cells, BoxMesh, Rng};
-    use super::super::{Mapping, VoidFractionModel};
+    use super::super::{Around, CellWeight, Mapping, Particle, VoidFractionModel};
     use super::{Kernel, KernelShape};
 
     const SHAPES: [KernelShape; 3] = [
@@ -323,6 +368,85 @@ mod tests {
                 assert!(kinked > 1e-4, "the tent's kinks: {kinked}");
             } else {
                 assert!(kinked < 3e-7, "{shape:?}: second difference {kinked}");
+            }
+        }
+    }
+
+    /// The memo of the fills ([`super::super::flood_fill::ImageFill::fill_again`]) changes
+    /// nothing: 40 particles random-walking (steps of 0.003 to 0.3 cells, so that some stay
+    /// within their reach and some leave it or their cell), their list shuffled and shortened
+    /// now and then and their keys all alike now and then, on a graded mesh with walls and on a mesh periodic in x and y, mapped by
+    /// one model through 300 mappings, give the weights and solid volumes of a fresh model
+    /// (no memo) bit for bit; and most fills were reused (the memo works).
+    #[test]
+    fn remembered_fills_change_nothing() {
+        let graded = BoxMesh::graded([7, 6, 5], [0.0; 3], [7.0, 6.0, 5.0], [1.0, 2.0, 0.5]);
+        let periodic = BoxMesh::uniform([6, 5, 4], [0.0; 3], [6.0, 5.0, 4.0]);
+        let cases = [
+            (&graded, graded.topology()),
+            (
+                &periodic,
+                periodic
+                    .topology()
+                    .with_periodic(&periodic.periodic_faces(&[0, 1])),
+            ),
+        ];
+        let mut rng = Rng::new(5);
+        for (mesh, topo) in &cases {
+            let hi = mesh.hi();
+            for shape in SHAPES {
+                let mut model = Kernel::new(shape, 1000);
+                let (mut out, mut fresh) = (Mapping::new(), Mapping::new());
+                let mut x: Vec<[f64; 3]> = (0..40)
+                    .map(|_| [0, 1, 2].map(|i| rng.uniform(0.0, hi[i])))
+                    .collect();
+                let radii: Vec<f64> = (0..40)
+                    .map(|k| if k % 7 == 0 { 0.9 } else { 0.2 })
+                    .collect();
+                for step in 0..300 {
+                    let size = [0.003, 0.03, 0.3][step % 3];
+                    for p in x.iter_mut() {
+                        for i in 0..3 {
+                            p[i] = (p[i] + rng.uniform(-size, size)).clamp(1e-6, hi[i] - 1e-6);
+                        }
+                    }
+                    if step % 50 == 49 {
+                        x.swap(0, 17);
+                        x.swap(3, 30);
+                    }
+                    let n = if step % 70 > 60 { 33 } else { 40 };
+                    // keys: unique, or (now and then) all alike; neither changes the result
+                    let key = |k: usize| if step % 90 > 80 { 0 } else { k as u64 };
+                    let particles: Vec<_> = (0..n)
+                        .map(|k| Particle {
+                            key: key(k),
+                            ..mesh.particle(x[k], radii[k])
+                        })
+                        .collect();
+                    model.map(topo, *mesh, &particles, &mut out);
+                    Kernel::new(shape, 1000).map(topo, *mesh, &particles, &mut fresh);
+                    assert_eq!(out, fresh, "{shape:?} step {step}");
+                    // and the weights are CellWeight::weight's (no memo, no factor cache),
+                    // normalised in the fill's order, bit for bit
+                    let shifts = image_shifts(&topo.translations);
+                    for (p, w) in particles.iter().zip(&out.weights) {
+                        let Some(cell) = p.cell else { continue };
+                        let at = Around {
+                            shifts: &shifts,
+                            ..Around::serial(topo, p, &shape, cell)
+                        };
+                        let raw: Vec<f64> = w
+                            .iter()
+                            .map(|&(c, _)| shape.weight(&at, c, topo.centres[c]).unwrap())
+                            .collect();
+                        let total: f64 = raw.iter().sum();
+                        for (&(_, f), r) in w.iter().zip(&raw) {
+                            assert_eq!(f.to_bits(), (r / total).to_bits(), "{shape:?} step {step}");
+                        }
+                    }
+                }
+                let reused = model.fill.reused();
+                assert!(reused > 300 * 40 / 4, "{shape:?}: {reused} fills reused");
             }
         }
     }

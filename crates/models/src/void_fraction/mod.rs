@@ -268,6 +268,10 @@ pub struct Particle {
     pub radius: f64,
     /// The cell holding the centre, `None` outside the mesh.
     pub cell: Option<usize>,
+    /// A key that stays with the particle from one mapping to the next (the coupling's DEM
+    /// id): a model may remember per key what it found, to find it again faster (the
+    /// kernel); the result never depends on it.
+    pub key: u64,
 }
 
 impl Particle {
@@ -380,6 +384,10 @@ pub trait VoidFractionModel {
         weights: &mut Vec<(usize, f64)>,
     ) -> bool;
 
+    /// Called by [`map`](Self::map) before it weighs the particles: a model that remembers
+    /// what it found for each particle (the kernel) starts a new mapping.
+    fn start_mapping(&mut self) {}
+
     /// How the model spreads a particle over cells, for the mapping of a parallel run
     /// ([`SpreadMapper`]); `None` for a model that a parallel run cannot map exactly across
     /// subdomains yet (and for `centre`, which needs no spreading).
@@ -398,6 +406,7 @@ pub trait VoidFractionModel {
     ) {
         out.reset(topo.n_cells(), particles.len());
         out.set_neighbours(topo);
+        self.start_mapping();
         for (particle, weights) in particles.iter().zip(out.weights.iter_mut()) {
             let Some(cell) = particle.cell else {
                 out.skipped += 1;
@@ -692,6 +701,7 @@ mod tests {
                     position: at_plane,
                     radius: r,
                     cell,
+                    key: 0,
                 };
                 let shift = 5;
                 let middle = mesh.particle([x + shift as f64 * h, y, z], r);

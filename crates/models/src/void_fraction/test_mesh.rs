@@ -154,6 +154,7 @@ impl BoxMesh {
             position,
             radius,
             cell: self.find_cell(position, None),
+            key: 0,
         }
     }
 
