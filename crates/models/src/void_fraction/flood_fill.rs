@@ -229,8 +229,10 @@ impl Memos {
 
     /// Drops every memo.
     fn clear(&mut self) {
-        self.begin();
-        self.begin();
+        *self = Memos {
+            n_cells: self.n_cells,
+            ..Memos::default()
+        };
     }
 
     /// The last mapping's memo of `key` ([`Memo::NONE`] if none), looked for first at the
@@ -238,7 +240,8 @@ impl Memos {
     fn find(&mut self, key: u64) -> Memo {
         let (place, last) = (self.now.0.len(), &self.last.0);
         let found = match last.get(place) {
-            Some(m) if m.key == key && m.cell != usize::MAX => Some(place),
+            // a key keeps its place while the list keeps its order (an unusable memo too)
+            Some(m) if m.key == key => Some(place),
             _ => self
                 .places
                 .get_or_insert_with(|| last.iter().enumerate().map(|(i, m)| (m.key, i)).collect())
@@ -391,7 +394,7 @@ impl ImageFill {
             .collect(topo, &seed, self.max_cells, weights, |c, _| {
                 weight(c, shifts)
             });
-        *memo = Memo::NONE;
+        *memo = Memo { key, ..Memo::NONE };
         if !capped {
             let reach = self
                 .fill
