@@ -33,7 +33,7 @@ impl<'a> Around<'a> {
             shifts: &[],
             p: particle.position,
             r: particle.radius,
-            scale: rule.scale(particle.radius, topo.volumes[cell]),
+            scale: rule.scale(particle.radius, topo.sizes[cell]),
         }
     }
 }
@@ -42,8 +42,9 @@ impl<'a> Around<'a> {
 /// kernel, overlap): used by its serial flood fill and by the mapping across subdomains
 /// ([`SpreadMapper`]) alike.
 pub trait CellWeight: std::fmt::Debug {
-    /// The particle's scale from its radius and the volume of the cell of its centre.
-    fn scale(&self, radius: f64, centre_volume: f64) -> f64;
+    /// The particle's scale from its radius and the size V^(1/3) of the cell of its centre
+    /// ([`MeshTopology::sizes`]).
+    fn scale(&self, radius: f64, centre_size: f64) -> f64;
 
     /// The raw weight of cell `c` for the particle `at`, `None` outside the model's reach:
     /// `x` is c's centre or its image next to the particle as the fill reached it.

@@ -213,7 +213,7 @@ struct Memos {
     /// The last mapping's.
     last: (Vec<Memo>, Vec<usize>),
     /// The place in `last` of each key, built when a key is not at its place.
-    places: Option<HashMap<u64, usize>>,
+    places: Places,
     /// The mesh's cell count.
     n_cells: usize,
 }
@@ -224,7 +224,7 @@ impl Memos {
         std::mem::swap(&mut self.now, &mut self.last);
         self.now.0.clear();
         self.now.1.clear();
-        self.places = None;
+        self.places.built = false;
     }
 
     /// Drops every memo.
@@ -242,13 +242,50 @@ impl Memos {
         let found = match last.get(place) {
             // a key keeps its place while the list keeps its order (an unusable memo too)
             Some(m) if m.key == key => Some(place),
-            _ => self
-                .places
-                .get_or_insert_with(|| last.iter().enumerate().map(|(i, m)| (m.key, i)).collect())
-                .get(&key)
-                .copied(),
+            _ => self.places.find(last, key),
         };
         found.map_or(Memo::NONE, |i| last[i])
+    }
+}
+
+/// The place of each key in a list of memos, built at the first key not at its place in a
+/// mapping (LIGGGHTS sorts its atoms at every `run`, so in most mappings of a moving bed):
+/// a table indexed by the key when the keys are small (DEM ids are 1 ... N), a hash map
+/// otherwise. Of equal keys the last place counts.
+#[derive(Debug, Clone, Default)]
+struct Places {
+    /// Whether `table` or `map` holds the places of the current list.
+    built: bool,
+    /// place + 1 by key (0: none), when the keys are small.
+    table: Vec<usize>,
+    /// The places by key, when they are not.
+    map: HashMap<u64, usize>,
+}
+
+impl Places {
+    /// The place of `key` in `list` (built from it unless built since the last reset).
+    fn find(&mut self, list: &[Memo], key: u64) -> Option<usize> {
+        if !self.built {
+            self.table.clear();
+            self.map.clear();
+            let largest = list.iter().map(|m| m.key).max().unwrap_or(0);
+            if largest <= 4 * list.len() as u64 + 64 {
+                self.table.resize(largest as usize + 1, 0);
+                for (i, m) in list.iter().enumerate() {
+                    self.table[m.key as usize] = i + 1;
+                }
+            } else {
+                self.map
+                    .extend(list.iter().enumerate().map(|(i, m)| (m.key, i)));
+            }
+            self.built = true;
+        }
+        if self.table.is_empty() {
+            self.map.get(&key).copied()
+        } else {
+            let place = usize::try_from(key).map_or(0, |k| self.table.get(k).map_or(0, |&p| p));
+            place.checked_sub(1)
+        }
     }
 }
 

@@ -48,48 +48,92 @@ impl KernelShape {
     /// distance to that end in the axis that decides the image, less 1e-9 widths for the
     /// rounding of t (negative: no reuse).
     fn reach(self, at: &Around<'_>, c: usize) -> f64 {
-        let (x, p, w, h) = (at.topo.centres[c], at.p, at.scale, self.support());
+        // in lengths, not widths (no division per cell): the offsets d = |x - p| against the
+        // support's end H = h w
+        let (x, p, w) = (at.topo.centres[c], at.p, at.scale);
+        let end = self.support() * w;
         let mut reach = f64::INFINITY;
         for s in at.shifts {
-            let t = [0, 1, 2].map(|i| ((x[i] + s[i] - p[i]) / w).abs());
-            let image = if t.iter().all(|&t| t < h) {
+            let d = [0, 1, 2].map(|i| (x[i] + s[i] - p[i]).abs());
+            let image = if d.iter().all(|&d| d < end) {
                 // inside: until the nearest end
-                t.iter().map(|&t| h - t).fold(f64::INFINITY, f64::min)
+                d.iter().map(|&d| end - d).fold(f64::INFINITY, f64::min)
             } else {
                 // outside: until the farthest coordinate beyond the end comes back
-                t.iter()
-                    .filter(|&&t| t >= h)
-                    .map(|&t| t - h)
+                d.iter()
+                    .filter(|&&d| d >= end)
+                    .map(|&d| d - end)
                     .fold(0.0, f64::max)
             };
             reach = reach.min(image);
         }
-        (reach - 1e-9) * w
+        reach - 1e-9 * w
     }
 
     /// The kernel at `t` (in widths): integral 1, and its integer translates sum to 1 (a
     /// partition of unity).
     pub fn at(self, t: f64) -> f64 {
-        let t = t.abs();
         match self {
-            KernelShape::Tent => (1.0 - t).max(0.0),
-            KernelShape::SmoothStep => {
-                if t < 1.0 {
-                    1.0 - t * t * (3.0 - 2.0 * t)
-                } else {
-                    0.0
-                }
-            }
-            KernelShape::Quadratic => {
-                if t <= 0.5 {
-                    0.75 - t * t
-                } else if t < 1.5 {
-                    0.5 * (1.5 - t) * (1.5 - t)
-                } else {
-                    0.0
-                }
-            }
+            KernelShape::Tent => tent(t),
+            KernelShape::SmoothStep => smooth_step(t),
+            KernelShape::Quadratic => quadratic(t),
         }
+    }
+
+    /// The raw weight of cell `c` with the 1-D shape `k`: V_c times the sum over the periodic
+    /// images of the product of the three factors.
+    fn weigh(at: &Around<'_>, c: usize, k: impl Fn(f64) -> f64) -> Option<f64> {
+        // every image, measured from the unshifted centre (the fill's image is one of them)
+        let (x, p, w) = (at.topo.centres[c], at.p, at.scale);
+        let mut sum = 0.0;
+        for s in at.shifts {
+            // the product of the three factors in axis order, ended at the first zero: most
+            // cells the fill tries lie outside the support (a 5^3 block around the 27 cells
+            // of the quadratic), and 0 times the rest is 0 (the weights are those of the full
+            // product bit for bit)
+            let mut product = 1.0;
+            for i in 0..3 {
+                product *= k((x[i] + s[i] - p[i]) / w);
+                if product == 0.0 {
+                    break;
+                }
+            }
+            sum += product;
+        }
+        (sum > 0.0).then_some(at.topo.volumes[c] * sum)
+    }
+}
+
+// The shapes, each without a branch on t (both pieces computed, one selected): a grain's
+// factors fall on either piece at random, and a mispredicted branch per factor cost more
+// than the piece not taken.
+
+/// max(1 - |t|, 0).
+fn tent(t: f64) -> f64 {
+    (1.0 - t.abs()).max(0.0)
+}
+
+/// 1 - (3 t^2 - 2 |t|^3) for |t| < 1, else 0.
+fn smooth_step(t: f64) -> f64 {
+    let t = t.abs();
+    let inside = 1.0 - t * t * (3.0 - 2.0 * t);
+    if t < 1.0 {
+        inside
+    } else {
+        0.0
+    }
+}
+
+/// 3/4 - t^2 for |t| <= 1/2, (3/2 - |t|)^2 / 2 below 3/2, else 0 (NaN: 0, as the ends).
+fn quadratic(t: f64) -> f64 {
+    let t = t.abs();
+    let inner = 0.75 - t * t;
+    let u = (1.5 - t).max(0.0);
+    let outer = 0.5 * u * u;
+    if t <= 0.5 {
+        inner
+    } else {
+        outer
     }
 }
 
@@ -180,29 +224,17 @@ impl VoidFractionModel for Kernel {
 
 impl CellWeight for KernelShape {
     /// The width w: the larger of the cell size V^(1/3) and the radius.
-    fn scale(&self, radius: f64, centre_volume: f64) -> f64 {
-        centre_volume.cbrt().max(radius)
+    fn scale(&self, radius: f64, centre_size: f64) -> f64 {
+        centre_size.max(radius)
     }
 
     fn weight(&self, at: &Around<'_>, c: usize, _x: [f64; 3]) -> Option<f64> {
-        // every image, measured from the unshifted centre (the fill's image is one of them)
-        let (x, p, w) = (at.topo.centres[c], at.p, at.scale);
-        let mut k = 0.0;
-        for s in at.shifts {
-            // the product of the three factors in axis order, ended at the first zero: most
-            // cells the fill tries lie outside the support (a 5^3 block around the 27 cells
-            // of the quadratic), and 0 times the rest is 0 (the weights are those of the full
-            // product bit for bit)
-            let mut product = 1.0;
-            for i in 0..3 {
-                product *= self.at((x[i] + s[i] - p[i]) / w);
-                if product == 0.0 {
-                    break;
-                }
-            }
-            k += product;
+        // the shape chosen once per cell, not once per factor
+        match self {
+            KernelShape::Tent => Self::weigh(at, c, tent),
+            KernelShape::SmoothStep => Self::weigh(at, c, smooth_step),
+            KernelShape::Quadratic => Self::weigh(at, c, quadratic),
         }
-        (k > 0.0).then_some(at.topo.volumes[c] * k)
     }
 }
 
@@ -375,7 +407,7 @@ mod tests {
     /// The memo of the fills ([`super::super::flood_fill::ImageFill::fill_again`]) changes
     /// nothing: 40 particles random-walking (steps of 0.003 to 0.3 cells, so that some stay
     /// within their reach and some leave it or their cell), their list shuffled and shortened
-    /// now and then and their keys all alike now and then, on a graded mesh with walls and on a mesh periodic in x and y, mapped by
+    /// now and then and their keys large or all alike now and then, on a graded mesh with walls and on a mesh periodic in x and y, mapped by
     /// one model through 300 mappings, give the weights and solid volumes of a fresh model
     /// (no memo) bit for bit; and most fills were reused (the memo works).
     #[test]
@@ -415,8 +447,13 @@ mod tests {
                         x.swap(3, 30);
                     }
                     let n = if step % 70 > 60 { 33 } else { 40 };
-                    // keys: unique, or (now and then) all alike; neither changes the result
-                    let key = |k: usize| if step % 90 > 80 { 0 } else { k as u64 };
+                    // keys: small and unique (DEM ids: the memo's table), or (now and then)
+                    // large (its hash map) or all alike; none changes the result
+                    let key = |k: usize| match step % 90 {
+                        81.. => 0,
+                        71..=80 => (k as u64) << 40,
+                        _ => k as u64,
+                    };
                     let particles: Vec<_> = (0..n)
                         .map(|k| Particle {
                             key: key(k),

@@ -57,6 +57,9 @@ pub struct MeshTopology {
     pub centres: Vec<[f64; 3]>,
     /// Cell volumes.
     pub volumes: Vec<f64>,
+    /// Cell sizes V^(1/3), from `volumes` (the kernel's width, taken once per particle and
+    /// mapping: a cube root each time cost 1 % of a dense coupled run).
+    pub sizes: Vec<f64>,
     /// CSR offsets: the face neighbours of cell `c` are `adjacency[offsets[c]..offsets[c + 1]]`.
     pub offsets: Vec<usize>,
     /// CSR cell-cell adjacency (across internal faces), ascending per cell.
@@ -139,6 +142,7 @@ impl MeshTopology {
         }
         MeshTopology {
             centres,
+            sizes: volumes.iter().map(|v| v.cbrt()).collect(),
             volumes,
             offsets,
             adjacency,

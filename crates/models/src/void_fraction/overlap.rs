@@ -98,7 +98,7 @@ struct Boxes;
 
 impl CellWeight for Boxes {
     /// The radius.
-    fn scale(&self, radius: f64, _centre_volume: f64) -> f64 {
+    fn scale(&self, radius: f64, _centre_size: f64) -> f64 {
         radius
     }
 

@@ -84,7 +84,7 @@ struct Sphere {
 
 impl CellWeight for Sphere {
     /// The square of the reach a r.
-    fn scale(&self, radius: f64, _centre_volume: f64) -> f64 {
+    fn scale(&self, radius: f64, _centre_size: f64) -> f64 {
         (self.a * radius).powi(2)
     }
 

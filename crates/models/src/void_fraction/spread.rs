@@ -4,7 +4,7 @@
 //!
 //! Every rank holds every particle (the all-to-all exchange), so every rank maps every
 //! particle onto its own cells only, and the few numbers that tie a particle's cells
-//! together are agreed over the ranks (first of all the particle's position, the volume of
+//! together are agreed over the ranks (first of all the particle's position, the size of
 //! its cell and the rank holding it, from that rank):
 //!
 //! - **divided**: each rank locates every sample point in its subdomain (from the
@@ -126,11 +126,11 @@ impl SpreadMapper {
         out.reset(topo.n_cells(), particles.len());
         out.set_neighbours(topo);
         out.skipped = found.iter().filter(|f| !**f).count();
-        let (positions, centre_volumes, owners) = agreed(topo, ranks, particles)?;
+        let (positions, centre_sizes, owners) = agreed(topo, ranks, particles)?;
         let at = Placed {
             particles,
             positions: &positions,
-            centre_volumes: &centre_volumes,
+            centre_sizes: &centre_sizes,
             owners: &owners,
             found,
         };
@@ -261,7 +261,7 @@ impl SpreadMapper {
                 shifts,
                 p: at.positions[i],
                 r,
-                scale: rule.scale(r, at.centre_volumes[i]),
+                scale: rule.scale(r, at.centre_sizes[i]),
             };
             let weight = |c: usize, x: [f64; 3]| rule.weight(&around, c, x);
             seeds.clear();
@@ -310,12 +310,12 @@ impl SpreadMapper {
     }
 }
 
-/// The particles with their agreed positions and centre-cell volumes, and whether some
+/// The particles with their agreed positions and centre-cell sizes, and whether some
 /// rank holds them.
 struct Placed<'a> {
     particles: &'a [Particle],
     positions: &'a [[f64; 3]],
-    centre_volumes: &'a [f64],
+    centre_sizes: &'a [f64],
     /// The rank holding the particle's centre, and its cell there.
     owners: &'a [(usize, usize)],
     found: &'a [bool],
@@ -323,7 +323,7 @@ struct Placed<'a> {
 
 /// Per particle, as the rank holding its centre has them: the position (at its periodic
 /// image inside the mesh if it was beyond a cyclic patch; without cyclic patches every
-/// rank's own), the volume of its cell (the kernel's width), that rank and the cell's index
+/// rank's own), the size V^(1/3) of its cell (the kernel's width), that rank and the cell's index
 /// there. Collective.
 #[allow(clippy::type_complexity)]
 fn agreed(
@@ -337,7 +337,7 @@ fn agreed(
         .flat_map(|p| match p.cell {
             Some(c) => {
                 let x = p.position;
-                [x[0], x[1], x[2], topo.volumes[c], me, c as f64]
+                [x[0], x[1], x[2], topo.sizes[c], me, c as f64]
             }
             None => [0.0; 6],
         })
