@@ -9,7 +9,8 @@
 //! over ~65 cells, so its cell-to-cell fluctuation should be several times smaller than that
 //! of a mapping that keeps each grain within its own one to eight cells: the test asks for at
 //! most half the standard deviation along the line of either of the other two (measured here:
-//! 0.017 against 0.066 and 0.062). Every value must lie in [alphaMin, 1] = [0.3, 1].
+//! 0.017 against 0.049 and 0.059 with the clip that passes the solid on; 0.066 and 0.062
+//! when it dropped it). Every value must lie in [alphaMin, 1] = [0.3, 1].
 
 mod common;
 

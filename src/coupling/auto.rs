@@ -136,12 +136,12 @@ pub fn choose(scene: &Scene, props: &mut CouplingProperties, three_d: bool) -> V
         {
             (
                 "undisturbed",
-                format!("Re_p {re_max:.3} < {RE_UNDISTURBED}, SR {sr:.2} >= {SR_UNDISTURBED}, {} grains: the grain's own disturbance matters (settling1: +27.6 % with cellAverage, +2.2 % undisturbed)", scene.dem.count),
+                format!("Re_p {re_max:.3} < {RE_UNDISTURBED}, SR {sr:.2} >= {SR_UNDISTURBED}, {}: the grain's own disturbance matters (settling1: +27.6 % with cellAverage, +2.2 % undisturbed)", scene.dem.count_text()),
             )
         } else {
             (
                 "cellAverage",
-                format!("Re_p {re_max:.3}, SR {sr:.2}, {} grains: the self-disturbance is small (settling3, Re 161: +0.89 %) or the correction too costly (3000 grains: 1.14x the run)", scene.dem.count),
+                format!("Re_p {re_max:.3}, SR {sr:.2}, {}: the self-disturbance is small (settling3, Re 161: +0.89 %) or the correction too costly (3000 grains: 1.14x the run)", scene.dem.count_text()),
             )
         };
         props.fluid_velocity = fluid_velocity::new_model(name).expect("a model of MODEL_NAMES");

@@ -100,6 +100,9 @@ pub struct DemScene {
     /// `nparticles N` of insertions, the atoms of data files; a `create_atoms` on a lattice
     /// region counts as [`MANY`]).
     pub count: usize,
+    /// Some grains were not counted but taken as [`MANY`] (a lattice `create_atoms`, an
+    /// insertion without `nparticles`).
+    pub uncounted: bool,
     /// The grains start as a packing: `read_data` or `create_atoms` on a lattice region.
     pub packed: bool,
     /// The grains move: the script integrates them (`fix ... nve...`).
@@ -108,6 +111,18 @@ pub struct DemScene {
 
 /// The count given to a lattice `create_atoms` (its number is LIGGGHTS' to compute).
 pub const MANY: usize = 1000;
+
+impl DemScene {
+    /// The grain count as the messages give it: `N grains`, or, when some were not counted,
+    /// how they were taken.
+    pub fn count_text(&self) -> String {
+        if self.uncounted {
+            format!("{} grains (some not counted: a lattice `create_atoms` or an insertion without `nparticles` is taken as {MANY})", self.count)
+        } else {
+            format!("{} grains", self.count)
+        }
+    }
+}
 
 /// The grain types and materials of the script at `path`, named `shown` in the messages
 /// (read_data files relative to `data_dir`).
@@ -156,6 +171,7 @@ pub fn scene_of(commands: &[Command], shown: &str, data_dir: &Path) -> Result<De
                     scene.count = scene.count.saturating_add(1);
                 } else {
                     scene.packed = true;
+                    scene.uncounted = true;
                     scene.count = scene.count.saturating_add(MANY);
                 }
             }
@@ -186,8 +202,9 @@ pub fn scene_of(commands: &[Command], shown: &str, data_dir: &Path) -> Result<De
                 "couple/cfd/force/implicit" => scene.implicit_drag = true,
                 style if style.starts_with("nve") => scene.moving = true,
                 style if style.starts_with("insert/") => {
-                    let n = c.number_after("nparticles").map_or(MANY, |n| n as usize);
-                    scene.count = scene.count.saturating_add(n);
+                    let n = c.number_after("nparticles").map(|n| n as usize);
+                    scene.uncounted |= n.is_none();
+                    scene.count = scene.count.saturating_add(n.unwrap_or(MANY));
                     if c.after("vel") != Some("constant") {
                         continue;
                     }
