@@ -23,7 +23,11 @@ use common::*;
 /// stdout + stderr).
 fn script(dir: &Path, name: &str, args: &[&str]) -> (bool, String) {
     let bin = solver().parent().unwrap().to_path_buf();
-    let path = format!("{}:{}", bin.display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let out = Command::new(dir.join(name))
         .args(args)
         .current_dir(dir)
