@@ -234,3 +234,63 @@ fn gradp_force_is_rho_grad_kinematic_p() {
     );
     assert!((b - one).abs() < 0.02 * one, "B: {b} N, Archimedes {one} N");
 }
+
+/// A cfdemSolverPiso case restarted from a write time (`startFrom latestTime`) continues as
+/// the uninterrupted run, bit for bit: the kinematic p, U, phi and the coupling fields of the
+/// last write time byte for byte, and every row of the particle track after the restart
+/// equal. The restart must bring back what the coupled VOF restart brings back (the DEM state
+/// from `liggghts.restart`, the old-time fields and the time-step history), here without an
+/// alpha field and with p read and written in m2/s2: a restart that read p as p_rgh (Pa) or
+/// dropped the old-time U would differ from the first step on.
+#[test]
+fn kinematic_restart_is_the_uninterrupted_run() {
+    let _serial = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let full = prepare(&tmp.path().join("full"), Form::B, "0.03", "uniform 0");
+    let (log, names, track) = solve(&full);
+    assert!(full.join("0.02/liggghts.restart").is_file(), "{log}");
+    copy_dir(&tmp.path().join("full"), &tmp.path().join("restarted"));
+    let restarted = tmp.path().join("restarted/CFD");
+    std::fs::remove_dir_all(restarted.join("0.03")).unwrap();
+    std::fs::remove_dir_all(restarted.join("postProcessing")).unwrap();
+    set_entry(
+        &restarted.join("system/controlDict"),
+        "startFrom",
+        "latestTime",
+    );
+    let out = run_in(&restarted, &solver(), &[]);
+    let log = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        out.status.success(),
+        "{log}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(log.contains("-> `read_restart "), "{log}");
+    let tracks: Vec<_> = std::fs::read_dir(restarted.join("postProcessing/particles"))
+        .unwrap()
+        .map(|e| e.unwrap().path().join("particleTrack.dat"))
+        .filter(|p| p.is_file())
+        .collect();
+    assert_eq!(tracks.len(), 1, "one track after the restart: {tracks:?}");
+    let (names_again, track_again) = table(&tracks[0]);
+    assert_eq!(names, names_again);
+    let t = names.iter().position(|n| n == "time").unwrap();
+    assert!(
+        track_again.len() >= 40,
+        "{} rows after the restart",
+        track_again.len()
+    );
+    for row in &track_again {
+        let same = track
+            .iter()
+            .find(|r| (r[t] - row[t]).abs() < 1e-9)
+            .unwrap_or_else(|| panic!("no row at t = {} in the uninterrupted run", row[t]));
+        assert_eq!(same, row, "the particle at t = {}", row[t]);
+    }
+    for f in ["p", "U", "phi", "voidfraction", "Ksl", "Us"] {
+        let a = std::fs::read(full.join("0.03").join(f)).unwrap();
+        let b = std::fs::read(restarted.join("0.03").join(f))
+            .unwrap_or_else(|e| panic!("0.03/{f} after the restart: {e}"));
+        assert!(a == b, "0.03/{f} differs from the uninterrupted run");
+    }
+}
