@@ -16,7 +16,7 @@
 //! | | otherwise | `cellAverage` | settling3 (Re 161) +0.89 %; with 3000 grains undisturbed costs 2.35x the coupling, 1.14x the run (pouring1) |
 
 use super::fluid_velocity;
-use super::preflight::{terminal, Scene};
+use super::preflight::{terminal, DemScene, Scene, MANY};
 use super::properties::{CouplingProperties, MomCouple};
 use super::void_fraction::{self, VoidFractionProps};
 
@@ -136,16 +136,26 @@ pub fn choose(scene: &Scene, props: &mut CouplingProperties, three_d: bool) -> V
         {
             (
                 "undisturbed",
-                format!("Re_p {re_max:.3} < {RE_UNDISTURBED}, SR {sr:.2} >= {SR_UNDISTURBED}, {}: the grain's own disturbance matters (settling1: +27.6 % with cellAverage, +2.2 % undisturbed)", scene.dem.count_text()),
+                format!("Re_p {re_max:.3} < {RE_UNDISTURBED}, SR {sr:.2} >= {SR_UNDISTURBED}, {}: the grain's own disturbance matters (settling1: +27.6 % with cellAverage, +2.2 % undisturbed)", grains(&scene.dem)),
             )
         } else {
             (
                 "cellAverage",
-                format!("Re_p {re_max:.3}, SR {sr:.2}, {}: the self-disturbance is small (settling3, Re 161: +0.89 %) or the correction too costly (3000 grains: 1.14x the run)", scene.dem.count_text()),
+                format!("Re_p {re_max:.3}, SR {sr:.2}, {}: the self-disturbance is small (settling3, Re 161: +0.89 %) or the correction too costly (3000 grains: 1.14x the run)", grains(&scene.dem)),
             )
         };
         props.fluid_velocity = fluid_velocity::new_model(name).expect("a model of MODEL_NAMES");
         log.push(format!("auto: fluidVelocityModel {name}: {why}"));
     }
     log
+}
+
+/// The grain count as the messages give it: `N grains`, or, when some were not counted, how
+/// they were taken.
+fn grains(dem: &DemScene) -> String {
+    if dem.uncounted {
+        format!("{} grains (some not counted: a lattice `create_atoms` or an insertion without `nparticles` is taken as {MANY})", dem.count)
+    } else {
+        format!("{} grains", dem.count)
+    }
 }

@@ -112,18 +112,6 @@ pub struct DemScene {
 /// The count given to a lattice `create_atoms` (its number is LIGGGHTS' to compute).
 pub const MANY: usize = 1000;
 
-impl DemScene {
-    /// The grain count as the messages give it: `N grains`, or, when some were not counted,
-    /// how they were taken.
-    pub fn count_text(&self) -> String {
-        if self.uncounted {
-            format!("{} grains (some not counted: a lattice `create_atoms` or an insertion without `nparticles` is taken as {MANY})", self.count)
-        } else {
-            format!("{} grains", self.count)
-        }
-    }
-}
-
 /// The grain types and materials of the script at `path`, named `shown` in the messages
 /// (read_data files relative to `data_dir`).
 pub fn dem_scene(path: &Path, shown: &str, data_dir: &Path) -> Result<DemScene> {
