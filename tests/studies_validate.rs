@@ -40,22 +40,31 @@ fn copy_study(dir: &Path, study: &str, keep: impl Fn(&str) -> bool, map: impl Fn
     std::fs::write(dir.join(study).join("study.csv"), out.join("\n") + "\n").unwrap();
 }
 
+/// The shipped couette results pass every check. The shipped porousSphereSweep passes the
+/// a = 4 check and fails the paper's improvement over a = 1 (23.2 points against 45 +- 10:
+/// the current code's a = 1 baseline at SR 1 is -23.8 %, docs/tradeoffs.md "Porous-sphere
+/// factor a"): the check reports what the data say.
 #[test]
-fn shipped_couette_and_porous_sphere_results_pass() {
+fn shipped_couette_and_porous_sphere_results() {
     let tmp = tempfile::tempdir().unwrap();
     for s in ["couette", "porousSphereSweep"] {
         copy_study(tmp.path(), s, |_| true, str::to_string);
     }
-    let (code, out) = validate(tmp.path(), &["couette", "porousSphereSweep"]);
+    let (code, out) = validate(tmp.path(), &["couette"]);
     assert_eq!(code, 0, "all PASS");
     // 12 variants: particles of each, linearity of the 3 pure fluids, maxDev of the 9
-    // coupled ones; 2 porous-sphere checks.
-    assert_eq!(out.lines().filter(|l| l.starts_with("CHECK ")).count(), 26);
+    // coupled ones
+    assert_eq!(out.lines().filter(|l| l.starts_with("CHECK ")).count(), 24);
     assert!(out
         .lines()
         .all(|l| !l.starts_with("CHECK ") || l.ends_with(" PASS")));
     assert!(line(&out, "couette_SR5_divided_maxDev").contains("tol=0.005"));
     assert!(out.contains("validation PASSED"));
+    let (code, out) = validate(tmp.path(), &["porousSphereSweep"]);
+    assert_eq!(code, 1, "{out}");
+    assert!(line(&out, "porousSphere_SR1_a4_vs_SR4").ends_with(" PASS"));
+    let l = line(&out, "porousSphere_SR1_improvement_a1_to_a4");
+    assert!(l.contains("measured=0.2315") && l.ends_with(" FAIL"), "{l}");
 }
 
 #[test]
@@ -109,7 +118,7 @@ fn missing_data_and_moved_values_fail() {
         |_| true,
         |l| {
             let f: Vec<&str> = l.split(',').collect();
-            // SR 1, a = 1: vt_error +46.5 % -> +12.5 %
+            // SR 1, a = 1: vt_error -23.8 % -> +12.5 %
             if f.len() > 10 && f[6] == "1" && f[9] == "1" && f[10] == "vt_error" {
                 l.rsplit_once(',').unwrap().0.to_string() + ",0.125"
             } else {
