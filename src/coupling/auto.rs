@@ -8,7 +8,7 @@
 //! | family | scene | choice | measured |
 //! | --- | --- | --- | --- |
 //! | voidFractionModel | grains created one by one or inserted, SR >= 3 | `centre` | settling1/3, pouring1/2 validated with centre at SR 4 |
-//! | | ... SR < 3 | `porousSphere`, a = 4 | porousSphereSweep: a = 4 within 0.8 % of SR 4 at SR 1, 1.5 and 2 (centre: +46 % at SR 1) |
+//! | | ... SR < 3 | `porousSphere`, a = 4 | porousSphereSweep: a = 4 within 0.9 % of SR 4 at SR 1, 1.5 and 2 (a = 1: -24 % at SR 1) |
 //! | | grains that start packed (`read_data`, a lattice `create_atoms`), SR >= 3 | `divided` | staticPacking: eps_f std along a line 0.084 (centre 0.224); ergun: -0.01 / -1.18 % of Ergun |
 //! | | ... SR < 3 | `kernel` (quadratic) | denseBedEntry: p_rgh step noise 9.5 Pa (divided 44 136 Pa), 4x cheaper |
 //! | momCoupleModel | any | `implicit` | stabilityDrag: implicit and explicit ran alike in every variant; implicit keeps the fluid stable for any Ksl |
@@ -74,7 +74,7 @@ pub fn choose(scene: &Scene, props: &mut CouplingProperties, three_d: bool) -> V
             (false, false) => (
                 "porousSphere",
                 A_POROUS,
-                format!("SR {sr:.2} < {SR_CENTRE}: the porous sphere with a = {A_POROUS} (porousSphereSweep: within 0.8 % of SR 4 at SR 1-2)"),
+                format!("SR {sr:.2} < {SR_CENTRE}: the porous sphere with a = {A_POROUS} (porousSphereSweep: within 0.9 % of SR 4 at SR 1-2)"),
             ),
             (true, true) => (
                 "divided",

@@ -658,7 +658,7 @@ pub fn assess(
                     ))
                 } else if sr.0 < SR_WARN * (1.0 - 1e-9) && !porous_sphere {
                     Verdict::Warn(format!(
-                        "SR {:.2} < {SR_WARN}: the settling velocity is off by more than 0.5 % (srSweep: +2.6 % at SR 4 in oil, +46 % at SR 1; the porous sphere a = 4 brings SR 1 to 0.5 %)",
+                        "SR {:.2} < {SR_WARN}: the settling velocity is off by more than 0.5 % (srSweep: +2.6 % at SR 4 in oil; porousSphereSweep: -24 % at SR 1 with a = 1, and the porous sphere a = 4 brings SR 1 to 0.7 %)",
                         sr.0
                     ))
                 } else {
