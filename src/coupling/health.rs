@@ -31,11 +31,15 @@ pub struct ParticleHealth {
     pub worst: (f64, f64),
 }
 
-/// The hint for an unstable drag, shared by the messages.
+/// The hint for an unstable drag, shared by the messages; and for the other cause measured
+/// (docs/stability.md, "Falls short": the Couette study's centre model at SR 1, implicit drag).
 const UNSTABLE_FIX: &str = "the coupling is unstable for this particle: run `cfdemSolverVOF \
      check` on the case to see its response time tau_p against deltaT; use `fix ... \
      couple/cfd/force/implicit` in the DEM script (implicit drag in every DEM step) or a \
-     smaller deltaT (with couplingInterval)";
+     smaller deltaT (with couplingInterval); if the drag is implicit already and the grain \
+     fills much of its cell (centre or divided near SR 1), the source d(eps_f)/dt where it \
+     crosses a face drives the fluid: `useDDTvoidfraction off;` in couplingProperties, or a \
+     void fraction model that spreads the grain (porousSphere, kernel)";
 
 impl ParticleHealth {
     /// The checks for a mesh of height `height` along the gravity `g`.
