@@ -16,6 +16,10 @@
 //!   ran at every SR from 2.5 to 0.5 once MULES' limiter converged): SR 1.67 passes, and
 //!   SR 0.5 (fill 4.19) passes with the fill warning.
 //! - With CFD sub-steps the explicit drag is judged on the coupling time, not deltaT.
+//! - The Couette study's centre model at SR 1 (neutrally buoyant grains that fill half a
+//!   cell: the fluid a grain displaces when it crosses a face kicks it back at 5e-3 m/s, ten
+//!   times the wall speed, a failed run) is refused naming useDDTvoidfraction, with the porous
+//!   sphere as the fix; the porous sphere (measured 1.5e-4 m/s) passes.
 
 mod common;
 
@@ -183,6 +187,49 @@ fn check_refused(cfd: &std::path::Path, refusal: &str) -> String {
     assert!(text.contains(refusal), "{text}");
     assert!(text.contains("porousSphere"), "names the fix: {text}");
     text
+}
+
+/// The Couette template at SR 1 (200 x 100 cells of d_p, as couette.toml's variants 000-003),
+/// from the linear profile: the centre model refused by the displaced fluid's kick, the
+/// porous sphere not.
+#[test]
+fn the_couette_centre_model_at_sr_1_is_refused_by_the_displaced_fluid() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (model, refused) in [("centre", true), ("porousSphere", false)] {
+        let dir = tmp.path().join(model);
+        copy_dir(&repo("tutorials/studies/couette"), &dir);
+        let cfd = dir.join("CFD");
+        edit(
+            &dir,
+            "CFD/system/blockMeshDict",
+            "nx          80;",
+            "nx          200;",
+        );
+        edit(
+            &dir,
+            "CFD/system/blockMeshDict",
+            "ny          40;",
+            "ny          100;",
+        );
+        edit(
+            &dir,
+            "CFD/constant/couplingProperties",
+            "voidFractionModel   porousSphere;",
+            &format!("voidFractionModel   {model};"),
+        );
+        run_ok(&cfd, "blockMesh", &[]);
+        run_ok(&cfd, "setExprFields", &[]);
+        if refused {
+            let text = check_refused(&cfd, "REFUSED (displacement)");
+            assert!(text.contains("`useDDTvoidfraction`"), "{text}");
+        } else {
+            let out = run_in(&cfd, &solver(), &["check"]);
+            let text = String::from_utf8_lossy(&out.stdout);
+            println!("{text}");
+            assert_eq!(out.status.code(), Some(0), "{text}");
+            assert!(!text.contains("REFUSED"), "{text}");
+        }
+    }
 }
 
 /// The centre model for moving grains in a closed box (the pouring template): grains of 6 mm

@@ -11,15 +11,20 @@
 //! step from `timestep`, entry speeds from `vel constant` of insertions and `velocity ...
 //! set`.
 
-use std::f64::consts::PI;
-use std::path::Path;
+mod dem_scene;
+mod displacement;
+mod report;
 
-use super::dem_script::{self, Command};
+use std::f64::consts::PI;
+
 use super::forces::{FluidAtParticle, ParticleState};
 use super::properties::{CouplingProperties, FILE};
 use super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle};
 use crate::error::{Error, Result};
 use crate::foam::Case;
+
+use dem_scene::norm;
+pub use dem_scene::{dem_scene, scene_of, DemScene, GrainType, MANY};
 
 /// Explicit drag in the DEM (`couple/cfd/force`): LIGGGHTS applies the CFD step's drag,
 /// K (u - v_p), unchanged for couplingInterval DEM steps, so a grain's slip is updated as
@@ -63,232 +68,17 @@ pub const SR_WARN: f64 = 3.0;
 /// at nLimiterIter before it kept the bounds (src/vof/mules.rs, `limit_lambda`); with the
 /// limiter converged all seven SR from 2.5 to 0.5 ran (docs/stability.md).
 pub const FILL_MEASURED: f64 = 4.19;
-
-/// One grain type of the DEM script.
-#[derive(Debug, Clone, PartialEq)]
-pub struct GrainType {
-    /// Where it is defined (command and file).
-    pub source: String,
-    /// LIGGGHTS atom type.
-    pub atom_type: usize,
-    /// Diameter, m.
-    pub diameter: f64,
-    /// Density, kg/m3.
-    pub density: f64,
-}
-
-/// What the checks need from the DEM script.
-#[derive(Debug, Clone, Default)]
-pub struct DemScene {
-    /// The grain types (distinct diameter, density and atom type).
-    pub grains: Vec<GrainType>,
-    /// Young's modulus per atom type (index 0 = type 1).
-    pub youngs: Vec<f64>,
-    /// Poisson's ratio per atom type.
-    pub poisson: Vec<f64>,
-    /// The DEM step.
-    pub timestep: Option<f64>,
-    /// The largest speed a grain is given when it is created or inserted.
-    pub entry_speed: f64,
-    /// The drag is implicit in every DEM step (`couple/cfd/force/implicit`).
-    pub implicit_drag: bool,
-    /// What could not be read (printed with the report).
-    pub notes: Vec<String>,
-    /// The first grain type with a diameter or density that is not a positive number.
-    pub invalid: Option<String>,
-    /// The number of grains the script creates and inserts (`create_atoms ... single`: 1,
-    /// `nparticles N` of insertions, the atoms of data files; a `create_atoms` on a lattice
-    /// region counts as [`MANY`]).
-    pub count: usize,
-    /// Some grains were not counted but taken as [`MANY`] (a lattice `create_atoms`, an
-    /// insertion without `nparticles`).
-    pub uncounted: bool,
-    /// The grains start as a packing: `read_data` or `create_atoms` on a lattice region.
-    pub packed: bool,
-    /// The grains move: the script integrates them (`fix ... nve...`).
-    pub moving: bool,
-}
-
-/// The count given to a lattice `create_atoms` (its number is LIGGGHTS' to compute).
-pub const MANY: usize = 1000;
-
-/// The grain types and materials of the script at `path`, named `shown` in the messages
-/// (read_data files relative to `data_dir`).
-pub fn dem_scene(path: &Path, shown: &str, data_dir: &Path) -> Result<DemScene> {
-    let commands = dem_script::read(path).map_err(|e| {
-        Error::input(
-            &path.display().to_string(),
-            "liggghtsScript",
-            format!("cannot read the LIGGGHTS script: {e}"),
-            "set `liggghtsScript` in constant/couplingProperties to the DEM input",
-        )
-    })?;
-    scene_of(&commands, shown, data_dir)
-}
-
-/// The scene of [`dem_scene`] from the commands of the script named `shown`.
-pub fn scene_of(commands: &[Command], shown: &str, data_dir: &Path) -> Result<DemScene> {
-    let mut scene = DemScene::default();
-    let name = shown.to_string();
-    for c in commands {
-        let w = |i: usize| c.words.get(i).map(String::as_str).unwrap_or("");
-        match w(0) {
-            "timestep" => scene.timestep = w(1).parse().ok(),
-            "velocity" if w(2) == "set" => {
-                let v: Vec<f64> = (3..6).filter_map(|i| w(i).parse().ok()).collect();
-                scene.entry_speed = scene.entry_speed.max(norm(&v));
-            }
-            "set" => {
-                if let (Some(d), Some(rho)) =
-                    (c.number_after("diameter"), c.number_after("density"))
-                {
-                    let atom_type = if w(1) == "type" {
-                        w(2).parse().unwrap_or(1)
-                    } else {
-                        1
-                    };
-                    push_grain(&mut scene, &name, c, atom_type, d, rho);
-                }
-            }
-            "read_data" => {
-                scene.packed = true;
-                read_data(&mut scene, &data_dir.join(w(1)), w(1));
-            }
-            "create_atoms" => {
-                if w(2) == "single" {
-                    scene.count = scene.count.saturating_add(1);
-                } else {
-                    scene.packed = true;
-                    scene.uncounted = true;
-                    scene.count = scene.count.saturating_add(MANY);
-                }
-            }
-            "fix" => match w(3) {
-                "particletemplate/sphere" => {
-                    let atom_type = c.number_after("atom_type").unwrap_or(1.0) as usize;
-                    let rho = constant_after(c, "density");
-                    let r = constant_after(c, "radius");
-                    match (rho, r) {
-                        (Some(rho), Some(r)) => push_grain(&mut scene, &name, c, atom_type, 2.0 * r, rho),
-                        _ => scene.notes.push(format!(
-                            "{name}:{}: particletemplate `{}` has no `constant` density and radius: not checked",
-                            c.line,
-                            w(1)
-                        )),
-                    }
-                }
-                "property/global" => {
-                    let values = || -> Vec<f64> {
-                        c.words[6..].iter().filter_map(|x| x.parse().ok()).collect()
-                    };
-                    match (w(4), w(5)) {
-                        ("youngsModulus", "peratomtype") => scene.youngs = values(),
-                        ("poissonsRatio", "peratomtype") => scene.poisson = values(),
-                        _ => {}
-                    }
-                }
-                "couple/cfd/force/implicit" => scene.implicit_drag = true,
-                style if style.starts_with("nve") => scene.moving = true,
-                style if style.starts_with("insert/") => {
-                    let n = c.number_after("nparticles").map(|n| n as usize);
-                    scene.uncounted |= n.is_none();
-                    scene.count = scene.count.saturating_add(n.unwrap_or(MANY));
-                    if c.after("vel") != Some("constant") {
-                        continue;
-                    }
-                    let i = c.words.iter().position(|x| x == "vel").unwrap_or(0);
-                    let v: Vec<f64> = (i + 2..i + 5).filter_map(|k| w(k).parse().ok()).collect();
-                    scene.entry_speed = scene.entry_speed.max(norm(&v));
-                }
-                _ => {}
-            },
-            _ => {}
-        }
-    }
-    if let Some(problem) = &scene.invalid {
-        return Err(Error::input(
-            &name,
-            "diameter",
-            problem.clone(),
-            "give every grain a positive diameter (set ... diameter D, particletemplate radius constant R) and density",
-        ));
-    }
-    Ok(scene)
-}
-
-fn norm(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum::<f64>().sqrt()
-}
-
-/// The number after `key constant`.
-fn constant_after(c: &Command, key: &str) -> Option<f64> {
-    let i = c.words.iter().position(|w| w == key)?;
-    (c.words.get(i + 1)? == "constant").then_some(())?;
-    c.words.get(i + 2)?.parse().ok()
-}
-
-fn push_grain(scene: &mut DemScene, file: &str, c: &Command, atom_type: usize, d: f64, rho: f64) {
-    let source = format!(
-        "{file}:{} `{}`",
-        c.line,
-        c.words[..c.words.len().min(3)].join(" ")
-    );
-    if !(d > 0.0 && d.is_finite() && rho > 0.0 && rho.is_finite()) {
-        scene.invalid.get_or_insert(format!(
-            "{source}: a grain of diameter {d} (radius {}) and density {rho}: both must be positive numbers",
-            0.5 * d
-        ));
-        return;
-    }
-    let g = GrainType {
-        source,
-        atom_type,
-        diameter: d,
-        density: rho,
-    };
-    let known = scene
-        .grains
-        .iter()
-        .any(|x| x.atom_type == g.atom_type && x.diameter == g.diameter && x.density == g.density);
-    if !known {
-        scene.grains.push(g);
-    }
-}
-
-/// The grains of a LIGGGHTS data file (atom style granular).
-fn read_data(scene: &mut DemScene, path: &Path, shown: &str) {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        scene.notes.push(format!(
-            "read_data {shown}: not there yet (written by the init script?): its grains are not checked"
-        ));
-        return;
-    };
-    let mut in_atoms = false;
-    for line in text.lines() {
-        let t = line.split('#').next().unwrap_or("").trim();
-        if t.is_empty() {
-            continue;
-        }
-        if t.starts_with(|c: char| c.is_ascii_alphabetic()) {
-            in_atoms = t.starts_with("Atoms");
-            continue;
-        }
-        if !in_atoms {
-            continue;
-        }
-        let v: Vec<f64> = t
-            .split_whitespace()
-            .filter_map(|x| x.parse().ok())
-            .collect();
-        if v.len() >= 7 {
-            let command = Command {
-                words: vec!["read_data".into(), shown.into()],
-                line: 0,
-            };
-            push_grain(scene, shown, &command, v[1] as usize, v[2], v[3]);
-        }
-    }
-}
+/// The displaced fluid's kick ([`displacement`]), estimated, over the physical speed bound
+/// at the start, above which a case is refused. The estimate is an upper one for the centre
+/// and divided models (measured 0.34-0.96 of it, the porous sphere 1.3); measured on the
+/// Couette study (docs/stability.md, "The displaced fluid's kick"): the chatter passed the
+/// bound where the estimate was 2.3 (centre SR 2.5: 2.2 times the bound), 4.2 (divided SR 1:
+/// 1.4 times), 5.6 and 11 times the bound (centre SR 1 at deltaT 1e-2 and 5e-3 s: 4.8 and 10
+/// times, the second a failed run); it stayed below where the estimate was 1.08 (centre SR
+/// 5: 0.75 times), 0.87 (divided SR 2.5: 0.57) and 0.23 (porous sphere SR 1: 0.30).
+pub const DISPLACEMENT_REFUSE: f64 = 2.0;
+/// ... and a warning from this one: the chatter is then a tenth of the scene's speeds.
+pub const DISPLACEMENT_WARN: f64 = 0.1;
 
 /// A fluid phase of transportProperties.
 #[derive(Debug, Clone, PartialEq)]
@@ -350,6 +140,9 @@ pub struct Row {
     pub contact_steps: Option<f64>,
     /// The largest solid fraction one grain gives a cell (smallest cell).
     pub fill: f64,
+    /// The speed at which the fluid a grain displaces carries it back across a face it
+    /// crossed ([`displacement`]), m/s; `None` with `useDDTvoidfraction off`.
+    pub kick: Option<f64>,
     /// The checks.
     pub verdicts: Vec<Check>,
 }
@@ -390,6 +183,10 @@ pub struct Scene {
     pub height: f64,
     /// Smallest and largest cell size V^(1/3).
     pub h: (f64, f64),
+    /// The fastest fluid at the start, m/s.
+    pub u_max: f64,
+    /// The mesh's dimensions: 2 with an `empty` patch, else 3.
+    pub dims: usize,
 }
 
 /// Reads the scene of `case`.
@@ -458,6 +255,9 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         mesh.comms.reduced(h.0, Op::Min)?,
         mesh.comms.reduced(h.1, Op::Max)?,
     );
+    let u_max = case.u().iter().map(|u| norm(u)).fold(0.0, f64::max);
+    let u_max = mesh.comms.reduced(u_max, Op::Max)?;
+    let dims = if super::cycle::is_3d(mesh) { 3 } else { 2 };
     let delta_t = case.time()?.delta_t;
     // a whole number of CFD steps per coupling (the cycle refuses any other)
     let steps = dem
@@ -475,6 +275,8 @@ pub fn scene(case: &mut Case, props: &CouplingProperties) -> Result<Scene> {
         g,
         height,
         h,
+        u_max,
+        dims,
     })
 }
 
@@ -554,6 +356,18 @@ pub fn assess(
                 .map(|(s, v)| s / v)
                 .fold(0.0, f64::max)
         });
+        let jump = smallest
+            .filter(|_| props.use_ddt_voidfraction)
+            .and_then(|c| {
+                displacement::largest_jump(
+                    props,
+                    topo,
+                    locator,
+                    c,
+                    0.5 * grain.diameter,
+                    props.alpha_min,
+                )
+            });
         for phase in &scene.phases {
             let (v_t, k) = terminal(props, grain, phase, scene.g);
             let m = grain.density * PI / 6.0 * grain.diameter.powi(3);
@@ -665,6 +479,14 @@ pub fn assess(
                     Verdict::Ok
                 },
             ));
+            let kick =
+                jump.map(|j| j.kick_speed(scene.dims, scene.delta_t, scene.coupling_time, tau));
+            verdicts.push(check(
+                "displacement",
+                FILE,
+                "useDDTvoidfraction",
+                displacement_verdict(scene, kick, &props.void_fraction_name),
+            ));
             verdicts.push(check(
                 "contact",
                 &scene.script,
@@ -698,6 +520,7 @@ pub fn assess(
                 density_ratio: grain.density / phase.rho,
                 contact_steps,
                 fill,
+                kick,
                 verdicts,
             });
         }
@@ -705,93 +528,37 @@ pub fn assess(
     report
 }
 
-impl Report {
-    /// The table and the verdicts, as printed in the log.
-    pub fn text(&self) -> String {
-        let mut s = format!(
-            "Preflight check (docs/stability.md): deltaT {:e} s, DEM step {}, Courant number of a free fall over the mesh {:.3}\n",
-            self.delta_t,
-            self.dem_dt.map_or("?".to_string(), |d| format!("{d:e} s")),
-            self.courant
-        );
-        s += &format!(
-            "  {:<4} {:>10} {:>8} {:<8} {:>11} {:>10} {:>10} {:>10} {:>9} {:>8} {:>9} {:>7}  verdict\n",
-            "type", "d m", "rho_p", "phase", "SR", "v_t m/s", "Re_p", "tau_p s", "tau/dt", "rho_p/rho", "steps/hit", "fill"
-        );
-        for r in &self.rows {
-            let worst = r
-                .verdicts
-                .iter()
-                .map(|c| match c.verdict {
-                    Verdict::Ok => 0,
-                    Verdict::Warn(_) => 1,
-                    Verdict::Refuse(..) => 2,
-                })
-                .max()
-                .unwrap_or(0);
-            s += &format!(
-                "  {:<4} {:>10.4e} {:>8.1} {:<8} {:>5.2}-{:<5.2} {:>10.4e} {:>10.4e} {:>10.3e} {:>9.3e} {:>8.4} {:>9} {:>7.4}  {}\n",
-                r.grain.atom_type,
-                r.grain.diameter,
-                r.grain.density,
-                r.phase,
-                r.sr.0,
-                r.sr.1,
-                r.v_t,
-                r.re,
-                r.tau,
-                r.stokes_number,
-                r.density_ratio,
-                r.contact_steps.map_or("?".to_string(), |n| format!("{n:.1}")),
-                r.fill,
-                ["OK", "warning", "REFUSED"][worst]
-            );
-            for c in &r.verdicts {
-                let name = c.name;
-                match &c.verdict {
-                    Verdict::Ok => {}
-                    Verdict::Warn(w) => s += &format!("      warning ({name}): {w}\n"),
-                    Verdict::Refuse(p, fix) => {
-                        s += &format!("      REFUSED ({name}): {p}\n        fix: {fix}\n")
-                    }
-                }
-            }
-        }
-        for n in &self.notes {
-            s += &format!("  note: {n}\n");
-        }
-        s
-    }
-
-    /// The first refusal as an error, if any.
-    pub fn refusal(&self) -> Option<Error> {
-        self.rows.iter().find_map(|r| {
-            r.verdicts.iter().find_map(|c| match &c.verdict {
-                Verdict::Refuse(problem, fix) => Some(Error::input(
-                    &c.file,
-                    c.key,
-                    format!(
-                        "refused by the preflight check: grain type {} (d {:e} m, rho_p {}, from {}) in {}: {problem}",
-                        r.grain.atom_type, r.grain.diameter, r.grain.density, r.grain.source, r.phase
-                    ),
-                    fix.clone(),
-                )),
-                _ => None,
-            })
-        })
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    /// The particle count saturates: two insertions of 1e300 particles (a fuzzed script: the
-    /// sum overflowed and panicked with overflow checks on) count as usize::MAX.
-    #[test]
-    fn huge_insertions_saturate_the_count() {
-        let text = "fix ins1 all insert/rate/region seed 1 nparticles 1e300 region r\n\
-                    fix ins2 all insert/rate/region seed 1 nparticles 1e300 region r\n";
-        let commands = super::super::dem_script::parse(text);
-        let scene = super::scene_of(&commands, "in", std::path::Path::new("/nonexistent")).unwrap();
-        assert_eq!(scene.count, usize::MAX);
+/// The verdict on the displaced fluid's `kick` ([`displacement`]) against the health check's
+/// physical speed bound at the start (entry speed + free fall over the mesh + the fastest
+/// fluid in the cells): refused above [`DISPLACEMENT_REFUSE`] times it, a warning above
+/// [`DISPLACEMENT_WARN`] times it. Only for grains the DEM integrates (`fix nve...`).
+fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdict {
+    let bound = scene.dem.entry_speed + (2.0 * scene.g * scene.height).sqrt() + scene.u_max;
+    // grains the DEM moves otherwise (`fix move`) do not follow the fluid; in a scene where
+    // nothing moves at the start (bound 0) no grain crosses a face
+    let Some(kick) = kick.filter(|_| scene.dem.moving && bound > 0.0) else {
+        return Verdict::Ok;
+    };
+    let what = format!(
+        "a grain that crosses a face of the smallest cell moves solid into the next cell at once (voidFractionModel {model}); the fluid it displaces in that step (d(eps_f)/dt) carries it back at up to {kick:.3e} m/s"
+    );
+    if kick > DISPLACEMENT_REFUSE * bound {
+        Verdict::Refuse(
+            format!(
+                "{what}, {:.1} times the physical speed bound {bound:.3e} m/s (entry + free fall + fastest fluid at the start; refused from {DISPLACEMENT_REFUSE}): a grain that crosses slowly chatters across the face (couette.toml: centre at SR 1 5.0e-3 m/s against an estimate of 5.5e-3, a failed run; centre at SR 2.5 1.1e-3 m/s, 2.2 times the wall speed)",
+                kick / bound
+            ),
+            format!(
+                "use a void fraction model that moves the solid gradually, `voidFractionModel porousSphere;` or `kernel;` (the Couette run at SR 1 with porousSphere a = 4: 1.5e-4 m/s), or a deltaT above {:.3e} s (the kick falls as 1 / deltaT), or `useDDTvoidfraction off;` (the grains then displace no fluid)",
+                scene.delta_t * kick / (DISPLACEMENT_REFUSE * bound)
+            ),
+        )
+    } else if kick > DISPLACEMENT_WARN * bound {
+        Verdict::Warn(format!(
+            "{what}, {:.0} % of the physical speed bound {bound:.3e} m/s: grains that cross faces slowly move at that speed relative to their fluid",
+            100.0 * kick / bound
+        ))
+    } else {
+        Verdict::Ok
     }
 }
