@@ -193,12 +193,21 @@ fn report(spec: &spec::Spec, all: &[variants::Variant]) -> Result<()> {
 }
 
 fn print_list(spec: &spec::Spec, all: &[variants::Variant]) {
+    use std::io::Write;
     let names: Vec<&str> = spec
         .parameters
         .iter()
         .map(|(p, _)| p.name.as_str())
         .collect();
-    println!("{:<8} {:<10} {}", "variant", "status", names.join("  "));
+    // written, not println!: a reader that stops early (`--list | head`) closes the pipe,
+    // and the list then ends quietly instead of panicking
+    let mut out = std::io::stdout().lock();
+    let mut lines = vec![format!(
+        "{:<8} {:<10} {}",
+        "variant",
+        "status",
+        names.join("  ")
+    )];
     for v in all {
         let state = runner::read_status(&spec.output.join(&v.name))
             .map(|s| {
@@ -210,6 +219,11 @@ fn print_list(spec: &spec::Spec, all: &[variants::Variant]) {
             })
             .unwrap_or_else(|| "pending".into());
         let vals: Vec<String> = v.values.iter().map(|x| x.label()).collect();
-        println!("{:<8} {:<10} {}", v.name, state, vals.join("  "));
+        lines.push(format!("{:<8} {:<10} {}", v.name, state, vals.join("  ")));
+    }
+    for line in lines {
+        if writeln!(out, "{line}").is_err() {
+            return;
+        }
     }
 }
