@@ -6,7 +6,27 @@ use std::process::ExitCode;
 
 mod study_cli;
 
+/// A reader that closes our output early (`cfdemSolverVOF check 2>&1 | head`) makes the next
+/// print fail, and Rust's print macros panic then. Such a run ends as a C++ OpenFOAM
+/// application does on SIGPIPE, quietly with 128 + 13, instead of a panic backtrace.
+fn quiet_on_closed_output() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to std") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_on_closed_output();
     let args: Vec<String> = std::env::args().collect();
     let flag = args.get(1).map(String::as_str);
     let (pre, init) = (
