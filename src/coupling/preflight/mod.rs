@@ -69,14 +69,13 @@ pub const SR_WARN: f64 = 3.0;
 /// limiter converged all seven SR from 2.5 to 0.5 ran (docs/stability.md).
 pub const FILL_MEASURED: f64 = 4.19;
 /// The displaced fluid's kick ([`displacement`]), estimated, over the physical speed bound
-/// at the start, above which a case is refused. The estimate is an upper one for the centre
-/// and divided models (measured 0.34-0.96 of it, the porous sphere 1.3); measured on the
-/// Couette study (docs/stability.md, "The displaced fluid's kick"): the chatter passed the
-/// bound where the estimate was 2.3 (centre SR 2.5: 2.2 times the bound), 4.2 (divided SR 1:
-/// 1.4 times), 5.6 and 11 times the bound (centre SR 1 at deltaT 1e-2 and 5e-3 s: 4.8 and 10
-/// times, the second a failed run); it stayed below where the estimate was 1.08 (centre SR
-/// 5: 0.75 times), 0.87 (divided SR 2.5: 0.57) and 0.23 (porous sphere SR 1: 0.30).
-pub const DISPLACEMENT_REFUSE: f64 = 2.0;
+/// at the start, above which a case is refused. Measured on the Couette study's 2D mesh
+/// (docs/stability.md, "The displaced fluid's kick"): the centre model at SR 1 **failed** at
+/// 7.4, 8.9, 11 and 22 times the bound (deltaT 7.5e-3, 6.25e-3, 5e-3, 2.5e-3 s: a grain locked
+/// into the return flow passed the health check's bound) and ran to 4 s at 5.6 times (deltaT
+/// 1e-2 s; its grains chattered at 2.5e-3 m/s, under the bound only because the chatter
+/// raised the fluid's own speed, which the bound includes).
+pub const DISPLACEMENT_REFUSE: f64 = 6.0;
 /// ... and a warning from this one: the chatter is then a tenth of the scene's speeds.
 pub const DISPLACEMENT_WARN: f64 = 0.1;
 
@@ -141,7 +140,8 @@ pub struct Row {
     /// The largest solid fraction one grain gives a cell (smallest cell).
     pub fill: f64,
     /// The speed at which the fluid a grain displaces carries it back across a face it
-    /// crossed ([`displacement`]), m/s; `None` with `useDDTvoidfraction off`.
+    /// crossed ([`displacement`]), m/s; `None` with `useDDTvoidfraction off` and on 3D
+    /// meshes.
     pub kick: Option<f64>,
     /// The checks.
     pub verdicts: Vec<Check>,
@@ -356,8 +356,9 @@ pub fn assess(
                 .map(|(s, v)| s / v)
                 .fold(0.0, f64::max)
         });
+        // measured on 2D meshes only: a 3D mesh did not chatter (module docs of displacement)
         let jump = smallest
-            .filter(|_| props.use_ddt_voidfraction)
+            .filter(|_| props.use_ddt_voidfraction && scene.dims == 2)
             .and_then(|c| {
                 displacement::largest_jump(
                     props,
@@ -531,7 +532,7 @@ pub fn assess(
 /// The verdict on the displaced fluid's `kick` ([`displacement`]) against the health check's
 /// physical speed bound at the start (entry speed + free fall over the mesh + the fastest
 /// fluid in the cells): refused above [`DISPLACEMENT_REFUSE`] times it, a warning above
-/// [`DISPLACEMENT_WARN`] times it. Only for grains the DEM integrates (`fix nve...`).
+/// [`DISPLACEMENT_WARN`] times it (with the measured chatter above the bound itself). Only for grains the DEM integrates (`fix nve...`).
 fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdict {
     let bound = scene.dem.entry_speed + (2.0 * scene.g * scene.height).sqrt() + scene.u_max;
     // grains the DEM moves otherwise (`fix move`) do not follow the fluid; in a scene where
@@ -545,7 +546,7 @@ fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdic
     if kick > DISPLACEMENT_REFUSE * bound {
         Verdict::Refuse(
             format!(
-                "{what}, {:.1} times the physical speed bound {bound:.3e} m/s (entry + free fall + fastest fluid at the start; refused from {DISPLACEMENT_REFUSE}): a grain that crosses slowly chatters across the face (couette.toml: centre at SR 1 5.0e-3 m/s against an estimate of 5.5e-3, a failed run; centre at SR 2.5 1.1e-3 m/s, 2.2 times the wall speed)",
+                "{what}, {:.1} times the physical speed bound {bound:.3e} m/s (entry + free fall + fastest fluid at the start; refused from {DISPLACEMENT_REFUSE}): a grain that crosses slowly locks into that flow and passes the bound (couette.toml, centre at SR 1: failed at 7.4 ... 22 times, ran at 5.6 times)",
                 kick / bound
             ),
             format!(
@@ -553,9 +554,14 @@ fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdic
                 scene.delta_t * kick / (DISPLACEMENT_REFUSE * bound)
             ),
         )
+    } else if kick > bound {
+        Verdict::Warn(format!(
+            "{what}, {:.1} times the physical speed bound {bound:.3e} m/s: grains that cross faces slowly lock into that flow and move at about that speed relative to their fluid (couette.toml: the divided model at SR 1, 4.2 times, and the centre model at SR 2.5, 2.3 times, ran with grains at 1.4 and 2.2 times the bound); the porous sphere or kernel avoids it",
+            kick / bound
+        ))
     } else if kick > DISPLACEMENT_WARN * bound {
         Verdict::Warn(format!(
-            "{what}, {:.0} % of the physical speed bound {bound:.3e} m/s: grains that cross faces slowly move at that speed relative to their fluid",
+            "{what}, {:.0} % of the physical speed bound {bound:.3e} m/s: grains that cross faces slowly move at up to that speed relative to their fluid",
             100.0 * kick / bound
         ))
     } else {
