@@ -47,10 +47,11 @@ pub const CONTACT_STEPS_REFUSE: f64 = 2.0;
 /// (a grain at 3.4 m/s, above its physical bound 2.9 m/s, 33 ms after the entry) and ran at
 /// 3.1, 3.6, 4.2, 4.7 and 5.2 steps.
 pub const CONTACT_STEPS_REFUSE_MANY: f64 = 3.0;
-/// DEM steps per Hertz contact below which the rebound error exceeds 0.5 % (settling3,
-/// docs/tradeoffs.md "DEM step": 42 steps -0.45 %, 17 steps -1.14 %, 3.4 steps -1.21 %,
-/// all of them ran).
-pub const CONTACT_STEPS_WARN: f64 = 40.0;
+/// DEM steps per Hertz contact below which the rebound error exceeds 0.5 % (costSettling3Dem,
+/// re-run 2026-12-18, docs/tradeoffs.md "DEM step": 85 steps -0.22 %, 42 steps -0.62 %, 17
+/// steps -1.52 %, 3.4 steps -5.53 %, all of them ran; 0.5 % falls at about 49 steps on the
+/// power law through 85 and 42).
+pub const CONTACT_STEPS_WARN: f64 = 50.0;
 /// SR below which the settling velocity is off by more than 0.5 % without the porous sphere
 /// (srSweep: water within 0.5 % of SR 5 from SR 3; docs/tradeoffs.md).
 pub const SR_WARN: f64 = 3.0;
@@ -504,7 +505,7 @@ pub fn assess(
                         ),
                     ),
                     Some(n) if n < CONTACT_STEPS_WARN => Verdict::Warn(format!(
-                        "{n:.1} DEM steps per Hertz contact (< {CONTACT_STEPS_WARN}): rebound heights off by 0.5-2 % (settling3: 17 steps -1.1 %, 3.4 steps -1.2 %)"
+                        "{n:.1} DEM steps per Hertz contact (< {CONTACT_STEPS_WARN}): rebound heights off by more than 0.5 % (costSettling3Dem: 42 steps -0.62 %, 17 steps -1.5 %, 3.4 steps -5.5 %)"
                     )),
                     _ => Verdict::Ok,
                 },
