@@ -41,19 +41,16 @@ pub fn check(args: &[String]) -> Result<bool> {
     };
     let topo = crate::coupling::cycle::topology(case.mesh());
     let scene = crate::coupling::preflight::scene(&mut case, &props)?;
-    for line in crate::coupling::auto::choose(
-        &scene,
-        &mut props,
-        crate::coupling::cycle::is_3d(case.mesh()),
-    ) {
-        println!("{line}");
-    }
-    let report = crate::coupling::preflight::assess(
+    let (log, report) = crate::coupling::auto::choose_and_assess(
         &scene,
         &mut props,
         &topo,
         &crate::coupling::cycle::FoamLocator(&case),
+        crate::coupling::cycle::is_3d(case.mesh()),
     );
+    for line in log {
+        println!("{line}");
+    }
     print!("{}", report.text());
     match report.refusal() {
         Some(e) => {

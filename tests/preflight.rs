@@ -19,7 +19,9 @@
 //! - The Couette study's centre model at SR 1 (neutrally buoyant grains that fill half a
 //!   cell: the fluid a grain displaces when it crosses a face kicks it back at 5e-3 m/s, ten
 //!   times the wall speed, a failed run) is refused naming useDDTvoidfraction, with the porous
-//!   sphere as the fix; the porous sphere (measured 1.5e-4 m/s) passes.
+//!   sphere as the fix; the porous sphere (measured 1.5e-4 m/s) passes. With `auto`, a
+//!   model the check would refuse for that reason (divided at SR 4.6 and deltaT 2e-5 s) is
+//!   replaced by the kernel before the run.
 
 mod common;
 
@@ -227,6 +229,70 @@ fn the_couette_centre_model_at_sr_1_is_refused_by_the_displaced_fluid() {
             let text = String::from_utf8_lossy(&out.stdout);
             println!("{text}");
             assert_eq!(out.status.code(), Some(0), "{text}");
+            assert!(!text.contains("REFUSED"), "{text}");
+        }
+    }
+}
+
+/// The Couette template on 20 x 10 cells (SR 4.6) at deltaT 2e-5 s: `divided` is refused by
+/// the displaced fluid's kick (16 times the bound); `auto` would choose it (the lattice
+/// grains start packed, SR >= 3), sees the refusal and takes the kernel instead, which passes.
+#[test]
+fn auto_replaces_a_model_the_displacement_check_refuses() {
+    let tmp = tempfile::tempdir().unwrap();
+    for model in ["divided", "auto"] {
+        let dir = tmp.path().join(model);
+        copy_dir(&repo("tutorials/studies/couette"), &dir);
+        let cfd = dir.join("CFD");
+        edit(
+            &dir,
+            "CFD/system/blockMeshDict",
+            "nx          80;",
+            "nx          20;",
+        );
+        edit(
+            &dir,
+            "CFD/system/blockMeshDict",
+            "ny          40;",
+            "ny          10;",
+        );
+        edit(
+            &dir,
+            "CFD/system/controlDict",
+            "deltaT          0.005;",
+            "deltaT          2e-5;",
+        );
+        edit(
+            &dir,
+            "CFD/constant/couplingProperties",
+            "couplingInterval    2500;",
+            "couplingInterval    10;",
+        );
+        edit(
+            &dir,
+            "DEM/in.liggghts_run",
+            "couple_every 2500",
+            "couple_every 10",
+        );
+        edit(
+            &dir,
+            "CFD/constant/couplingProperties",
+            "voidFractionModel   porousSphere;",
+            &format!("voidFractionModel   {model};"),
+        );
+        run_ok(&cfd, "blockMesh", &[]);
+        run_ok(&cfd, "setExprFields", &[]);
+        if model == "divided" {
+            check_refused(&cfd, "REFUSED (displacement)");
+        } else {
+            let out = run_in(&cfd, &solver(), &["check"]);
+            let text = String::from_utf8_lossy(&out.stdout);
+            println!("{text}");
+            assert_eq!(out.status.code(), Some(0), "{text}");
+            assert!(
+                text.contains("auto: voidFractionModel kernel instead of divided"),
+                "{text}"
+            );
             assert!(!text.contains("REFUSED"), "{text}");
         }
     }

@@ -3,22 +3,21 @@
 //! SR and Re_p in the liquid), using the measured tables; each choice is logged with its
 //! reason.
 //!
-//! | family | choice | measured |
-//! | --- | --- | --- |
 //! | family | scene | choice | measured |
 //! | --- | --- | --- | --- |
 //! | voidFractionModel | grains created one by one or inserted, SR >= 3 | `centre` | settling1/3, pouring1/2 validated with centre at SR 4 |
 //! | | ... SR < 3 | `porousSphere`, a = 4 | porousSphereSweep: a = 4 within 0.9 % of SR 4 at SR 1, 1.5 and 2 (a = 1: -24 % at SR 1) |
 //! | | grains that start packed (`read_data`, a lattice `create_atoms`), SR >= 3 | `divided` | staticPacking: eps_f std along a line 0.084 (centre 0.224); ergun: -0.01 / -1.18 % of Ergun |
 //! | | ... SR < 3 | `kernel` (quadratic) | denseBedEntry: p_rgh step noise 9.5 Pa (divided 44 136 Pa), 4x cheaper |
+//! | | the choice refused by the preflight's displacement check | `porousSphere` a = 4 (`kernel` if packed) | couette.toml: centre at SR 1 failed, the porous sphere ran ([`choose_and_assess`]) |
 //! | momCoupleModel | any | `implicit` | stabilityDrag: implicit and explicit ran alike in every variant; implicit keeps the fluid stable for any Ksl |
 //! | fluidVelocityModel | Re_p < 20 in the liquid, SR >= 2, at most 100 grains, 3D, a single-particle drag law, two-way | `undisturbed` | settling1 (Re 0.34): +27.6 % -> +2.2 %; settling2 (Re 15.5): +3.7 % -> +0.8 % |
 //! | | otherwise | `cellAverage` | settling3 (Re 161) +0.89 %; with 3000 grains undisturbed costs 2.35x the coupling, 1.14x the run (pouring1) |
 
 use super::fluid_velocity;
-use super::preflight::{terminal, DemScene, Scene, MANY};
+use super::preflight::{assess, terminal, DemScene, Report, Scene, MANY};
 use super::properties::{CouplingProperties, MomCouple};
-use super::void_fraction::{self, VoidFractionProps};
+use super::void_fraction::{self, CellLocator, MeshTopology, VoidFractionProps};
 
 /// SR from which the centre model is chosen.
 pub const SR_CENTRE: f64 = 3.0;
@@ -87,13 +86,7 @@ pub fn choose(scene: &Scene, props: &mut CouplingProperties, three_d: bool) -> V
                 format!("the grains start packed, SR {sr:.2} < {SR_CENTRE}: the kernel keeps eps_f smooth in time (denseBedEntry: p_rgh noise 9.5 Pa, divided 44 136 Pa)"),
             ),
         };
-        let vf_props = VoidFractionProps {
-            a,
-            ..VoidFractionProps::default()
-        };
-        props.void_fraction =
-            void_fraction::new_model(name, &vf_props).expect("a model of MODEL_NAMES");
-        props.void_fraction_name = name.to_string();
+        select_void_fraction(props, name, a);
         log.push(format!("auto: voidFractionModel {name}: {why}"));
     }
     if auto.mom_couple {
@@ -148,6 +141,48 @@ pub fn choose(scene: &Scene, props: &mut CouplingProperties, three_d: bool) -> V
         log.push(format!("auto: fluidVelocityModel {name}: {why}"));
     }
     log
+}
+
+/// Selects the void fraction model `name` (with the porous sphere's `a`) in `props`.
+fn select_void_fraction(props: &mut CouplingProperties, name: &str, a: f64) {
+    let vf_props = VoidFractionProps {
+        a,
+        ..VoidFractionProps::default()
+    };
+    props.void_fraction =
+        void_fraction::new_model(name, &vf_props).expect("a model of MODEL_NAMES");
+    props.void_fraction_name = name.to_string();
+}
+
+/// [`choose`], then the preflight check of the choice. A void fraction model that `auto`
+/// chose and that the check refuses for the fluid a grain displaces where it crosses a face
+/// (centre or divided on a 2D mesh at a small deltaT, docs/stability.md "The displaced
+/// fluid's kick") is replaced by the smooth one of its row (porous sphere a = 4, or the
+/// kernel for grains that start packed), and the scene is checked again. Returns the log
+/// lines and the report.
+pub fn choose_and_assess(
+    scene: &Scene,
+    props: &mut CouplingProperties,
+    topo: &MeshTopology,
+    locator: &dyn CellLocator,
+    three_d: bool,
+) -> (Vec<String>, Report) {
+    let mut log = choose(scene, props, three_d);
+    let mut report = assess(scene, props, topo, locator);
+    if props.auto.void_fraction && report.refused_by("displacement") {
+        let (name, a) = if scene.dem.packed {
+            ("kernel", 1.0)
+        } else {
+            ("porousSphere", A_POROUS)
+        };
+        log.push(format!(
+            "auto: voidFractionModel {name} instead of {}: the preflight check refuses {} for the fluid a grain displaces where it crosses a face (docs/stability.md, \"The displaced fluid's kick\"); {name} moves the solid gradually",
+            props.void_fraction_name, props.void_fraction_name
+        ));
+        select_void_fraction(props, name, a);
+        report = assess(scene, props, topo, locator);
+    }
+    (log, report)
 }
 
 /// The grain count as the messages give it: `N grains`, or, when some were not counted, how

@@ -214,12 +214,18 @@ impl Coupling {
             ));
         }
         let scene = super::preflight::scene(case, &props)?;
-        for line in super::auto::choose(&scene, &mut props, is_3d(case.mesh())) {
+        let (log, report) = super::auto::choose_and_assess(
+            &scene,
+            &mut props,
+            &topo,
+            &FoamLocator(case),
+            is_3d(case.mesh()),
+        );
+        for line in log {
             println!("{line}");
         }
         super::exchange::refuse_unsupported(&props)?;
         let spread = super::exchange::spread_mapper(&props, case.mesh(), &topo)?;
-        let report = super::preflight::assess(&scene, &mut props, &topo, &FoamLocator(case));
         print!("{}", report.text());
         if let Some(e) = report.refusal() {
             if props.refuse {

@@ -62,6 +62,15 @@ impl Report {
         s
     }
 
+    /// Whether the check named `name` refuses some grain type.
+    pub fn refused_by(&self, name: &str) -> bool {
+        self.rows.iter().any(|r| {
+            r.verdicts
+                .iter()
+                .any(|c| c.name == name && matches!(c.verdict, Verdict::Refuse(..)))
+        })
+    }
+
     /// The first refusal as an error, if any.
     pub fn refusal(&self) -> Option<Error> {
         self.rows.iter().find_map(|r| {
