@@ -191,47 +191,76 @@ fn check_refused(cfd: &std::path::Path, refusal: &str) -> String {
     text
 }
 
+/// A copy of the Couette template in `dir` on `nx` x `ny` cells with `voidFractionModel
+/// model`, and with deltaT and couplingInterval (= couple_every) set to `steps` when given;
+/// meshed and set to the linear profile. Returns its CFD folder.
+fn couette_case(
+    dir: &Path,
+    (nx, ny): (u32, u32),
+    model: &str,
+    steps: Option<(&str, u32)>,
+) -> PathBuf {
+    copy_dir(&repo("tutorials/studies/couette"), dir);
+    let set = |file: &str, from: &str, to: &str| edit(dir, file, from, to);
+    set(
+        "CFD/system/blockMeshDict",
+        "nx          80;",
+        &format!("nx          {nx};"),
+    );
+    set(
+        "CFD/system/blockMeshDict",
+        "ny          40;",
+        &format!("ny          {ny};"),
+    );
+    set(
+        "CFD/constant/couplingProperties",
+        "voidFractionModel   porousSphere;",
+        &format!("voidFractionModel   {model};"),
+    );
+    if let Some((delta_t, interval)) = steps {
+        set(
+            "CFD/system/controlDict",
+            "deltaT          0.005;",
+            &format!("deltaT          {delta_t};"),
+        );
+        set(
+            "CFD/constant/couplingProperties",
+            "couplingInterval    2500;",
+            &format!("couplingInterval    {interval};"),
+        );
+        set(
+            "DEM/in.liggghts_run",
+            "couple_every 2500",
+            &format!("couple_every {interval}"),
+        );
+    }
+    let cfd = dir.join("CFD");
+    run_ok(&cfd, "blockMesh", &[]);
+    run_ok(&cfd, "setExprFields", &[]);
+    cfd
+}
+
+/// `cfdemSolverVOF check` on `cfd`: exit status 0 and no refusal; the report.
+fn check_passes(cfd: &Path) -> String {
+    let out = run_in(cfd, &solver(), &["check"]);
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    println!("{text}");
+    assert_eq!(out.status.code(), Some(0), "{text}");
+    assert!(!text.contains("REFUSED"), "{text}");
+    text
+}
+
 /// The Couette template at SR 1 (200 x 100 cells of d_p, as couette.toml's variants 000-003),
 /// from the linear profile: the centre model refused by the displaced fluid's kick, the
 /// porous sphere not.
 #[test]
 fn the_couette_centre_model_at_sr_1_is_refused_by_the_displaced_fluid() {
     let tmp = tempfile::tempdir().unwrap();
-    for (model, refused) in [("centre", true), ("porousSphere", false)] {
-        let dir = tmp.path().join(model);
-        copy_dir(&repo("tutorials/studies/couette"), &dir);
-        let cfd = dir.join("CFD");
-        edit(
-            &dir,
-            "CFD/system/blockMeshDict",
-            "nx          80;",
-            "nx          200;",
-        );
-        edit(
-            &dir,
-            "CFD/system/blockMeshDict",
-            "ny          40;",
-            "ny          100;",
-        );
-        edit(
-            &dir,
-            "CFD/constant/couplingProperties",
-            "voidFractionModel   porousSphere;",
-            &format!("voidFractionModel   {model};"),
-        );
-        run_ok(&cfd, "blockMesh", &[]);
-        run_ok(&cfd, "setExprFields", &[]);
-        if refused {
-            let text = check_refused(&cfd, "REFUSED (displacement)");
-            assert!(text.contains("`useDDTvoidfraction`"), "{text}");
-        } else {
-            let out = run_in(&cfd, &solver(), &["check"]);
-            let text = String::from_utf8_lossy(&out.stdout);
-            println!("{text}");
-            assert_eq!(out.status.code(), Some(0), "{text}");
-            assert!(!text.contains("REFUSED"), "{text}");
-        }
-    }
+    let cfd = couette_case(&tmp.path().join("centre"), (200, 100), "centre", None);
+    let text = check_refused(&cfd, "REFUSED (displacement)");
+    assert!(text.contains("`useDDTvoidfraction`"), "{text}");
+    let cfd = couette_case(&tmp.path().join("porous"), (200, 100), "porousSphere", None);
+    check_passes(&cfd);
 }
 
 /// The Couette template on 20 x 10 cells (SR 4.6) at deltaT 2e-5 s: `divided` is refused by
@@ -240,62 +269,15 @@ fn the_couette_centre_model_at_sr_1_is_refused_by_the_displaced_fluid() {
 #[test]
 fn auto_replaces_a_model_the_displacement_check_refuses() {
     let tmp = tempfile::tempdir().unwrap();
-    for model in ["divided", "auto"] {
-        let dir = tmp.path().join(model);
-        copy_dir(&repo("tutorials/studies/couette"), &dir);
-        let cfd = dir.join("CFD");
-        edit(
-            &dir,
-            "CFD/system/blockMeshDict",
-            "nx          80;",
-            "nx          20;",
-        );
-        edit(
-            &dir,
-            "CFD/system/blockMeshDict",
-            "ny          40;",
-            "ny          10;",
-        );
-        edit(
-            &dir,
-            "CFD/system/controlDict",
-            "deltaT          0.005;",
-            "deltaT          2e-5;",
-        );
-        edit(
-            &dir,
-            "CFD/constant/couplingProperties",
-            "couplingInterval    2500;",
-            "couplingInterval    10;",
-        );
-        edit(
-            &dir,
-            "DEM/in.liggghts_run",
-            "couple_every 2500",
-            "couple_every 10",
-        );
-        edit(
-            &dir,
-            "CFD/constant/couplingProperties",
-            "voidFractionModel   porousSphere;",
-            &format!("voidFractionModel   {model};"),
-        );
-        run_ok(&cfd, "blockMesh", &[]);
-        run_ok(&cfd, "setExprFields", &[]);
-        if model == "divided" {
-            check_refused(&cfd, "REFUSED (displacement)");
-        } else {
-            let out = run_in(&cfd, &solver(), &["check"]);
-            let text = String::from_utf8_lossy(&out.stdout);
-            println!("{text}");
-            assert_eq!(out.status.code(), Some(0), "{text}");
-            assert!(
-                text.contains("auto: voidFractionModel kernel instead of divided"),
-                "{text}"
-            );
-            assert!(!text.contains("REFUSED"), "{text}");
-        }
-    }
+    let small = Some(("2e-5", 10));
+    let cfd = couette_case(&tmp.path().join("divided"), (20, 10), "divided", small);
+    check_refused(&cfd, "REFUSED (displacement)");
+    let cfd = couette_case(&tmp.path().join("auto"), (20, 10), "auto", small);
+    let text = check_passes(&cfd);
+    assert!(
+        text.contains("auto: voidFractionModel kernel instead of divided"),
+        "{text}"
+    );
 }
 
 /// The centre model for moving grains in a closed box (the pouring template): grains of 6 mm
