@@ -1,20 +1,17 @@
-//! The kick of the displaced fluid on a 2D mesh: with `useDDTvoidfraction on` the pressure
-//! equation has the source d(eps_f)/dt, so a grain whose mapped solid volume jumps from one
-//! cell to the next as it crosses a face pushes the jump's volume dV through the fluid
-//! within one CFD step. A grain that lingers near a face (a neutrally buoyant grain drifting
-//! with a shear) can lock into that return flow: its speed grows over some 10 steps and then
-//! holds at about `dV / (2 D A eps_f deltaT)` (A the face area, D = 2 the mesh's dimensions,
-//! eps_f what the grain leaves of its cell: the flow is interstitial), crossing faces again
-//! and again.
+//! The kick of the displaced fluid: with `useDDTvoidfraction on` the pressure equation has
+//! the source d(eps_f)/dt, so a grain whose mapped solid volume jumps from one cell to the
+//! next as it crosses a face pushes the jump's volume dV through the fluid within one CFD
+//! step. A grain that lingers near a face (a neutrally buoyant grain drifting with a shear)
+//! can lock into that return flow: its speed grows over some 10 steps and then holds at
+//! about `dV / (2 D A eps_f deltaT)` (A the face area, D the mesh's dimensions, eps_f what
+//! the grain leaves of its cell: the flow is interstitial), crossing faces again and again.
 //!
-//! Measured (docs/stability.md, "The displaced fluid's kick"), the Couette study's 2D mesh,
-//! the largest speed of a grain relative to the shear over 0.6 s over the estimate: centre
-//! at SR 1, deltaT 2.5e-3, 5e-3, 1e-2 s: 9.9e-3, 5.0e-3, 2.4e-3 m/s, 0.87-0.91 of it (at 2.5e-3
-//! and 5e-3 s the grain passes the health check's speed bound: failed runs); centre at SR
-//! 2.5: 0.96, at SR 5: 0.69; divided at SR 1: 0.34, at SR 2.5: 0.65; the porous sphere (a = 4)
-//! at SR 1: 1.31. On a 3D mesh (the same shear, 4 cells across z, cyclic) the centre model at
-//! SR 1 did not lock in: 1.3e-4 m/s at most over 2 s, 0.035 of the D = 3 estimate, so the
-//! check is made on 2D meshes only.
+//! Measured (docs/stability.md, "The displaced fluid's kick"), the Couette shear, the largest
+//! speed of a grain relative to the shear over the estimate: on the study's 2D mesh, centre at
+//! SR 1, deltaT 2.5e-3 ... 1e-2 s: 0.87-0.91 (1.19 over 4 s at 1e-2 s); centre at SR 2.5: 0.96,
+//! at SR 5: 0.69; divided at SR 1: 0.34, at SR 2.5: 0.65; the porous sphere (a = 4) at SR 1:
+//! 1.31. On a 3D mesh (4 cells across z, cyclic), centre at SR 1, deltaT 2.5e-3, 3e-3, 3.75e-3
+//! s: 0.87, 0.87, 0.88 where a grain locked in (at 5e-3 s none did over 2 s).
 
 use super::super::void_fraction::{CellLocator, Mapping, MeshTopology, Particle};
 use super::CouplingProperties;

@@ -70,13 +70,17 @@ pub const SR_WARN: f64 = 3.0;
 /// limiter converged all seven SR from 2.5 to 0.5 ran (docs/stability.md).
 pub const FILL_MEASURED: f64 = 4.19;
 /// The displaced fluid's kick ([`displacement`]), estimated, over the physical speed bound
-/// at the start, above which a case is refused. Measured on the Couette study's 2D mesh
-/// (docs/stability.md, "The displaced fluid's kick"): the centre model at SR 1 **failed** at
-/// 7.4, 8.9, 11 and 22 times the bound (deltaT 7.5e-3, 6.25e-3, 5e-3, 2.5e-3 s: a grain locked
-/// into the return flow passed the health check's bound) and ran to 4 s at 5.6 times (deltaT
-/// 1e-2 s; its grains chattered at 2.5e-3 m/s, under the bound only because the chatter
-/// raised the fluid's own speed, which the bound includes).
-pub const DISPLACEMENT_REFUSE: f64 = 6.0;
+/// at the start, above which a case on a 2D mesh is refused. Measured on the Couette study's
+/// 2D mesh (docs/stability.md, "The displaced fluid's kick"): the centre model at SR 1
+/// **failed** at 7.4, 8.9, 11 and 22 times the bound (deltaT 7.5e-3, 6.25e-3, 5e-3, 2.5e-3 s:
+/// a grain locked into the return flow passed the health check's bound) and ran to 4 s at 5.6
+/// times (deltaT 1e-2 s; its grains chattered at 2.5e-3 m/s, under the bound only because
+/// the chatter raised the fluid's own speed, which the bound includes).
+pub const DISPLACEMENT_REFUSE_2D: f64 = 6.0;
+/// ... and on a 3D mesh: the same shear on 4 cells across z (cyclic, 50 grains), centre at
+/// SR 1, **failed** at 9.9, 12 and 15 times the bound (deltaT 3.75e-3, 3e-3, 2.5e-3 s) and ran
+/// 2 s at 7.4 times (deltaT 5e-3 s).
+pub const DISPLACEMENT_REFUSE_3D: f64 = 8.5;
 /// ... and a warning from this one: the chatter is then a tenth of the scene's speeds.
 pub const DISPLACEMENT_WARN: f64 = 0.1;
 
@@ -141,8 +145,7 @@ pub struct Row {
     /// The largest solid fraction one grain gives a cell (smallest cell).
     pub fill: f64,
     /// The speed at which the fluid a grain displaces carries it back across a face it
-    /// crossed ([`displacement`]), m/s; `None` with `useDDTvoidfraction off` and on 3D
-    /// meshes.
+    /// crossed ([`displacement`]), m/s; `None` with `useDDTvoidfraction off`.
     pub kick: Option<f64>,
     /// The checks.
     pub verdicts: Vec<Check>,
@@ -357,9 +360,8 @@ pub fn assess(
                 .map(|(s, v)| s / v)
                 .fold(0.0, f64::max)
         });
-        // measured on 2D meshes only: a 3D mesh did not chatter (module docs of displacement)
         let jump = smallest
-            .filter(|_| props.use_ddt_voidfraction && scene.dims == 2)
+            .filter(|_| props.use_ddt_voidfraction)
             .and_then(|c| {
                 displacement::largest_jump(
                     props,
@@ -532,7 +534,8 @@ pub fn assess(
 
 /// The verdict on the displaced fluid's `kick` ([`displacement`]) against the health check's
 /// physical speed bound at the start (entry speed + free fall over the mesh + the fastest
-/// fluid in the cells): refused above [`DISPLACEMENT_REFUSE`] times it, a warning above
+/// fluid in the cells): refused above [`DISPLACEMENT_REFUSE_2D`] or [`DISPLACEMENT_REFUSE_3D`]
+/// times it, a warning above
 /// [`DISPLACEMENT_WARN`] times it (with the measured chatter above the bound itself). Only for grains the DEM integrates (`fix nve...`).
 fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdict {
     let bound = scene.dem.entry_speed + (2.0 * scene.g * scene.height).sqrt() + scene.u_max;
@@ -544,15 +547,26 @@ fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdic
     let what = format!(
         "a grain that crosses a face of the smallest cell moves solid into the next cell at once (voidFractionModel {model}); the fluid it displaces in that step (d(eps_f)/dt) carries it back at up to {kick:.3e} m/s"
     );
-    if kick > DISPLACEMENT_REFUSE * bound {
+    let (refuse, measured) = if scene.dims == 2 {
+        (
+            DISPLACEMENT_REFUSE_2D,
+            "couette.toml on its 2D mesh, centre at SR 1: failed at 7.4 ... 22 times, ran at 5.6 times",
+        )
+    } else {
+        (
+            DISPLACEMENT_REFUSE_3D,
+            "the Couette shear on a 3D mesh, centre at SR 1: failed at 9.9 ... 15 times, ran at 7.4 times",
+        )
+    };
+    if kick > refuse * bound {
         Verdict::Refuse(
             format!(
-                "{what}, {:.1} times the physical speed bound {bound:.3e} m/s (entry + free fall + fastest fluid at the start; refused from {DISPLACEMENT_REFUSE}): a grain that crosses slowly locks into that flow and passes the bound (couette.toml, centre at SR 1: failed at 7.4 ... 22 times, ran at 5.6 times)",
+                "{what}, {:.1} times the physical speed bound {bound:.3e} m/s (entry + free fall + fastest fluid at the start; refused from {refuse}): a grain that crosses slowly locks into that flow and passes the bound ({measured})",
                 kick / bound
             ),
             format!(
                 "use a void fraction model that moves the solid gradually, `voidFractionModel porousSphere;` or `kernel;` (the Couette run at SR 1 with porousSphere a = 4: 1.5e-4 m/s), or a deltaT above {:.3e} s (the kick falls as 1 / deltaT), or `useDDTvoidfraction off;` (the grains then displace no fluid)",
-                scene.delta_t * kick / (DISPLACEMENT_REFUSE * bound)
+                scene.delta_t * kick / (refuse * bound)
             ),
         )
     } else if kick > bound {
