@@ -263,21 +263,34 @@ fn the_couette_centre_model_at_sr_1_is_refused_by_the_displaced_fluid() {
     check_passes(&cfd);
 }
 
-/// The Couette template on 20 x 10 cells (SR 4.6) at deltaT 2e-5 s: `divided` is refused by
-/// the displaced fluid's kick (16 times the bound); `auto` would choose it (the lattice
-/// grains start packed, SR >= 3), sees the refusal and takes the kernel instead, which passes.
+/// The Couette template on 20 x 10 cells (SR 4.6) at deltaT 2e-5 s with one grain created
+/// on its own (not a packing): `centre` is refused by the displaced fluid's kick (about 40
+/// times the bound); `auto` would choose it (SR >= 3, grains not packed), sees the refusal
+/// and takes the kernel instead, which passes (the porous sphere of a = 4 would not: at SR
+/// 4.6 it holds one cell centre and is the centre model).
 #[test]
 fn auto_replaces_a_model_the_displacement_check_refuses() {
     let tmp = tempfile::tempdir().unwrap();
     let small = Some(("2e-5", 10));
-    let cfd = couette_case(&tmp.path().join("divided"), (20, 10), "divided", small);
-    check_refused(&cfd, "REFUSED (displacement)");
-    let cfd = couette_case(&tmp.path().join("auto"), (20, 10), "auto", small);
-    let text = check_passes(&cfd);
-    assert!(
-        text.contains("auto: voidFractionModel kernel instead of divided"),
-        "{text}"
-    );
+    for model in ["centre", "auto"] {
+        let dir = tmp.path().join(model);
+        let cfd = couette_case(&dir, (20, 10), model, small);
+        edit(
+            &dir,
+            "DEM/in.liggghts_run",
+            "create_atoms    1 box",
+            "create_atoms    1 single 0.0025 0.0025 0.00005 units box",
+        );
+        if model == "centre" {
+            check_refused(&cfd, "REFUSED (displacement)");
+        } else {
+            let text = check_passes(&cfd);
+            assert!(
+                text.contains("auto: voidFractionModel kernel instead of centre"),
+                "{text}"
+            );
+        }
+    }
 }
 
 /// The centre model for moving grains in a closed box (the pouring template): grains of 6 mm

@@ -9,7 +9,7 @@
 //! | | ... SR < 3 | `porousSphere`, a = 4 | porousSphereSweep: a = 4 within 0.9 % of SR 4 at SR 1, 1.5 and 2 (a = 1: -24 % at SR 1) |
 //! | | grains that start packed (`read_data`, a lattice `create_atoms`), SR >= 3 | `divided` | staticPacking: eps_f std along a line 0.084 (centre 0.224); ergun: -0.01 / -1.18 % of Ergun |
 //! | | ... SR < 3 | `kernel` (quadratic) | denseBedEntry: p_rgh step noise 9.5 Pa (divided 44 136 Pa), 4x cheaper |
-//! | | the choice refused by the preflight's displacement check | `porousSphere` a = 4 (`kernel` if packed) | couette.toml: centre at SR 1 failed, the porous sphere ran ([`choose_and_assess`]) |
+//! | | the choice refused by the preflight's displacement check | `kernel` | couette.toml: centre at SR 1 failed; the kernel's estimated kick is 4e-4 of the centre model's at SR 4.6 ([`choose_and_assess`]) |
 //! | momCoupleModel | any | `implicit` | stabilityDrag: implicit and explicit ran alike in every variant; implicit keeps the fluid stable for any Ksl |
 //! | fluidVelocityModel | Re_p < 20 in the liquid, SR >= 2, at most 100 grains, 3D, a single-particle drag law, two-way | `undisturbed` | settling1 (Re 0.34): +27.6 % -> +2.2 %; settling2 (Re 15.5): +3.7 % -> +0.8 % |
 //! | | otherwise | `cellAverage` | settling3 (Re 161) +0.89 %; with 3000 grains undisturbed costs 2.35x the coupling, 1.14x the run (pouring1) |
@@ -156,10 +156,11 @@ fn select_void_fraction(props: &mut CouplingProperties, name: &str, a: f64) {
 
 /// [`choose`], then the preflight check of the choice. A void fraction model that `auto`
 /// chose and that the check refuses for the fluid a grain displaces where it crosses a face
-/// (centre or divided on a 2D mesh at a small deltaT, docs/stability.md "The displaced
-/// fluid's kick") is replaced by the smooth one of its row (porous sphere a = 4, or the
-/// kernel for grains that start packed), and the scene is checked again. Returns the log
-/// lines and the report.
+/// (the centre model at a small deltaT, docs/stability.md "The displaced fluid's kick") is
+/// replaced by the kernel, whose width follows the cell size, so that it moves the solid
+/// gradually at any SR (the porous sphere of a = 4 d_p holds one cell centre from SR 4 and
+/// is the centre model there); the scene is then checked again. Returns the log lines and
+/// the report.
 pub fn choose_and_assess(
     scene: &Scene,
     props: &mut CouplingProperties,
@@ -170,16 +171,11 @@ pub fn choose_and_assess(
     let mut log = choose(scene, props, three_d);
     let mut report = assess(scene, props, topo, locator);
     if props.auto.void_fraction && report.refused_by("displacement") {
-        let (name, a) = if scene.dem.packed {
-            ("kernel", 1.0)
-        } else {
-            ("porousSphere", A_POROUS)
-        };
         log.push(format!(
-            "auto: voidFractionModel {name} instead of {}: the preflight check refuses {} for the fluid a grain displaces where it crosses a face (docs/stability.md, \"The displaced fluid's kick\"); {name} moves the solid gradually",
+            "auto: voidFractionModel kernel instead of {}: the preflight check refuses {} for the fluid a grain displaces where it crosses a face (docs/stability.md, \"The displaced fluid's kick\"); the kernel moves the solid gradually at any SR",
             props.void_fraction_name, props.void_fraction_name
         ));
-        select_void_fraction(props, name, a);
+        select_void_fraction(props, "kernel", 1.0);
         report = assess(scene, props, topo, locator);
     }
     (log, report)

@@ -29,6 +29,18 @@ pub struct Jump {
     pub area: f64,
     /// The void fraction the grain leaves in the smaller of the two cells.
     pub eps: f64,
+    /// The volume over the grain's: 1 when the whole grain moves into the next cell at once
+    /// (centre), a part of it for the divided model's sub-volumes or a kernel's edge cells.
+    pub fraction: f64,
+}
+
+impl Jump {
+    /// The whole grain (at least half of it) moves at once: the centre model's jump, the one
+    /// measured to fail (docs/stability.md, "The displaced fluid's kick"; the divided model,
+    /// 0.375 of the grain, ran at every deltaT tried).
+    pub fn whole(&self) -> bool {
+        self.fraction >= 0.5
+    }
 }
 
 /// The largest jump of one grain's mapped solid volume in a cell (relative to the face area
@@ -100,6 +112,7 @@ pub fn largest_jump(
             volume: jump,
             area,
             eps,
+            fraction: jump / vp,
         };
         if worst.is_none_or(|w| this.flux() > w.flux()) {
             worst = Some(this);
@@ -160,7 +173,9 @@ mod tests {
             volume: vp,
             area: 1e-8,
             eps: 1.0 - vp / 1e-12,
+            fraction: 1.0,
         };
+        assert!(jump.whole());
         let k = jump.kick_speed(2, 5e-3, 5e-3, 5.7e-5);
         // V_p / (2 D A eps_f deltaT) = 5.23599e-13 / (4 x 1e-8 x 0.476401 x 5e-3)
         assert!((k - 5.49536e-3).abs() < 1e-8, "{k}");

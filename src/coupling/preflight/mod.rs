@@ -483,8 +483,12 @@ pub fn assess(
                     Verdict::Ok
                 },
             ));
-            let kick =
-                jump.map(|j| j.kick_speed(scene.dims, scene.delta_t, scene.coupling_time, tau));
+            let kick = jump.map(|j| {
+                (
+                    j.kick_speed(scene.dims, scene.delta_t, scene.coupling_time, tau),
+                    j.whole(),
+                )
+            });
             verdicts.push(check(
                 "displacement",
                 FILE,
@@ -524,7 +528,7 @@ pub fn assess(
                 density_ratio: grain.density / phase.rho,
                 contact_steps,
                 fill,
-                kick,
+                kick: kick.map(|(k, _)| k),
                 verdicts,
             });
         }
@@ -535,17 +539,19 @@ pub fn assess(
 /// The verdict on the displaced fluid's `kick` ([`displacement`]) against the health check's
 /// physical speed bound at the start (entry speed + free fall over the mesh + the fastest
 /// fluid in the cells): refused above [`DISPLACEMENT_REFUSE_2D`] or [`DISPLACEMENT_REFUSE_3D`]
-/// times it, a warning above
+/// times it where the whole grain jumps (the centre model, measured to fail; the divided
+/// model's partial jumps ran at every deltaT tried and are warned about), a warning above
 /// [`DISPLACEMENT_WARN`] times it (with the measured chatter above the bound itself). Only for grains the DEM integrates (`fix nve...`).
-fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdict {
+fn displacement_verdict(scene: &Scene, kick: Option<(f64, bool)>, model: &str) -> Verdict {
     let bound = scene.dem.entry_speed + (2.0 * scene.g * scene.height).sqrt() + scene.u_max;
     // grains the DEM moves otherwise (`fix move`) do not follow the fluid; in a scene where
     // nothing moves at the start (bound 0) no grain crosses a face
-    let Some(kick) = kick.filter(|_| scene.dem.moving && bound > 0.0) else {
+    let Some((kick, whole)) = kick.filter(|_| scene.dem.moving && bound > 0.0) else {
         return Verdict::Ok;
     };
     let what = format!(
-        "a grain that crosses a face of the smallest cell moves solid into the next cell at once (voidFractionModel {model}); the fluid it displaces in that step (d(eps_f)/dt) carries it back at up to {kick:.3e} m/s"
+        "a grain that crosses a face of the smallest cell moves {} into the next cell at once (voidFractionModel {model}); the fluid it displaces in that step (d(eps_f)/dt) carries it back at up to {kick:.3e} m/s",
+        if whole { "itself" } else { "part of its solid" }
     );
     let (refuse, measured) = if scene.dims == 2 {
         (
@@ -558,7 +564,7 @@ fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdic
             "the Couette shear on a 3D mesh, centre at SR 1: failed at 9.9 ... 15 times, ran at 7.4 times",
         )
     };
-    if kick > refuse * bound {
+    if whole && kick > refuse * bound {
         Verdict::Refuse(
             format!(
                 "{what}, {:.1} times the physical speed bound {bound:.3e} m/s (entry + free fall + fastest fluid at the start; refused from {refuse}): a grain that crosses slowly locks into that flow and passes the bound ({measured})",
@@ -571,7 +577,7 @@ fn displacement_verdict(scene: &Scene, kick: Option<f64>, model: &str) -> Verdic
         )
     } else if kick > bound {
         Verdict::Warn(format!(
-            "{what}, {:.1} times the physical speed bound {bound:.3e} m/s: grains that cross faces slowly lock into that flow and move at about that speed relative to their fluid (couette.toml: the divided model at SR 1, 4.2 times, and the centre model at SR 2.5, 2.3 times, ran with grains at 1.4 and 2.2 times the bound); the porous sphere or kernel avoids it",
+            "{what}, {:.1} times the physical speed bound {bound:.3e} m/s: grains that cross faces slowly lock into that flow and move at up to about that speed relative to their fluid (couette.toml at SR 1: the divided model ran at 4.2 ... 17 times with grains at 1.4 ... 8.7 times the bound, the centre model at SR 2.5 at 2.3 times with grains at 2.2 times); the porous sphere or kernel avoids it",
             kick / bound
         ))
     } else if kick > DISPLACEMENT_WARN * bound {
