@@ -56,8 +56,8 @@ pub fn largest_jump(
     locator: &dyn CellLocator,
     c: usize,
     radius: f64,
-    alpha_min: f64,
 ) -> Option<Jump> {
+    let alpha_min = props.alpha_min;
     let mut worst: Option<Jump> = None;
     let mut mapped = Mapping::new();
     let mut key = 0;

@@ -363,14 +363,7 @@ pub fn assess(
         let jump = smallest
             .filter(|_| props.use_ddt_voidfraction)
             .and_then(|c| {
-                displacement::largest_jump(
-                    props,
-                    topo,
-                    locator,
-                    c,
-                    0.5 * grain.diameter,
-                    props.alpha_min,
-                )
+                displacement::largest_jump(props, topo, locator, c, 0.5 * grain.diameter)
             });
         for phase in &scene.phases {
             let (v_t, k) = terminal(props, grain, phase, scene.g);
